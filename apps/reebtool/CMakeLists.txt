@@ -1,0 +1,21 @@
+# One source file per subcommand (cmd_<name>.cpp); each registers itself with
+# REEBTOOL_COMMAND, so adding a subcommand touches no other file.
+if(NOT CLI11_FOUND)
+  message(FATAL_ERROR "CLI11 not found: run scripts/install-deps.sh (Debian libcli11-dev)")
+endif()
+if(NOT nlohmann_json_FOUND)
+  message(FATAL_ERROR "nlohmann_json not found: run scripts/install-deps.sh (Debian nlohmann-json3-dev)")
+endif()
+file(GLOB reebtool_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+add_executable(reebtool ${reebtool_sources})
+target_compile_options(reebtool PRIVATE ${REEB_WARNINGS})
+target_compile_definitions(reebtool PRIVATE REEB_VERSION="${PROJECT_VERSION}")
+# Link every module that exists; the app chains them.
+set(reebtool_modules)
+foreach(m mesh shapes geodesics morse reebgraph skeleton render segmentation retrieval dynamic)
+  if(TARGET reeb_${m})
+    list(APPEND reebtool_modules reeb::${m})
+  endif()
+endforeach()
+target_link_libraries(reebtool PRIVATE ${reebtool_modules} CLI11::CLI11 nlohmann_json::nlohmann_json)
+install(TARGETS reebtool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

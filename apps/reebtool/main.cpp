@@ -1,0 +1,73 @@
+// reebtool: command-line front end of the reeb libraries. Exit codes:
+// 0 success, 1 bad input or failed computation (one line on stderr),
+// 2 usage error.
+
+#include <algorithm>
+#include <exception>
+#include <iostream>
+#include <map>
+
+#include "command.h"
+#include "common.h"
+#include "reeb/mesh/errors.h"
+
+namespace reebtool {
+
+std::vector<CommandSpec>& command_registry() {
+  static std::vector<CommandSpec> registry;
+  return registry;
+}
+
+GlobalOptions& global_options() {
+  static GlobalOptions options;
+  return options;
+}
+
+}  // namespace reebtool
+
+int main(int argc, char** argv) {
+  CLI::App app{"reebtool: Reeb graph based shape analysis of triangle meshes (after J. Tierny, 2008)"};
+  app.set_version_flag("--version", std::string("reebtool ") + REEB_VERSION);
+  app.add_flag("-q,--quiet", reebtool::global_options().quiet, "No progress or notes on stderr");
+  app.require_subcommand(1);
+
+  auto& registry = reebtool::command_registry();
+  std::sort(registry.begin(), registry.end(),
+            [](const auto& a, const auto& b) { return a.name < b.name; });
+  std::map<CLI::App*, reebtool::Runner> runners;
+  for (auto& spec : registry) {
+    CLI::App* sub = app.add_subcommand(spec.name, spec.summary);
+    runners[sub] = spec.setup(*sub);
+  }
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+
+  try {
+    for (auto& [sub, run] : runners)
+      if (sub->parsed()) {
+        int rc = run();
+        reebtool::end_progress();
+        return rc;
+      }
+  } catch (const reeb::Error& e) {
+    reebtool::end_progress();
+    std::cerr << "reebtool: " << e.what() << '\n';
+    return 1;
+  } catch (const std::bad_alloc&) {
+    reebtool::end_progress();
+    std::cerr << "reebtool: out of memory\n";
+    return 1;
+  } catch (const std::exception& e) {
+    reebtool::end_progress();
+    std::cerr << "reebtool: internal error: " << e.what() << '\n';
+    return 1;
+  }
+  return 2;
+}

@@ -1,0 +1,16 @@
+# Benchmark programs (Release). Each bench_<name>.cpp is one program; they
+# report time and peak memory per stage on meshes of growing size.
+file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp")
+foreach(src IN LISTS bench_sources)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_compile_options(${name} PRIVATE ${REEB_WARNINGS})
+  foreach(m mesh shapes geodesics morse reebgraph skeleton render segmentation retrieval dynamic)
+    if(TARGET reeb_${m})
+      target_link_libraries(${name} PRIVATE reeb::${m})
+    endif()
+  endforeach()
+  if(nlohmann_json_FOUND)
+    target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json)
+  endif()
+endforeach()

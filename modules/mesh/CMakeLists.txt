@@ -1,0 +1,1 @@
+reeb_add_module(mesh PUBLIC_LIBS Eigen3::Eigen)
