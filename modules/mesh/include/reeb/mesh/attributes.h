@@ -88,5 +88,31 @@ inline constexpr FaceAttribute<int> face_component{"mesh:face_component"};
 inline constexpr VertexAttribute<int> original_vertex{"mesh:original_vertex"};
 inline constexpr FaceAttribute<int> original_face{"mesh:original_face"};
 
+// ---- morse -----------------------------------------------------------------
+/// Initial function f_I = 1 - normalized geodesic distance to the nearest feature (eq. 5.6-5.7).
+inline constexpr VertexAttribute<double> morse_f_initial{"morse:f_initial"};
+/// Final injective Morse function f = visit rank / #V after the flood of Algorithm 1.
+inline constexpr VertexAttribute<double> morse_f{"morse:f"};
+/// Visit rank of the flood (0-based, a permutation of the vertices); sweep order of the Reeb graph.
+inline constexpr VertexAttribute<int> morse_order{"morse:order"};
+/// Critical type of f: 0 regular, 1 minimum, 2 maximum, 3 saddle (see reeb::morse::CriticalType).
+inline constexpr VertexAttribute<int> morse_critical{"morse:critical"};
+/// Saddle multiplicity of f (number of simple saddles it unfolds into; 0 for non-saddles).
+inline constexpr VertexAttribute<int> morse_saddle_multiplicity{"morse:saddle_multiplicity"};
+/// Feature vertex flag (eq. 5.5).
+inline constexpr VertexAttribute<bool> morse_feature{"morse:feature"};
+
+// ---- reebgraph -------------------------------------------------------------
+/// Arc of each regular vertex (-1 for node vertices).
+inline constexpr VertexAttribute<int> reeb_arc{"reebgraph:arc"};
+/// Node of each critical vertex (-1 for regular vertices; the first node of an unfolded saddle).
+inline constexpr VertexAttribute<int> reeb_node{"reebgraph:node"};
+/// Reeb chart of each face.
+inline constexpr FaceAttribute<int> reeb_chart{"reebgraph:chart"};
+
+// ---- skeleton --------------------------------------------------------------
+/// Bone of each vertex.
+inline constexpr VertexAttribute<int> skeleton_bone{"skeleton:bone"};
+
 }  // namespace attr
 }  // namespace reeb
