@@ -14,3 +14,17 @@ foreach(src IN LISTS bench_sources)
     target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json)
   endif()
 endforeach()
+
+# Peer comparison (CGAL, GPL): a separate program, built only on request and
+# only when Debian's libcgal-dev is found. Never linked into the libraries.
+option(REEB_BUILD_PEERS "Build the CGAL peer comparison program" OFF)
+if(REEB_BUILD_PEERS)
+  find_package(CGAL QUIET)
+  if(CGAL_FOUND)
+    add_executable(cgal_peer peers/cgal_peer.cpp)
+    target_link_libraries(cgal_peer PRIVATE CGAL::CGAL Eigen3::Eigen)
+    target_compile_definitions(cgal_peer PRIVATE CGAL_EIGEN3_ENABLED)
+  else()
+    message(STATUS "CGAL not found: the peer comparison is disabled (apt-get install libcgal-dev)")
+  endif()
+endif()
