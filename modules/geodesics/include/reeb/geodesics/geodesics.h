@@ -1,0 +1,130 @@
+#pragma once
+/// \file
+/// Shortest distances on a triangle mesh (SPEC.md §3 step 1, thesis §5.2.1):
+/// multi-source Dijkstra on mesh edges (the thesis' method) and first-order
+/// fast marching on triangles (more accurate), with the id of the nearest
+/// source, an optional radius bound and a pluggable edge metric; plus the
+/// approximate diameter endpoints v1, v2 of every connected component.
+
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include "reeb/mesh/mesh.h"
+
+namespace reeb::geodesics {
+
+/// How distances are computed.
+enum class Method {
+  dijkstra,       ///< shortest paths along mesh edges (thesis §5.2.1 footnote); exact on the edge graph
+  fast_marching   ///< fast marching on triangles (point-source update with unfolding, edge fallback at obtuse angles)
+};
+
+/// Length of the edge of halfedge `h` (must be finite and >= 0).
+using EdgeLength = std::function<double(const Mesh&, HalfedgeHandle)>;
+
+/// Parameters of a distance computation.
+struct GeodesicParams {
+  /// Method; fast marching is the default (mean relative error ~0.3-0.6 % against ~5-9 % for
+  /// Dijkstra on spheres and grids, for ~2x the time; see docs/geodesics.md).
+  Method method = Method::fast_marching;
+  /// Vertices farther than this from every source are left unreached (distance inf).
+  double radius = std::numeric_limits<double>::infinity();
+  /// Custom edge metric (e.g. the curvature-weighted metric of thesis eq. 8.1). Empty = Euclidean.
+  /// A custom metric has no meaning inside triangles: when it is set, Dijkstra is used whatever `method` says.
+  EdgeLength edge_length;
+};
+
+/// Result of a search. Both arrays have #V entries.
+struct DistanceField {
+  std::vector<double> distance;     ///< distance to the nearest source; +inf where unreached
+  std::vector<int> nearest_source;  ///< position in the `sources` list of the nearest source; -1 where unreached
+};
+
+/// Reusable solver: builds the flat adjacency (CSR, with the two opposite
+/// vertices of every edge) and the edge lengths once; each `solve` then costs
+/// O(k log k) for the k vertices it reaches, with no allocation after the
+/// first calls (only the vertices touched by the previous search are reset),
+/// which makes many small bounded-radius searches cheap.
+/// The mesh must not change while the solver is used.
+class GeodesicSolver {
+ public:
+  /// Precomputes adjacency and edge lengths. O(V + E). Throws InvalidInputError
+  /// for non-finite coordinates or a custom edge length that is negative or not finite.
+  explicit GeodesicSolver(const Mesh& mesh, const GeodesicParams& params = {});
+
+  /// Multi-source search from `sources` (vertex indices), bounded by `params.radius`.
+  void solve(const std::vector<int>& sources);
+  /// Multi-source search bounded by `radius` (overrides params.radius for this call).
+  void solve(const std::vector<int>& sources, double radius);
+
+  /// Distances of the last search (#V, +inf where unreached). Valid until the next solve.
+  const std::vector<double>& distances() const { return dist_; }
+  /// Position in the last `sources` list of each vertex's nearest source (#V, -1 where unreached).
+  const std::vector<int>& nearest_sources() const { return source_; }
+  /// Vertices reached by the last search, in order of increasing distance.
+  const std::vector<int>& reached() const { return reached_; }
+  /// Copy of the last result as a DistanceField.
+  DistanceField field() const { return {dist_, source_}; }
+
+  /// Method actually used (Dijkstra when a custom edge length is set).
+  Method method() const { return method_; }
+  int num_vertices() const { return static_cast<int>(offset_.size()) - 1; }
+  /// Flat adjacency: neighbours of v are neighbor(k) for k in [begin(v), end(v)).
+  int begin(int v) const { return offset_[v]; }
+  int end(int v) const { return offset_[v + 1]; }
+  int neighbor(int k) const { return nbr_[k]; }
+  /// Length of the k-th adjacency slot's edge under the solver's metric.
+  double edge_length(int k) const { return len_[k]; }
+  /// Third vertex of the face on the left (resp. right) of slot k's edge, -1 when absent (boundary).
+  int left_vertex(int k) const { return left_[k]; }
+  int right_vertex(int k) const { return right_[k]; }
+
+ private:
+  void reset();
+  void dijkstra(const std::vector<int>& sources, double radius);
+  void fast_marching(const std::vector<int>& sources, double radius);
+  double triangle_update(int c, int a, int b) const;
+
+  Method method_;
+  double radius_;
+  std::vector<double> pos_;                 // 3 * #V
+  std::vector<int> offset_, nbr_, left_, right_;
+  std::vector<double> len_;
+  std::vector<double> dist_;
+  std::vector<int> source_;
+  std::vector<char> frozen_;
+  std::vector<int> touched_, reached_;
+  std::vector<std::pair<double, int>> heap_;
+};
+
+/// One-call form: distances from `sources` on `mesh`. O(V log V) (O(k log k)
+/// for the k vertices within `params.radius`). Reads only positions and
+/// connectivity. Throws InvalidInputError for invalid sources. Thesis §5.2.1.
+DistanceField geodesic_distance(const Mesh& mesh, const std::vector<VertexHandle>& sources,
+                                const GeodesicParams& params = {});
+
+/// Approximate diameter of one connected component (SPEC.md §3 step 1).
+struct Diameter {
+  int component = -1;   ///< component id (order of the lowest vertex index)
+  int v0 = -1;          ///< vertex nearest (Euclidean) to the area-weighted centroid of the component
+  int v1 = -1;          ///< argmax of f0 = δ(·, v0)
+  int v2 = -1;          ///< argmax of f1 = δ(·, v1)
+  double length = 0;    ///< δ(v1, v2), the approximate geodesic diameter
+  std::vector<int> vertices;  ///< vertices of the component, increasing index
+};
+
+/// Diameters of every connected component, plus f1 and f2 over the whole mesh.
+struct DiameterResult {
+  std::vector<int> component;       ///< #V: component of each vertex (-1 for isolated vertices)
+  std::vector<Diameter> components; ///< one per component
+  std::vector<double> f1;           ///< #V: δ(·, v1) of the vertex's component (+inf for isolated vertices)
+  std::vector<double> f2;           ///< #V: δ(·, v2) of the vertex's component
+};
+
+/// Computes v0, v1, v2 and the approximate diameter δ(v1, v2) of every
+/// connected component with three searches each (thesis eq. 5.1-5.3), using
+/// `solver`'s method and metric. O(V log V). Thesis §5.2.1.
+DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver);
+
+}  // namespace reeb::geodesics

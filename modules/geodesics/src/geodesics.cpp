@@ -1,0 +1,308 @@
+#include "reeb/geodesics/geodesics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <string>
+
+#include "reeb/mesh/errors.h"
+
+namespace reeb::geodesics {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+using HeapItem = std::pair<double, int>;
+
+inline void heap_push(std::vector<HeapItem>& heap, double d, int v) {
+  heap.emplace_back(d, v);
+  std::push_heap(heap.begin(), heap.end(), std::greater<HeapItem>());
+}
+
+inline HeapItem heap_pop(std::vector<HeapItem>& heap) {
+  std::pop_heap(heap.begin(), heap.end(), std::greater<HeapItem>());
+  HeapItem top = heap.back();
+  heap.pop_back();
+  return top;
+}
+
+}  // namespace
+
+GeodesicSolver::GeodesicSolver(const Mesh& mesh, const GeodesicParams& params)
+    : method_(params.edge_length ? Method::dijkstra : params.method), radius_(params.radius) {
+  if (std::isnan(radius_) || radius_ < 0)
+    throw InvalidInputError("geodesics: radius must be >= 0 (got " + std::to_string(radius_) + ")");
+  const int nv = static_cast<int>(mesh.n_vertices());
+  pos_.resize(3 * static_cast<std::size_t>(nv));
+  for (auto v : mesh.vertices()) {
+    const Vec3& p = mesh.point(v);
+    for (int i = 0; i < 3; ++i) {
+      if (!std::isfinite(p[i]))
+        throw InvalidInputError("geodesics: vertex " + std::to_string(v.idx()) + " has a non-finite coordinate");
+      pos_[3 * v.idx() + i] = p[i];
+    }
+  }
+  offset_.assign(nv + 1, 0);
+  for (auto v : mesh.vertices()) {
+    int deg = 0;
+    for (auto h : mesh.voh_range(v)) {
+      (void)h;
+      ++deg;
+    }
+    offset_[v.idx() + 1] = deg;
+  }
+  for (int v = 0; v < nv; ++v) offset_[v + 1] += offset_[v];
+  const int slots = offset_[nv];
+  nbr_.resize(slots);
+  left_.resize(slots);
+  right_.resize(slots);
+  len_.resize(slots);
+  for (auto v : mesh.vertices()) {
+    int k = offset_[v.idx()];
+    // Counter-clockwise, so that slot k+1's neighbour is slot k's left vertex
+    // (the link is walked in order by the classification).
+    for (auto h : mesh.voh_ccw_range(v)) {
+      nbr_[k] = mesh.to_vertex_handle(h).idx();
+      left_[k] = mesh.is_boundary(h) ? -1 : mesh.to_vertex_handle(mesh.next_halfedge_handle(h)).idx();
+      const auto o = mesh.opposite_halfedge_handle(h);
+      right_[k] = mesh.is_boundary(o) ? -1 : mesh.to_vertex_handle(mesh.next_halfedge_handle(o)).idx();
+      double l;
+      if (params.edge_length) {
+        l = params.edge_length(mesh, h);
+        if (!std::isfinite(l) || l < 0)
+          throw InvalidInputError("geodesics: custom edge length of halfedge " + std::to_string(h.idx()) +
+                                  " is " + std::to_string(l) + " (must be finite and >= 0)");
+      } else {
+        l = (mesh.point(mesh.to_vertex_handle(h)) - mesh.point(v)).norm();
+      }
+      len_[k] = l;
+      ++k;
+    }
+  }
+  dist_.assign(nv, kInf);
+  source_.assign(nv, -1);
+  frozen_.assign(nv, 0);
+}
+
+void GeodesicSolver::reset() {
+  for (int v : touched_) {
+    dist_[v] = kInf;
+    source_[v] = -1;
+    frozen_[v] = 0;
+  }
+  touched_.clear();
+  reached_.clear();
+  heap_.clear();
+}
+
+void GeodesicSolver::solve(const std::vector<int>& sources) { solve(sources, radius_); }
+
+void GeodesicSolver::solve(const std::vector<int>& sources, double radius) {
+  if (std::isnan(radius) || radius < 0)
+    throw InvalidInputError("geodesics: radius must be >= 0 (got " + std::to_string(radius) + ")");
+  reset();
+  const int nv = num_vertices();
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    const int s = sources[i];
+    if (s < 0 || s >= nv)
+      throw InvalidInputError("geodesics: source " + std::to_string(s) + " is not a vertex (mesh has " +
+                              std::to_string(nv) + " vertices)");
+    if (dist_[s] == 0) continue;  // duplicate source: the first occurrence wins
+    dist_[s] = 0;
+    source_[s] = static_cast<int>(i);
+    touched_.push_back(s);
+    heap_push(heap_, 0.0, s);
+  }
+  if (method_ == Method::dijkstra)
+    dijkstra(sources, radius);
+  else
+    fast_marching(sources, radius);
+  // Tentative values beyond the radius are not distances: clear them.
+  for (int v : touched_)
+    if (!frozen_[v]) {
+      dist_[v] = kInf;
+      source_[v] = -1;
+    }
+}
+
+void GeodesicSolver::dijkstra(const std::vector<int>&, double radius) {
+  while (!heap_.empty()) {
+    const auto [d, v] = heap_pop(heap_);
+    if (frozen_[v] || d > dist_[v]) continue;
+    if (d > radius) break;
+    frozen_[v] = 1;
+    reached_.push_back(v);
+    for (int k = offset_[v]; k < offset_[v + 1]; ++k) {
+      const int n = nbr_[k];
+      if (frozen_[n]) continue;
+      const double nd = d + len_[k];
+      if (nd < dist_[n]) {
+        if (dist_[n] == kInf) touched_.push_back(n);
+        dist_[n] = nd;
+        source_[n] = source_[v];
+        heap_push(heap_, nd, n);
+      }
+    }
+  }
+}
+
+// Update of vertex c from the frozen vertices a, b of triangle (a, b, c).
+// Point-source form (Novotni & Klein 2002; the planar-wave update of Kimmel &
+// Sethian 1998 measured 1.3 % error on a grid, see docs/geodesics.md): unfold the
+// triangle in its plane, place the virtual source s on the far side of ab with
+// |sa| = da, |sb| = db, and take |sc| when the straight path s -> c crosses
+// the edge ab. Exact on flat meshes, first order on curved ones. Returns +inf
+// when the path would not cross ab (obtuse angle at c, or an inconsistent
+// pair da, db): the edge updates cover that case.
+double GeodesicSolver::triangle_update(int c, int a, int b) const {
+  const double* pc = &pos_[3 * c];
+  const double* pa = &pos_[3 * a];
+  const double* pb = &pos_[3 * b];
+  const double ax = pa[0] - pc[0], ay = pa[1] - pc[1], az = pa[2] - pc[2];
+  const double bx = pb[0] - pc[0], by = pb[1] - pc[1], bz = pb[2] - pc[2];
+  const double aa = ax * ax + ay * ay + az * az;
+  const double bb = bx * bx + by * by + bz * bz;
+  const double ab = ax * bx + ay * by + az * bz;
+  const double det = aa * bb - ab * ab;
+  if (!(det > 1e-12 * aa * bb)) return kInf;  // degenerate triangle
+  const double da = dist_[a], db = dist_[b];
+  // Local frame: a at the origin, b on the x axis, c above it.
+  const double ll = aa + bb - 2 * ab;  // |b - a|^2
+  const double l = std::sqrt(ll);
+  const double cx = (aa - ab) / l;      // (c - a).(b - a) / |b - a|
+  const double cy = std::sqrt(det) / l; // twice the area / |b - a|
+  const double sx = (da * da - db * db + ll) / (2 * l);
+  const double sy2 = da * da - sx * sx;
+  if (sy2 < 0) return kInf;
+  const double sy = -std::sqrt(sy2);
+  // Where the segment s -> c crosses the x axis.
+  const double x = sx + (cx - sx) * (-sy) / (cy - sy);
+  if (x < 0 || x > l) return kInf;
+  return std::sqrt((cx - sx) * (cx - sx) + (cy - sy) * (cy - sy));
+}
+
+void GeodesicSolver::fast_marching(const std::vector<int>&, double radius) {
+  while (!heap_.empty()) {
+    const auto [d, v] = heap_pop(heap_);
+    if (frozen_[v] || d > dist_[v]) continue;
+    if (d > radius) break;
+    frozen_[v] = 1;
+    reached_.push_back(v);
+    for (int k = offset_[v]; k < offset_[v + 1]; ++k) {
+      const int n = nbr_[k];
+      if (frozen_[n]) continue;
+      double nd = d + len_[k];
+      int src = source_[v];
+      for (int w : {left_[k], right_[k]}) {
+        if (w < 0 || !frozen_[w]) continue;
+        const double t = triangle_update(n, v, w);
+        if (t < nd) {
+          nd = t;
+          src = dist_[w] < d ? source_[w] : source_[v];
+        }
+      }
+      if (nd < dist_[n]) {
+        if (dist_[n] == kInf) touched_.push_back(n);
+        dist_[n] = nd;
+        source_[n] = src;
+        heap_push(heap_, nd, n);
+      }
+    }
+  }
+}
+
+DistanceField geodesic_distance(const Mesh& mesh, const std::vector<VertexHandle>& sources,
+                                const GeodesicParams& params) {
+  GeodesicSolver solver(mesh, params);
+  std::vector<int> ids;
+  ids.reserve(sources.size());
+  for (auto s : sources) {
+    if (!s.is_valid() || s.idx() >= static_cast<int>(mesh.n_vertices()))
+      throw InvalidInputError("geodesic_distance: invalid source vertex handle " + std::to_string(s.idx()));
+    ids.push_back(s.idx());
+  }
+  solver.solve(ids);
+  return solver.field();
+}
+
+DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver) {
+  const int nv = solver.num_vertices();
+  if (nv != static_cast<int>(mesh.n_vertices()))
+    throw InvalidInputError("approximate_diameters: the solver was built for another mesh");
+  DiameterResult r;
+  r.component.assign(nv, -1);
+  r.f1.assign(nv, kInf);
+  r.f2.assign(nv, kInf);
+  std::vector<int> stack;
+  for (int s = 0; s < nv; ++s) {
+    if (r.component[s] >= 0 || solver.begin(s) == solver.end(s)) continue;
+    Diameter d;
+    d.component = static_cast<int>(r.components.size());
+    r.component[s] = d.component;
+    stack.assign(1, s);
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      d.vertices.push_back(v);
+      for (int k = solver.begin(v); k < solver.end(v); ++k) {
+        const int n = solver.neighbor(k);
+        if (r.component[n] < 0) {
+          r.component[n] = d.component;
+          stack.push_back(n);
+        }
+      }
+    }
+    std::sort(d.vertices.begin(), d.vertices.end());
+    r.components.push_back(std::move(d));
+  }
+  // Area-weighted centroids of the components.
+  const std::size_t nc = r.components.size();
+  std::vector<Vec3> weighted(nc, Vec3(0, 0, 0));
+  std::vector<double> area(nc, 0.0);
+  for (auto f : mesh.faces()) {
+    auto it = mesh.cfv_iter(f);
+    const auto a = *it, b = *++it, c = *++it;
+    const int comp = r.component[a.idx()];
+    if (comp < 0) continue;
+    const Vec3 pa = mesh.point(a), pb = mesh.point(b), pc = mesh.point(c);
+    const double ar = 0.5 * ((pb - pa) % (pc - pa)).norm();
+    weighted[comp] += ar * (pa + pb + pc) / 3.0;
+    area[comp] += ar;
+  }
+  auto argmax = [&](const std::vector<int>& verts) {
+    const auto& dist = solver.distances();
+    int best = verts.front();
+    for (int v : verts)
+      if (dist[v] > dist[best]) best = v;
+    return best;
+  };
+  for (std::size_t c = 0; c < nc; ++c) {
+    Diameter& d = r.components[c];
+    Vec3 centroid(0, 0, 0);
+    if (area[c] > 0) {
+      centroid = weighted[c] / area[c];
+    } else {
+      for (int v : d.vertices) centroid += mesh.point(VertexHandle(v));
+      centroid /= static_cast<double>(d.vertices.size());
+    }
+    double best = kInf;
+    for (int v : d.vertices) {
+      const double e = (mesh.point(VertexHandle(v)) - centroid).sqrnorm();
+      if (e < best) {
+        best = e;
+        d.v0 = v;
+      }
+    }
+    solver.solve({d.v0}, kInf);
+    d.v1 = argmax(d.vertices);
+    solver.solve({d.v1}, kInf);
+    d.v2 = argmax(d.vertices);
+    d.length = solver.distances()[d.v2];
+    for (int v : d.vertices) r.f1[v] = solver.distances()[v];
+    solver.solve({d.v2}, kInf);
+    for (int v : d.vertices) r.f2[v] = solver.distances()[v];
+  }
+  return r;
+}
+
+}  // namespace reeb::geodesics

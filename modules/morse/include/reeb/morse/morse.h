@@ -1,0 +1,127 @@
+#pragma once
+/// \file
+/// The Morse function of the thesis (§4.2.2, §5.2; SPEC.md §3): PL critical
+/// vertices by link components, feature vertices (eq. 5.5) with an optional
+/// persistence filter, the initial function f_I (eq. 5.6-5.7) and the
+/// minimum-cancelling flood of Algorithm 1 giving the injective function f.
+
+#include <vector>
+
+#include "reeb/geodesics/geodesics.h"
+#include "reeb/mesh/mesh.h"
+#include "reeb/mesh/progress.h"
+
+namespace reeb::morse {
+
+/// Critical type of a vertex (same integers as attr::morse_critical).
+enum class CriticalType : int { regular = 0, minimum = 1, maximum = 2, saddle = 3 };
+
+/// Classification of every vertex of a function.
+struct CriticalPoints {
+  std::vector<CriticalType> type;  ///< #V
+  std::vector<int> multiplicity;   ///< #V: simple saddles a saddle unfolds into (lower link components - 1); 0 otherwise
+  int minima = 0;                  ///< number of minima
+  int maxima = 0;                  ///< number of maxima
+  int saddles = 0;                 ///< number of saddles counted with multiplicity
+};
+
+/// Strict order of a function made injective by vertex index:
+/// a is below b iff (f[a], a) < (f[b], b).
+inline bool below(const std::vector<double>& f, int a, int b) {
+  return f[a] < f[b] || (f[a] == f[b] && a < b);
+}
+
+/// Classifies every vertex of `f` (#V values, finite) by counting the
+/// connected components of its lower and upper links (thesis §4.2.2), ties
+/// broken by vertex index (see below()). Interior vertex: minimum when no
+/// neighbour is lower, maximum when none is higher, saddle of multiplicity
+/// L - 1 when the lower link has L >= 2 components, regular otherwise.
+/// Boundary vertex (its link is a path): same rules, with the multiplicity
+/// taken from the lower link (the change of the sub-level set), so that
+/// #min - #saddles + #max(interior) = χ also holds with boundary; a boundary
+/// vertex whose neighbours are all lower is still reported as a maximum.
+/// Isolated vertices (no incident face) are regular.
+/// On a closed mesh #min - #saddles + #max = χ = 2 - 2g per component.
+/// Reads connectivity only. O(V + E). Throws InvalidInputError on a size
+/// mismatch or a non-finite value.
+CriticalPoints classify_critical(const Mesh& mesh, const std::vector<double>& f);
+
+/// Same, on the flat adjacency of a solver built for `mesh` (no rebuild).
+CriticalPoints classify_critical(const geodesics::GeodesicSolver& adjacency, const std::vector<double>& f);
+
+/// Persistence of every extremum of `f` restricted to the vertex set `vertices`
+/// (one component): for maxima, the 0-dimensional persistence of super-level
+/// sets (union-find sweep downwards, elder rule, ties by vertex index); for
+/// minima, the same on sub-level sets. The global extrema get +inf.
+/// Returns (vertex, persistence) pairs, maxima first then minima. O(k log k).
+struct Extremum {
+  int vertex;
+  bool maximum;
+  double persistence;
+};
+std::vector<Extremum> extrema_persistence(const geodesics::GeodesicSolver& adjacency, const std::vector<double>& f,
+                                          const std::vector<int>& vertices);
+
+/// Parameters of compute_morse_function().
+struct MorseParams {
+  /// ε of eq. 5.5: normalized geodesic radius of the F1 ∩ε F2 intersection (thesis: 0.05).
+  double epsilon = 0.05;
+  /// τ: an extremum of f1 / f2 takes part in the intersection only when its persistence exceeds
+  /// τ · diameter (SPEC.md §3 "robustness"); 0 = the thesis' literal method. Default from measurements (docs/morse.md).
+  double persistence = 0.05;
+  /// Geodesic method used for f0, f1, f2, the intersection and f_I.
+  geodesics::Method method = geodesics::Method::fast_marching;
+  /// Progress callback (stage name, fraction).
+  ProgressCallback progress;
+};
+
+/// Per-component results.
+struct ComponentMorse {
+  geodesics::Diameter diameter;   ///< v0, v1, v2, δ(v1, v2), vertex list
+  std::vector<int> features;      ///< feature vertices of the component (v1 and v2 first)
+  int minimum = -1;               ///< the only minimum of f in the component (argmin f_I)
+  int f1_extrema = 0;             ///< #F1 before / after the persistence filter
+  int f1_kept = 0;
+  int f2_extrema = 0;
+  int f2_kept = 0;
+};
+
+/// Wall-clock seconds spent in each step of compute_morse_function().
+struct MorseTimings {
+  double setup = 0;         ///< adjacency, components
+  double diameter = 0;      ///< f0, f1, f2 searches
+  double extrema = 0;       ///< link analysis and persistence of f1, f2
+  double intersection = 0;  ///< F1 ∩ε F2
+  double initial = 0;       ///< f_I (multi-source search)
+  double flood = 0;         ///< Algorithm 1
+  double classify = 0;      ///< critical points of f
+};
+
+/// Result of compute_morse_function().
+struct MorseResult {
+  std::vector<VertexHandle> features;        ///< all feature vertices, component by component
+  double diameter = 0;                       ///< largest component diameter δ(v1, v2)
+  std::vector<ComponentMorse> components;    ///< one per connected component
+  CriticalPoints critical;                   ///< critical points of the final f
+  std::vector<double> f_initial;             ///< #V: f_I in [0, 1] per component
+  std::vector<double> f;                     ///< #V: rank / #V
+  std::vector<int> order;                    ///< #V: flood rank of each vertex
+  MorseTimings timings;
+};
+
+/// Computes the Morse function of thesis Algorithm 2 on every connected
+/// component: diameter v1, v2 (eq. 5.1-5.3), extrema F1, F2 of f1, f2
+/// (persistence-filtered when params.persistence > 0), feature vertices
+/// F = F1 ∩ε F2 (eq. 5.5; v1 and v2 always included; greedy in order of
+/// decreasing f1 + f2, with bounded-radius searches: never quadratic),
+/// f_I = 1 - δ_n(·, nearest feature) normalized to [0, 1] per component
+/// (eq. 5.6-5.7), and the f_I-driven flood of Algorithm 1 from argmin f_I of
+/// each component: f(v) = rank / #V, injective, one minimum per component.
+/// Publishes attr::morse_f_initial, morse_f, morse_order, morse_critical,
+/// morse_saddle_multiplicity, morse_feature. Expects a closed mesh (cap
+/// boundaries first); open meshes work with the boundary rules of
+/// classify_critical(). O(V log V). Throws InvalidInputError on an empty
+/// mesh, non-finite coordinates or ε, τ outside [0, 1].
+MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params = {});
+
+}  // namespace reeb::morse

@@ -1,0 +1,255 @@
+#include "reeb/morse/morse.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+
+#include "reeb/mesh/attributes.h"
+#include "reeb/mesh/errors.h"
+
+namespace reeb::morse {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+class Stopwatch {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+int find(std::vector<int>& parent, int x) {
+  while (parent[x] != x) {
+    parent[x] = parent[parent[x]];
+    x = parent[x];
+  }
+  return x;
+}
+
+// 0-dimensional persistence of the super-level sets of `f` (when `maxima`)
+// or of its sub-level sets, over `vertices` (sorted by index).
+void sweep(const geodesics::GeodesicSolver& adj, const std::vector<double>& f, const std::vector<int>& vertices,
+           bool maxima, std::vector<Extremum>& out) {
+  const int n = static_cast<int>(vertices.size());
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  // "Earlier" = higher for maxima, lower for minima.
+  auto earlier = [&](int a, int b) {
+    return maxima ? below(f, vertices[b], vertices[a]) : below(f, vertices[a], vertices[b]);
+  };
+  std::sort(order.begin(), order.end(), earlier);
+  std::vector<int> parent(n, -1), birth(n, -1);
+  std::vector<int> slot(n, -1);  // index in `out` of the extremum born at local vertex i
+  auto local = [&](int v) {
+    auto it = std::lower_bound(vertices.begin(), vertices.end(), v);
+    return it != vertices.end() && *it == v ? static_cast<int>(it - vertices.begin()) : -1;
+  };
+  for (int i : order) {
+    const int v = vertices[i];
+    int root = -1;
+    for (int k = adj.begin(v); k < adj.end(v); ++k) {
+      const int j = local(adj.neighbor(k));
+      if (j < 0 || parent[j] < 0) continue;
+      int r = find(parent, j);
+      if (root < 0) {
+        root = r;
+      } else if (r != root) {
+        // Elder rule: the component whose extremum came first survives.
+        const bool root_older = earlier(birth[root], birth[r]);
+        const int young = root_older ? r : root;
+        const int old = root_older ? root : r;
+        out[slot[birth[young]]].persistence = std::abs(f[vertices[birth[young]]] - f[v]);
+        parent[young] = old;
+        root = old;
+      }
+    }
+    if (root < 0) {
+      parent[i] = i;
+      birth[i] = i;
+      slot[i] = static_cast<int>(out.size());
+      out.push_back({v, maxima, kInf});
+    } else {
+      parent[i] = root;
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<Extremum> extrema_persistence(const geodesics::GeodesicSolver& adj, const std::vector<double>& f,
+                                          const std::vector<int>& vertices) {
+  if (static_cast<int>(f.size()) != adj.num_vertices())
+    throw InvalidInputError("extrema_persistence: function has " + std::to_string(f.size()) + " values for " +
+                            std::to_string(adj.num_vertices()) + " vertices");
+  std::vector<int> sorted = vertices;
+  std::sort(sorted.begin(), sorted.end());
+  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  std::vector<Extremum> out;
+  sweep(adj, f, sorted, true, out);
+  sweep(adj, f, sorted, false, out);
+  return out;
+}
+
+MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
+  if (!(params.epsilon > 0 && params.epsilon <= 1))
+    throw InvalidInputError("compute_morse_function: epsilon must be in (0, 1] (got " +
+                            std::to_string(params.epsilon) + ")");
+  if (!(params.persistence >= 0 && params.persistence <= 1))
+    throw InvalidInputError("compute_morse_function: persistence must be in [0, 1] (got " +
+                            std::to_string(params.persistence) + ")");
+  if (mesh.n_faces() == 0) throw InvalidInputError("compute_morse_function: the mesh has no faces");
+
+  MorseResult res;
+  Stopwatch clock;
+  const int nv = static_cast<int>(mesh.n_vertices());
+  report_progress(params.progress, "morse: setup", 0);
+  geodesics::GeodesicParams gp;
+  gp.method = params.method;
+  geodesics::GeodesicSolver solver(mesh, gp);
+  res.timings.setup = clock.lap();
+
+  report_progress(params.progress, "morse: diameter", 0);
+  geodesics::DiameterResult dr = geodesics::approximate_diameters(mesh, solver);
+  res.timings.diameter = clock.lap();
+
+  res.f_initial.assign(nv, 0.0);
+  std::vector<char> near1(nv, 0), near2(nv, 0), blocked(nv, 0);
+  const std::size_t nc = dr.components.size();
+  for (std::size_t c = 0; c < nc; ++c) {
+    report_progress(params.progress, "morse: features", static_cast<double>(c) / nc);
+    ComponentMorse cm;
+    cm.diameter = dr.components[c];
+    const auto& verts = cm.diameter.vertices;
+    const double diam = cm.diameter.length;
+
+    // F1, F2: extrema of f1, f2, persistence-filtered.
+    Stopwatch step;
+    std::vector<int> F[2];
+    int found[2] = {0, 0};
+    const std::vector<double>* fields[2] = {&dr.f1, &dr.f2};
+    for (int i = 0; i < 2; ++i) {
+      const auto ext = extrema_persistence(solver, *fields[i], verts);
+      found[i] = static_cast<int>(ext.size());
+      for (const auto& e : ext)
+        if (params.persistence == 0 || e.persistence > params.persistence * diam) F[i].push_back(e.vertex);
+    }
+    cm.f1_extrema = found[0];
+    cm.f2_extrema = found[1];
+    cm.f1_kept = static_cast<int>(F[0].size());
+    cm.f2_kept = static_cast<int>(F[1].size());
+    res.timings.extrema += step.lap();
+
+    // F1 ∩ε F2 (eq. 5.5) with three kinds of bounded-radius searches.
+    const double r = params.epsilon * diam;
+    std::vector<char>* near[2] = {&near1, &near2};
+    for (int i = 0; i < 2; ++i) {
+      solver.solve(F[i], r);
+      for (int v : solver.reached())
+        if (solver.distances()[v] < r || diam == 0) (*near[i])[v] = 1;
+    }
+    std::vector<int> candidates;
+    for (int i = 0; i < 2; ++i)
+      for (int v : F[i])
+        if (near1[v] && near2[v]) candidates.push_back(v);
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    std::sort(candidates.begin(), candidates.end(), [&](int a, int b) {
+      const double sa = dr.f1[a] + dr.f2[a], sb = dr.f1[b] + dr.f2[b];
+      return sa > sb || (sa == sb && a < b);
+    });
+    auto accept = [&](int v) {
+      cm.features.push_back(v);
+      solver.solve({v}, r);
+      for (int u : solver.reached()) blocked[u] = 1;
+    };
+    accept(cm.diameter.v1);
+    if (cm.diameter.v2 != cm.diameter.v1) accept(cm.diameter.v2);  // always a feature, even within ε of v1
+    for (int v : candidates)
+      if (!blocked[v]) accept(v);
+    res.timings.intersection += step.lap();
+
+    // f_I = 1 - δ_n(·, nearest feature) (eq. 5.6-5.7), normalized by the component's maximum.
+    solver.solve(cm.features, kInf);
+    double dmax = 0;
+    for (int v : verts) dmax = std::max(dmax, solver.distances()[v]);
+    for (int v : verts) res.f_initial[v] = dmax > 0 ? 1.0 - solver.distances()[v] / dmax : 1.0;
+    res.timings.initial += step.lap();
+
+    for (int v : cm.features) res.features.push_back(VertexHandle(v));
+    res.diameter = std::max(res.diameter, diam);
+    res.components.push_back(std::move(cm));
+  }
+  clock.lap();
+
+  // Algorithm 1: f_I-driven flood from argmin f_I of each component.
+  report_progress(params.progress, "morse: flood", 0);
+  res.order.assign(nv, -1);
+  res.f.assign(nv, 0.0);
+  {
+    using Item = std::pair<double, int>;
+    std::vector<Item> heap;
+    std::vector<char> queued(nv, 0);
+    for (auto& cm : res.components) {
+      int m = cm.diameter.vertices.front();
+      for (int v : cm.diameter.vertices)
+        if (below(res.f_initial, v, m)) m = v;
+      cm.minimum = m;
+      heap.emplace_back(res.f_initial[m], m);
+      queued[m] = 1;
+    }
+    std::make_heap(heap.begin(), heap.end(), std::greater<Item>());
+    int rank = 0;
+    while (!heap.empty()) {
+      std::pop_heap(heap.begin(), heap.end(), std::greater<Item>());
+      const int v = heap.back().second;
+      heap.pop_back();
+      res.order[v] = rank++;
+      for (int k = solver.begin(v); k < solver.end(v); ++k) {
+        const int n = solver.neighbor(k);
+        if (queued[n]) continue;
+        queued[n] = 1;
+        heap.emplace_back(res.f_initial[n], n);
+        std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
+      }
+    }
+    // Isolated vertices (no face) come last, in index order.
+    for (int v = 0; v < nv; ++v)
+      if (res.order[v] < 0) res.order[v] = rank++;
+    for (int v = 0; v < nv; ++v) res.f[v] = static_cast<double>(res.order[v]) / nv;
+  }
+  res.timings.flood = clock.lap();
+
+  res.critical = classify_critical(solver, res.f);
+  res.timings.classify = clock.lap();
+
+  auto p_fi = publish(mesh, attr::morse_f_initial);
+  auto p_f = publish(mesh, attr::morse_f);
+  auto p_order = publish(mesh, attr::morse_order);
+  auto p_crit = publish(mesh, attr::morse_critical);
+  auto p_mult = publish(mesh, attr::morse_saddle_multiplicity);
+  auto p_feat = publish(mesh, attr::morse_feature);
+  for (auto v : mesh.vertices()) {
+    const int i = v.idx();
+    p_fi[v] = res.f_initial[i];
+    p_f[v] = res.f[i];
+    p_order[v] = res.order[i];
+    p_crit[v] = static_cast<int>(res.critical.type[i]);
+    p_mult[v] = res.critical.multiplicity[i];
+    p_feat[v] = false;
+  }
+  for (auto v : res.features) p_feat[v] = true;
+  report_progress(params.progress, "morse: done", 1);
+  return res;
+}
+
+}  // namespace reeb::morse
