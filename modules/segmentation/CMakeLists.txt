@@ -1,0 +1,1 @@
+reeb_add_module(segmentation DEPENDS mesh)
