@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <string>
 
@@ -116,6 +117,13 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
   geodesics::GeodesicParams gp;
   gp.method = params.method;
   geodesics::GeodesicSolver solver(mesh, gp);
+  std::unique_ptr<geodesics::GeodesicSolver> initial_solver;  // custom f_I metric (segmentation, eq. 8.1)
+  if (params.initial_edge_length) {
+    geodesics::GeodesicParams ip;
+    ip.edge_length = params.initial_edge_length;
+    initial_solver = std::make_unique<geodesics::GeodesicSolver>(mesh, ip);
+  }
+  geodesics::GeodesicSolver& fi_solver = initial_solver ? *initial_solver : solver;
   res.timings.setup = clock.lap();
 
   report_progress(params.progress, "morse: diameter", 0);
@@ -179,10 +187,10 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
     res.timings.intersection += step.lap();
 
     // f_I = 1 - δ_n(·, nearest feature) (eq. 5.6-5.7), normalized by the component's maximum.
-    solver.solve(cm.features, kInf);
+    fi_solver.solve(cm.features, kInf);
     double dmax = 0;
-    for (int v : verts) dmax = std::max(dmax, solver.distances()[v]);
-    for (int v : verts) res.f_initial[v] = dmax > 0 ? 1.0 - solver.distances()[v] / dmax : 1.0;
+    for (int v : verts) dmax = std::max(dmax, fi_solver.distances()[v]);
+    for (int v : verts) res.f_initial[v] = dmax > 0 ? 1.0 - fi_solver.distances()[v] / dmax : 1.0;
     res.timings.initial += step.lap();
 
     for (int v : cm.features) res.features.push_back(VertexHandle(v));

@@ -114,5 +114,13 @@ inline constexpr FaceAttribute<int> reeb_chart{"reebgraph:chart"};
 /// Bone of each vertex.
 inline constexpr VertexAttribute<int> skeleton_bone{"skeleton:bone"};
 
+// ---- segmentation ----------------------------------------------------------
+/// Node of the simplified segmentation abstract graph of each face (§8.2.2).
+inline constexpr FaceAttribute<int> segment_node{"segmentation:node"};
+/// Segment of each face at the coarsest / finest level of the hierarchy (§8.2.3).
+/// Every level k is also published as "segmentation:level_<k>" (int, coarsest = 0).
+inline constexpr FaceAttribute<int> segment_coarsest{"segmentation:coarsest"};
+inline constexpr FaceAttribute<int> segment_finest{"segmentation:finest"};
+
 }  // namespace attr
 }  // namespace reeb

@@ -71,6 +71,10 @@ struct MorseParams {
   double persistence = 0.05;
   /// Geodesic method used for f0, f1, f2, the intersection and f_I.
   geodesics::Method method = geodesics::Method::fast_marching;
+  /// Edge metric of the f_I search only (eq. 5.6), e.g. the curvature-weighted metric of
+  /// eq. 8.1 that the segmentation uses for f_δκ (§8.2.2); features are still found with
+  /// `method`. Empty = f_I uses the same geodesics as the other steps.
+  geodesics::EdgeLength initial_edge_length;
   /// Progress callback (stage name, fraction).
   ProgressCallback progress;
 };

@@ -1,0 +1,431 @@
+#include "reeb/segmentation/segment.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <string>
+#include <utility>
+
+#include "reeb/mesh/attributes.h"
+#include "reeb/mesh/curvature.h"
+#include "reeb/mesh/errors.h"
+
+namespace reeb::segmentation {
+
+namespace {
+
+class Stopwatch {
+ public:
+  double lap() {
+    auto now = std::chrono::steady_clock::now();
+    double s = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+/// Undirected graph over n nodes as sorted adjacency lists.
+using Graph = std::vector<std::vector<int>>;
+
+void dedupe(Graph& g) {
+  for (auto& nb : g) {
+    std::sort(nb.begin(), nb.end());
+    nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+  }
+}
+
+NodeKind kind_of(std::size_t degree) {
+  if (degree <= 1) return NodeKind::extremity;
+  if (degree == 2) return NodeKind::tubular;
+  return NodeKind::junction;
+}
+
+/// Connected components of `nodes` in the subgraph of `g` they induce;
+/// `member` is a scratch array (#g) that must be all -1 on entry and is left so.
+std::vector<std::vector<int>> components_within(const Graph& g, const std::vector<int>& nodes,
+                                                std::vector<int>& member) {
+  for (int n : nodes) member[n] = -2;  // in the set, not yet reached
+  std::vector<std::vector<int>> out;
+  for (int s : nodes) {
+    if (member[s] != -2) continue;
+    const int id = static_cast<int>(out.size());
+    out.emplace_back();
+    std::vector<int> stack{s};
+    member[s] = id;
+    while (!stack.empty()) {
+      int n = stack.back();
+      stack.pop_back();
+      out[id].push_back(n);
+      for (int m : g[n])
+        if (member[m] == -2) {
+          member[m] = id;
+          stack.push_back(m);
+        }
+    }
+  }
+  for (int n : nodes) member[n] = -1;
+  for (auto& c : out) std::sort(c.begin(), c.end());
+  return out;
+}
+
+}  // namespace
+
+const char* to_string(NodeKind kind) {
+  switch (kind) {
+    case NodeKind::extremity: return "extremity";
+    case NodeKind::tubular: return "tubular";
+    case NodeKind::junction: return "junction";
+  }
+  return "?";
+}
+
+int default_level(const SegmentationResult& result) { return result.levels.empty() ? -1 : 0; }
+
+std::string level_attribute_name(int k) { return "segmentation:level_" + std::to_string(k); }
+
+SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params) {
+  Stopwatch total, clock;
+  SegmentationResult res;
+  const int nv = static_cast<int>(mesh.n_vertices());
+  const int nf = static_cast<int>(mesh.n_faces());
+  const int ne = static_cast<int>(mesh.n_edges());
+  if (nf == 0) throw InvalidInputError("segmentation: the mesh has no faces");
+  if (!std::isfinite(params.g0) || !(params.delta >= 0) || !std::isfinite(params.delta))
+    throw InvalidInputError("segmentation: g0 must be finite and delta finite and >= 0");
+
+  // 1. Curvature index (signed: concave < 0).
+  report_progress(params.progress, "segmentation: curvature", 0);
+  if (!has(mesh, attr::curvature_index)) compute_curvature(mesh);
+  std::vector<double> kappa(nv);
+  {
+    auto ci = require(mesh, attr::curvature_index);
+    for (auto v : mesh.vertices()) kappa[v.idx()] = ci[v];
+  }
+  res.timings.curvature = clock.lap();
+
+  // 2. f_δκ: features as usual, f_I through the eq. 8.1 metric, then Algorithm 1.
+  morse::MorseParams mp = params.morse;
+  mp.initial_edge_length = curvature_edge_length(mesh, kappa, params.metric);
+  if (!mp.progress) mp.progress = params.progress;
+  const morse::MorseResult mr = morse::compute_morse_function(mesh, mp);
+  res.features = static_cast<int>(mr.features.size());
+  res.timings.morse = clock.lap();
+
+  // 3. Enhanced Reeb graph of f_δκ, keeping curvature-index contour sums.
+  reebgraph::ReebParams rp;
+  rp.fields = {&kappa};
+  rp.charts = false;
+  rp.progress = params.progress;
+  const reebgraph::ReebGraph rg = reebgraph::compute_reeb_graph(mesh, mr.f, rp);
+  res.timings.reeb = clock.lap();
+
+  // 4. Boundaries: saddle contours (topological), then constrictions (concavity).
+  report_progress(params.progress, "segmentation: boundaries", 0);
+  std::vector<std::pair<int, bool>> sources;
+  std::vector<char> taken(nv, 0);
+  for (const auto& node : rg.nodes)
+    if ((node.type == reebgraph::NodeType::split_saddle || node.type == reebgraph::NodeType::merge_saddle) &&
+        !taken[node.vertex]) {
+      taken[node.vertex] = 1;
+      sources.push_back({node.vertex, true});
+    }
+  if (params.constrictions) {
+    for (int v : params.constrictions(mesh, rg, mr.f_initial, kappa)) {
+      if (v < 0 || v >= nv) throw ComputationError("segmentation: constriction finder returned vertex " +
+                                                   std::to_string(v) + " out of range");
+      if (taken[v]) continue;
+      taken[v] = 1;
+      sources.push_back({v, false});
+    }
+  }
+  std::vector<int> edge_boundary(ne, -1);
+  for (const auto& [v, topological] : sources) {
+    reebgraph::Contour c = reebgraph::extract_contour(mesh, mr.f, VertexHandle(v));
+    Boundary b;
+    b.vertex = v;
+    b.topological = topological;
+    b.f_initial = mr.f_initial[v];
+    double num = 0, len = 0;
+    const int id = static_cast<int>(res.boundaries.size());
+    for (const auto& e : c.edges) {
+      const double l = (mesh.point(VertexHandle(e[0])) - mesh.point(VertexHandle(e[1]))).norm();
+      num += (kappa[e[0]] + kappa[e[1]]) * l;
+      len += l;
+      auto h = mesh.find_halfedge(VertexHandle(e[0]), VertexHandle(e[1]));
+      if (!h.is_valid()) throw ComputationError("segmentation: contour edge is not a mesh edge");
+      const int ei = mesh.edge_handle(h).idx();
+      if (edge_boundary[ei] < 0) edge_boundary[ei] = id;
+    }
+    b.g = len > 0 ? num / (2 * len) : kappa[v];
+    b.edges = std::move(c.edges);
+    res.boundaries.push_back(std::move(b));
+  }
+  res.timings.boundaries = clock.lap();
+
+  // 5. Connected pieces of faces cut along the boundary edges.
+  report_progress(params.progress, "segmentation: graph", 0);
+  std::vector<int>& piece = res.fine_face_node;
+  piece.assign(nf, -1);
+  int np = 0;
+  {
+    std::vector<int> stack;
+    for (int s = 0; s < nf; ++s) {
+      if (piece[s] >= 0) continue;
+      piece[s] = np;
+      stack.push_back(s);
+      while (!stack.empty()) {
+        const FaceHandle f(stack.back());
+        stack.pop_back();
+        for (auto h : mesh.fh_range(f)) {
+          if (edge_boundary[mesh.edge_handle(h).idx()] >= 0) continue;
+          const FaceHandle g = mesh.opposite_face_handle(h);
+          if (g.is_valid() && piece[g.idx()] < 0) {
+            piece[g.idx()] = np;
+            stack.push_back(g.idx());
+          }
+        }
+      }
+      ++np;
+    }
+  }
+  res.fine_nodes = np;
+
+  // Piece adjacency, with the boundary that separates each adjacent pair.
+  Graph fine(np);
+  std::vector<std::pair<std::pair<int, int>, int>> separated;  // ((a, b), boundary), a != b
+  for (auto e : mesh.edges()) {
+    const int bid = edge_boundary[e.idx()];
+    if (bid < 0) continue;
+    const FaceHandle f0 = mesh.face_handle(mesh.halfedge_handle(e, 0));
+    const FaceHandle f1 = mesh.face_handle(mesh.halfedge_handle(e, 1));
+    if (!f0.is_valid() || !f1.is_valid()) continue;
+    const int a = piece[f0.idx()], b = piece[f1.idx()];
+    if (a == b) continue;
+    fine[a].push_back(b);
+    fine[b].push_back(a);
+    separated.push_back({{a, b}, bid});
+    separated.push_back({{b, a}, bid});
+  }
+  dedupe(fine);
+  std::sort(separated.begin(), separated.end());
+  auto separator = [&](int a, int b) {
+    auto it = std::lower_bound(separated.begin(), separated.end(), std::make_pair(std::make_pair(a, b), -1));
+    return (it != separated.end() && it->first == std::make_pair(a, b)) ? it->second : -1;
+  };
+
+  // Per-piece extent of f_I, lowest sweep rank, size.
+  std::vector<double> pf_min(np, 1e300), pf_max(np, -1e300);
+  std::vector<int> p_order(np, nv), p_faces(np, 0);
+  for (auto f : mesh.faces()) {
+    const int p = piece[f.idx()];
+    ++p_faces[p];
+    for (auto v : mesh.fv_range(f)) {
+      pf_min[p] = std::min(pf_min[p], mr.f_initial[v.idx()]);
+      pf_max[p] = std::max(pf_max[p], mr.f_initial[v.idx()]);
+      p_order[p] = std::min(p_order[p], mr.order[v.idx()]);
+    }
+  }
+
+  // 6. Cores: the junction area holding each component's minimum (the minimum's piece when it is no junction).
+  std::vector<char> in_core(np, 0);
+  std::vector<int> core_id(np, -1);
+  std::vector<int> core_seeds;
+  for (const auto& node : rg.nodes) {
+    if (node.type != reebgraph::NodeType::minimum) continue;
+    int p = -1;
+    for (auto f : mesh.vf_range(VertexHandle(node.vertex))) {
+      p = piece[f.idx()];
+      break;
+    }
+    if (p < 0 || in_core[p]) continue;
+    const int cid = static_cast<int>(core_seeds.size());
+    core_seeds.push_back(p);
+    std::vector<int> stack{p};
+    in_core[p] = 1;
+    core_id[p] = cid;
+    const bool grow = kind_of(fine[p].size()) == NodeKind::junction;
+    while (grow && !stack.empty()) {
+      int n = stack.back();
+      stack.pop_back();
+      for (int m : fine[n])
+        if (!in_core[m] && kind_of(fine[m].size()) == NodeKind::junction) {
+          in_core[m] = 1;
+          core_id[m] = cid;
+          stack.push_back(m);
+        }
+    }
+  }
+
+  // 7. Merging rules for tubes next to a core, iterated until stable.
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int p = 0; p < np; ++p) {
+      if (in_core[p] || fine[p].size() != 2) continue;
+      int core_nb = -1;
+      for (int m : fine[p])
+        if (in_core[m]) core_nb = m;
+      if (core_nb < 0) continue;
+      const int b0 = separator(p, fine[p][0]), b1 = separator(p, fine[p][1]);
+      if (b0 < 0 || b1 < 0) continue;
+      const Boundary* bi = &res.boundaries[b0];
+      const Boundary* bo = &res.boundaries[b1];
+      if (bo->f_initial < bi->f_initial) std::swap(bi, bo);  // inner = towards the centre (lower f)
+      bool merge = false;
+      if (bo->g < params.g0 && bi->g > params.g0) {
+        merge = true;
+        ++res.merged_by_concavity;
+      } else if (bo->f_initial - bi->f_initial < params.delta) {
+        merge = true;
+        ++res.merged_by_length;
+      }
+      if (merge) {
+        in_core[p] = 1;
+        core_id[p] = core_id[core_nb];
+        changed = true;
+      }
+    }
+  }
+
+  // 8. Simplified abstract graph: one node per core, one per remaining piece.
+  std::vector<int> node_of_piece(np, -1);
+  int nn = 0;
+  for (std::size_t c = 0; c < core_seeds.size(); ++c) res.cores.push_back(nn++);
+  for (int p = 0; p < np; ++p) node_of_piece[p] = in_core[p] ? res.cores[core_id[p]] : nn++;
+  Graph g(nn);
+  res.nodes.assign(nn, SegmentNode{});
+  for (int n = 0; n < nn; ++n) {
+    res.nodes[n].f_min = 1e300;
+    res.nodes[n].f_max = -1e300;
+    res.nodes[n].order = nv;
+  }
+  for (int p = 0; p < np; ++p) {
+    SegmentNode& node = res.nodes[node_of_piece[p]];
+    node.parts.push_back(p);
+    node.core = in_core[p];
+    node.f_min = std::min(node.f_min, pf_min[p]);
+    node.f_max = std::max(node.f_max, pf_max[p]);
+    node.order = std::min(node.order, p_order[p]);
+    node.faces += p_faces[p];
+    for (int m : fine[p])
+      if (node_of_piece[m] != node_of_piece[p]) g[node_of_piece[p]].push_back(node_of_piece[m]);
+  }
+  dedupe(g);
+  for (int n = 0; n < nn; ++n) {
+    res.nodes[n].neighbors = g[n];
+    res.nodes[n].kind = kind_of(g[n].size());
+  }
+  res.face_node.resize(nf);
+  for (int f = 0; f < nf; ++f) res.face_node[f] = node_of_piece[piece[f]];
+  res.timings.graph = clock.lap();
+
+  // 9. Hierarchy over the simplified nodes.
+  report_progress(params.progress, "segmentation: hierarchy", 0);
+  std::vector<int> member(nn, -1);
+  std::vector<std::vector<int>> segs;  // current level: node lists
+  {
+    std::vector<int> rest;
+    for (int n = 0; n < nn; ++n)
+      if (res.nodes[n].core)
+        segs.push_back({n});
+      else
+        rest.push_back(n);
+    for (auto& c : components_within(g, rest, member)) segs.push_back(std::move(c));
+  }
+  std::vector<int> parents(segs.size(), -1);
+  auto emit = [&](const std::vector<std::vector<int>>& level, const std::vector<int>& par) {
+    SegmentationLevel L;
+    L.segments = static_cast<int>(level.size());
+    L.node_labels.assign(nn, -1);
+    for (int s = 0; s < L.segments; ++s)
+      for (int n : level[s]) L.node_labels[n] = s;
+    L.face_labels.resize(nf);
+    for (int f = 0; f < nf; ++f) L.face_labels[f] = L.node_labels[res.face_node[f]];
+    L.parents = par;
+    res.levels.push_back(std::move(L));
+  };
+  emit(segs, parents);
+  auto is_junction = [&](int n) { return res.nodes[n].kind == NodeKind::junction; };
+  while (true) {
+    bool split = false;
+    std::vector<std::vector<int>> next;
+    std::vector<int> next_parent;
+    for (std::size_t s = 0; s < segs.size(); ++s) {
+      const auto& S = segs[s];
+      std::vector<std::vector<int>> parts;
+      if (S.size() > 1) {
+        std::vector<int> sorted(S);
+        std::sort(sorted.begin(), sorted.end(), [&](int a, int b) { return res.nodes[a].order < res.nodes[b].order; });
+        std::size_t k = 0;
+        while (k < sorted.size() && !is_junction(sorted[k])) ++k;
+        std::vector<int> A, B;
+        if (k < sorted.size() && k > 0) {
+          A.assign(sorted.begin(), sorted.begin() + k);
+          B.assign(sorted.begin() + k, sorted.end());
+        } else if (k == 0) {
+          // The sweep starts in a junction area: it becomes one segment, the rest the other.
+          std::vector<int> in_s(S);
+          for (int n : in_s) member[n] = -3;
+          std::vector<int> stack{sorted[0]};
+          member[sorted[0]] = -4;
+          while (!stack.empty()) {
+            int n = stack.back();
+            stack.pop_back();
+            A.push_back(n);
+            for (int m : g[n])
+              if (member[m] == -3 && is_junction(m)) {
+                member[m] = -4;
+                stack.push_back(m);
+              }
+          }
+          for (int n : in_s) {
+            if (member[n] == -3) B.push_back(n);
+            member[n] = -1;
+          }
+        }
+        if (A.empty() || B.empty()) {
+          for (int n : S) parts.push_back({n});
+        } else {
+          for (auto* X : {&A, &B})
+            for (auto& c : components_within(g, *X, member)) parts.push_back(std::move(c));
+        }
+        split = true;
+      } else {
+        parts.push_back(S);
+      }
+      for (auto& p : parts) {
+        next.push_back(std::move(p));
+        next_parent.push_back(static_cast<int>(s));
+      }
+    }
+    if (!split) break;
+    segs = std::move(next);
+    emit(segs, next_parent);
+  }
+  res.timings.hierarchy = clock.lap();
+
+  // 10. Publish.
+  {
+    auto node_prop = publish(mesh, attr::segment_node);
+    auto coarse = publish(mesh, attr::segment_coarsest);
+    auto finest = publish(mesh, attr::segment_finest);
+    for (auto f : mesh.faces()) {
+      node_prop[f] = res.face_node[f.idx()];
+      coarse[f] = res.levels.front().face_labels[f.idx()];
+      finest[f] = res.levels.back().face_labels[f.idx()];
+    }
+    for (std::size_t k = 0; k < res.levels.size(); ++k) {
+      auto prop = OpenMesh::getOrMakeProperty<FaceHandle, int>(mesh, level_attribute_name(static_cast<int>(k)).c_str());
+      prop.set_persistent(true);
+      for (auto f : mesh.faces()) prop[f] = res.levels[k].face_labels[f.idx()];
+    }
+  }
+  res.timings.total = total.lap();
+  report_progress(params.progress, "segmentation: done", 1);
+  return res;
+}
+
+}  // namespace reeb::segmentation
