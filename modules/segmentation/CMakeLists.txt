@@ -1,1 +1,1 @@
-reeb_add_module(segmentation DEPENDS mesh geodesics morse reebgraph)
+reeb_add_module(segmentation DEPENDS mesh geodesics morse reebgraph skeleton)

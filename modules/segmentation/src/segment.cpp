@@ -134,12 +134,16 @@ SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params) {
       sources.push_back({node.vertex, true});
     }
   if (params.constrictions) {
-    for (int v : params.constrictions(mesh, rg, mr.f_initial, kappa)) {
-      if (v < 0 || v >= nv) throw ComputationError("segmentation: constriction finder returned vertex " +
-                                                   std::to_string(v) + " out of range");
-      if (taken[v]) continue;
-      taken[v] = 1;
-      sources.push_back({v, false});
+    // Constrictions of f_δκ: the skeleton reads f_I from attr::morse_f_initial,
+    // which compute_morse_function just published for f_δκ.
+    skeleton::SkeletonParams sp = params.skeleton;
+    if (!sp.progress) sp.progress = params.progress;
+    const skeleton::ControlSkeleton sk = skeleton::compute_skeleton(mesh, rg, sp);
+    for (const auto& j : sk.joints) {
+      if (j.type != skeleton::JointType::constriction || j.vertex < 0 || j.vertex >= nv || taken[j.vertex]) continue;
+      taken[j.vertex] = 1;
+      sources.push_back({j.vertex, false});
+      ++res.constrictions;
     }
   }
   std::vector<int> edge_boundary(ne, -1);

@@ -7,7 +7,6 @@
 /// rules, and the hierarchy of face labellings from coarsest to finest.
 
 #include <array>
-#include <functional>
 #include <vector>
 
 #include "reeb/mesh/mesh.h"
@@ -15,16 +14,9 @@
 #include "reeb/morse/morse.h"
 #include "reeb/reebgraph/reeb_graph.h"
 #include "reeb/segmentation/metric.h"
+#include "reeb/skeleton/skeleton.h"
 
 namespace reeb::segmentation {
-
-/// Constriction finder: given the Reeb graph of f_δκ, f_I (#V, geodesic
-/// position) and the curvature index (#V), returns the vertices whose contours
-/// are constrictions (concavity boundaries, thesis §6.2.2 applied to f_δκ).
-/// The skeleton module provides the thesis' one; empty = topological boundaries only.
-using ConstrictionFinder = std::function<std::vector<int>(const Mesh&, const reebgraph::ReebGraph&,
-                                                          const std::vector<double>& f_initial,
-                                                          const std::vector<double>& curvature_index)>;
 
 /// Parameters of segment_mesh().
 struct SegmentParams {
@@ -32,7 +24,8 @@ struct SegmentParams {
   morse::MorseParams morse;       ///< feature vertices and flood (its initial_edge_length is set by segment_mesh)
   double g0 = -0.2;               ///< ĝ0: a tube next to the core merges when ĝ(B_o) < ĝ0 < ĝ(B_i) (thesis: -0.2)
   double delta = 0.1;             ///< Δ: a tube next to the core merges when f_I(B_o) - f_I(B_i) < Δ (thesis: 0.1)
-  ConstrictionFinder constrictions;  ///< concavity boundaries; empty = none
+  bool constrictions = true;      ///< add the constrictions of f_δκ (concavity boundaries); false = topological only
+  skeleton::SkeletonParams skeleton;  ///< constriction detection (f_τ = 8, Δ = 0.1), via skeleton::compute_skeleton
   ProgressCallback progress;      ///< stage names "segmentation: ..."
 };
 
@@ -83,6 +76,7 @@ struct SegmentationResult {
   std::vector<int> face_node;                ///< #F: simplified abstract-graph node of each face
   std::vector<SegmentNode> nodes;            ///< simplified abstract graph
   std::vector<int> cores;                    ///< core node of each mesh component
+  int constrictions = 0;                     ///< concavity boundaries (constriction joints of f_δκ)
   int merged_by_concavity = 0;               ///< tubes merged into a core by the ĝ0 rule
   int merged_by_length = 0;                  ///< tubes merged into a core by the Δ rule
   std::vector<SegmentationLevel> levels;     ///< coarsest (0) to finest (last); each refines the previous
@@ -94,14 +88,15 @@ struct SegmentationResult {
 /// curvature (reeb::compute_curvature, when attr::curvature_index is absent),
 /// f_δκ = compute_morse_function with the eq. 8.1 metric for f_I, the Reeb
 /// graph of f_δκ, boundaries = contours of every saddle vertex (extract_contour)
-/// and of every constriction from `params.constrictions`, connected pieces of
+/// and of every constriction joint of skeleton::compute_skeleton run on f_δκ's
+/// graph (when params.constrictions), connected pieces of
 /// faces cut along the boundary edges, the abstract graph, the core (junction
 /// area holding each component's minimum; the minimum's piece when it is no
 /// junction), the two merging rules iterated until stable, and the hierarchy:
 /// coarsest = each core plus each connected remainder; a segment is then split
 /// at the first junction area met when sweeping its nodes by increasing f, or
 /// into its nodes when it holds none; finest = one segment per node.
-/// Publishes the morse and reebgraph properties, attr::segment_node,
+/// Publishes the morse, reebgraph and skeleton properties (of f_δκ), attr::segment_node,
 /// attr::segment_coarsest, attr::segment_finest and one face property per
 /// level named level_attribute_name(k). Complexity: O(N log N) plus the
 /// contour sizes; the graph steps are linear in the number of pieces.

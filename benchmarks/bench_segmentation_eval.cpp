@@ -1,0 +1,204 @@
+// Segmentation on the Princeton Segmentation Benchmark meshes in
+// ../shared/data/psb: the benchmark's metrics per category and overall for
+// (a) the default level and (b) the level whose segment count is nearest to
+// the most common human count, plus the human-vs-human reference and the time
+// per mesh. With --seg-dir DIR, segmentations DIR/<id>.seg computed elsewhere
+// (e.g. benchmarks/peers/cgal_peer sdf) are evaluated with the same code.
+//
+//   bench_segmentation_eval [--psb DIR] [--out DIR] [--seg-dir DIR] [--only ID]
+//
+// --out DIR writes DIR/<id>_default.seg and DIR/<id>_nearest.seg.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "reeb/mesh/io.h"
+#include "reeb/segmentation/evaluate.h"
+#include "reeb/segmentation/segment.h"
+
+namespace fs = std::filesystem;
+using namespace reeb;
+using namespace reeb::segmentation;
+
+namespace {
+
+const char* category_name(int id) {
+  static const char* names[] = {"human", "cup",   "glasses", "airplane",  "ant",  "chair",   "octopus",
+                                "table", "teddy", "hand",    "plier",     "fish", "bird",    "spring",
+                                "armadillo", "bust", "mech", "bearing", "vase", "fourleg"};
+  const int c = (id - 1) / 20;
+  return c >= 0 && c < 20 ? names[c] : "other";
+}
+
+struct Sums {
+  double cd = 0, hd = 0, rm = 0, rf = 0, ri = 0, gce = 0, lce = 0;
+  int n = 0, cd_n = 0;
+  void add(const SegmentationMetrics& m) {
+    if (m.cut_discrepancy_defined) {
+      cd += m.cut_discrepancy;
+      ++cd_n;
+    }
+    hd += m.hamming;
+    rm += m.hamming_rm;
+    rf += m.hamming_rf;
+    ri += m.rand_index;
+    gce += m.gce;
+    lce += m.lce;
+    ++n;
+  }
+  void print(const std::string& name) const {
+    if (n == 0) return;
+    std::printf("| %-10s | %2d | %s | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n", name.c_str(), n,
+                cd_n ? (std::to_string(cd / cd_n).substr(0, 5)).c_str() : "  -  ", hd / n, rm / n, rf / n, ri / n,
+                gce / n, lce / n);
+  }
+};
+
+void print_table(const std::string& title, const std::map<std::string, Sums>& by_cat, const Sums& all) {
+  std::printf("\n### %s\n\n| category | n | CD | Hamming | Rm | Rf | 1-RI | GCE | LCE |\n"
+              "|---|---|---|---|---|---|---|---|---|\n",
+              title.c_str());
+  for (const auto& [c, s] : by_cat) s.print(c);
+  all.print("**all**");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string psb = "../shared/data/psb", out_dir, seg_dir;
+  int only = -1;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a == "--psb" && i + 1 < argc) psb = argv[++i];
+    else if (a == "--out" && i + 1 < argc) out_dir = argv[++i];
+    else if (a == "--seg-dir" && i + 1 < argc) seg_dir = argv[++i];
+    else if (a == "--only" && i + 1 < argc) only = std::stoi(argv[++i]);
+    else {
+      std::fprintf(stderr, "usage: bench_segmentation_eval [--psb DIR] [--out DIR] [--seg-dir DIR] [--only ID]\n");
+      return 2;
+    }
+  }
+  std::vector<int> ids;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(psb + "/off", ec))
+    if (e.path().extension() == ".off") ids.push_back(std::stoi(e.path().stem().string()));
+  if (ids.empty()) {
+    std::fprintf(stderr, "bench_segmentation_eval: no meshes in %s/off\n", psb.c_str());
+    return 1;
+  }
+  std::sort(ids.begin(), ids.end());
+  if (!out_dir.empty()) fs::create_directories(out_dir);
+
+  std::map<std::string, Sums> cat_default, cat_nearest, cat_human, cat_external;
+  Sums all_default, all_nearest, all_human, all_external;
+  double total_time = 0;
+  std::printf("| id | category | faces | features | levels (segments) | human mode | default | nearest | 1-RI default | 1-RI nearest | seconds |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (int id : ids) {
+    if (only >= 0 && id != only) continue;
+    const std::string cat = category_name(id);
+    Mesh mesh;
+    try {
+      mesh = load_mesh(psb + "/off/" + std::to_string(id) + ".off");
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%d: %s\n", id, e.what());
+      continue;
+    }
+    std::vector<std::vector<int>> humans;
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(psb + "/seg/" + std::to_string(id), ec))
+      if (e.path().extension() == ".seg") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) humans.push_back(read_seg(f, mesh.n_faces()));
+    if (humans.empty()) continue;
+    const SegmentationEvaluator ev(mesh);
+
+    // Human vs human: each human against the others.
+    if (humans.size() > 1) {
+      Sums h;
+      for (std::size_t i = 0; i < humans.size(); ++i) {
+        std::vector<std::vector<int>> others;
+        for (std::size_t j = 0; j < humans.size(); ++j)
+          if (j != i) others.push_back(humans[j]);
+        h.add(evaluate_segmentation(ev, humans[i], others).mean);
+      }
+      // Average of the per-human means counts as one model.
+      SegmentationMetrics avg;
+      avg.cut_discrepancy_defined = h.cd_n > 0;
+      avg.cut_discrepancy = h.cd_n ? h.cd / h.cd_n : 0;
+      avg.hamming = h.hd / h.n;
+      avg.hamming_rm = h.rm / h.n;
+      avg.hamming_rf = h.rf / h.n;
+      avg.rand_index = h.ri / h.n;
+      avg.gce = h.gce / h.n;
+      avg.lce = h.lce / h.n;
+      cat_human[cat].add(avg);
+      all_human.add(avg);
+    }
+
+    if (!seg_dir.empty()) {
+      const std::string p = seg_dir + "/" + std::to_string(id) + ".seg";
+      if (fs::exists(p)) {
+        const auto m = evaluate_segmentation(ev, read_seg(p, mesh.n_faces()), humans).mean;
+        cat_external[cat].add(m);
+        all_external.add(m);
+      }
+      continue;
+    }
+
+    // Most common human segment count (ties: the smaller).
+    std::map<int, int> freq;
+    for (const auto& h : humans) ++freq[count_segments(h)];
+    int mode = 0, best = -1;
+    for (const auto& [c, k] : freq)
+      if (k > best) {
+        best = k;
+        mode = c;
+      }
+
+    const auto t0 = std::chrono::steady_clock::now();
+    SegmentationResult r;
+    try {
+      r = segment_mesh(mesh);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%d: segmentation failed: %s\n", id, e.what());
+      continue;
+    }
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    total_time += secs;
+    const int def = default_level(r);
+    int nearest = 0;
+    for (int k = 0; k < static_cast<int>(r.levels.size()); ++k)
+      if (std::abs(r.levels[k].segments - mode) < std::abs(r.levels[nearest].segments - mode)) nearest = k;
+    const auto md = evaluate_segmentation(ev, r.levels[def].face_labels, humans).mean;
+    const auto mn = evaluate_segmentation(ev, r.levels[nearest].face_labels, humans).mean;
+    cat_default[cat].add(md);
+    all_default.add(md);
+    cat_nearest[cat].add(mn);
+    all_nearest.add(mn);
+    std::string counts;
+    for (const auto& L : r.levels) counts += (counts.empty() ? "" : " ") + std::to_string(L.segments);
+    std::printf("| %d | %s | %zu | %d | %s | %d | %d | %d | %.3f | %.3f | %.2f |\n", id, cat.c_str(),
+                mesh.n_faces(), r.features, counts.c_str(), mode, r.levels[def].segments,
+                r.levels[nearest].segments, md.rand_index, mn.rand_index, secs);
+    std::fflush(stdout);
+    if (!out_dir.empty()) {
+      write_seg(out_dir + "/" + std::to_string(id) + "_default.seg", r.levels[def].face_labels);
+      write_seg(out_dir + "/" + std::to_string(id) + "_nearest.seg", r.levels[nearest].face_labels);
+    }
+  }
+  if (!seg_dir.empty()) {
+    print_table("segmentations of " + seg_dir, cat_external, all_external);
+  } else {
+    print_table("(a) default level", cat_default, all_default);
+    print_table("(b) level nearest to the most common human count", cat_nearest, all_nearest);
+    std::printf("\nsegmentation time: %.2f s total over %d meshes\n", total_time, all_default.n);
+  }
+  print_table("human vs human (each human against the other humans of the model)", cat_human, all_human);
+  return 0;
+}
