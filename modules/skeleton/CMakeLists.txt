@@ -1,0 +1,1 @@
+reeb_add_module(skeleton DEPENDS reebgraph morse mesh PRIVATE_LIBS FFTW3::fftw3)

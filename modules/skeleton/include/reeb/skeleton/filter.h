@@ -1,0 +1,79 @@
+#pragma once
+/// \file
+/// One-dimensional signal processing of the control skeleton (thesis §6.2.2):
+/// resampling of the contour measure g on a uniform grid of the geodesic
+/// function f_I, the ideal low-pass filter of eq. 6.5-6.6 (FFTW), and the
+/// detection of constrictions as negative local minima of the filtered signal.
+
+#include <cstddef>
+#include <map>
+#include <memory>
+#include <vector>
+
+namespace reeb::skeleton {
+
+/// A signal sampled on the uniform grid x_i = start + i * step, i = 0..n-1.
+struct UniformSignal {
+  double start = 0;            ///< position of the first sample (f_I units)
+  double step = 0;             ///< grid spacing (f_I units); 0 when there is a single sample
+  std::vector<double> values;  ///< the samples
+  /// Position of sample i.
+  double position(std::size_t i) const { return start + step * static_cast<double>(i); }
+  /// Extent covered by the samples: (n - 1) * step.
+  double length() const { return values.empty() ? 0.0 : step * static_cast<double>(values.size() - 1); }
+};
+
+/// Resamples the scattered samples (positions[i], values[i]) on `samples`
+/// uniform points spanning [min position, max position]: every grid cell
+/// takes the mean of the samples that fall in it, and empty cells are
+/// linearly interpolated between their filled neighbours (box pre-filter, so
+/// that dense clusters of vertices do not alias). Positions need not be
+/// sorted. Non-finite values are ignored. O(n + samples).
+/// Throws InvalidInputError when the sizes differ or samples < 1.
+UniformSignal resample_uniform(const std::vector<double>& positions, const std::vector<double>& values,
+                               std::size_t samples);
+
+/// The ideal low-pass filter of thesis eq. 6.5-6.6: keeps the frequencies
+/// <= cutoff, in cycles per unit of position (f_I units, so the cut-off
+/// means the same on every arc whatever its length), removes the others.
+///
+/// The transform is the DFT of the even (mirror) extension of the signal,
+/// computed with FFTW as a DCT-II / DCT-III pair (REDFT10 / REDFT01): the
+/// plain DFT of a non-periodic arc signal would wrap its two ends together
+/// and create a false step. With n samples of spacing h, coefficient k of
+/// the DCT has frequency k / (2 n h) cycles per unit, so the filter keeps
+/// k <= 2 n h * cutoff. A signal of fewer than 3 samples, or with step 0, is
+/// returned as is (too short to hold an interior minimum); a cut-off below
+/// 1 / (2 n h) leaves only the mean (hence no minimum).
+///
+/// The class caches one FFTW plan per signal length (FFTW_ESTIMATE, created
+/// on first use), so filtering many arcs costs O(n log n) each with no
+/// re-planning. Not thread-safe; use one filter per thread.
+class LowPassFilter {
+ public:
+  LowPassFilter();
+  ~LowPassFilter();
+  LowPassFilter(const LowPassFilter&) = delete;
+  LowPassFilter& operator=(const LowPassFilter&) = delete;
+
+  /// Filtered copy of `signal` (same grid). Throws InvalidInputError when cutoff < 0 or is NaN.
+  UniformSignal apply(const UniformSignal& signal, double cutoff);
+
+ private:
+  struct Plans;
+  std::map<std::size_t, std::unique_ptr<Plans>> plans_;
+};
+
+/// One-call form of LowPassFilter::apply (plans for this length only).
+UniformSignal low_pass(const UniformSignal& signal, double cutoff);
+
+/// Indices of the constrictions of a filtered signal (thesis §6.2.2):
+/// interior strict local minima with a negative value (a plateau counts once,
+/// at its middle), thinned so that any two kept minima are at least `delta`
+/// apart in position: candidates are taken by increasing value (deepest
+/// first) and kept when no kept one lies closer than `delta`. The first and
+/// last samples are never constrictions (they are the arc's end nodes).
+/// Returned in increasing position. O(n log n).
+std::vector<std::size_t> negative_minima(const UniformSignal& filtered, double delta);
+
+}  // namespace reeb::skeleton

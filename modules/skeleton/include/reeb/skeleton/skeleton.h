@@ -1,0 +1,125 @@
+#pragma once
+/// \file
+/// Control skeleton extraction (thesis chapter 6, SPEC.md §5): contour
+/// contraction along the arcs of the enhanced Reeb graph, constriction
+/// detection from the low-pass filtered contour measure g (eq. 6.4-6.6),
+/// joints, bones, the joint hierarchy and the vertex-to-bone map.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "reeb/mesh/mesh.h"
+#include "reeb/mesh/progress.h"
+#include "reeb/reebgraph/reeb_graph.h"
+#include "reeb/skeleton/filter.h"
+
+namespace reeb::skeleton {
+
+/// What a joint stands for.
+enum class JointType : int {
+  root = 0,          ///< the minimum of f of a component (root of its hierarchy)
+  branch = 1,        ///< a saddle of f (a bifurcation or junction of the skeleton)
+  extremity = 2,     ///< a maximum of f (the tip of a protrusion)
+  constriction = 3,  ///< a negative local minimum of the filtered contour measure (eq. 6.4-6.6)
+};
+
+/// "root", "branch", "extremity", "constriction".
+const char* joint_type_name(JointType type);
+/// Inverse of joint_type_name; throws InvalidInputError on other strings.
+JointType parse_joint_type(const std::string& name);
+
+/// One joint of the control skeleton.
+struct Joint {
+  int id = -1;
+  JointType type = JointType::root;
+  int parent = -1;      ///< parent joint in the hierarchy, -1 for a root
+  Vec3 position{0, 0, 0};
+  int component = 0;    ///< mesh component (one hierarchy per component)
+  int vertex = -1;      ///< the mesh vertex whose contour defines the joint (node vertex or constriction vertex)
+  int arc = -1;         ///< for a constriction: its Reeb arc; -1 for node joints
+  double f_initial = 0; ///< f_I at the joint (position along the graph, SPEC §3)
+  double g_hat = 0;     ///< filtered contour measure at a constriction (0 for node joints)
+};
+
+/// A rigid segment between two consecutive joints along one Reeb arc.
+struct Bone {
+  int id = -1;
+  int from = -1;        ///< the parent-side joint
+  int to = -1;          ///< the child-side joint
+  int arc = -1;         ///< the Reeb arc it lies on
+  bool tree = true;     ///< false for the bone that closes a loop of the graph (genus > 0): to's parent is not from
+  std::vector<Vec3> polyline;  ///< contour barycenters from `from` to `to` (contour contraction, §6.2.1)
+};
+
+/// The per-arc signals, kept for plots and tests.
+struct ArcSignal {
+  int arc = -1;
+  UniformSignal g;      ///< contour measure g resampled on a uniform f_I grid (eq. 6.4)
+  UniformSignal g_hat;  ///< its low-pass filtered version (eq. 6.6)
+  std::vector<std::size_t> minima;  ///< grid indices of the constrictions found on this arc
+};
+
+/// Parameters of control skeleton extraction (thesis §6.3.1 defaults).
+struct SkeletonParams {
+  double cutoff = 8.0;          ///< f_tau: ideal low-pass cut-off, cycles per unit of f_I (eq. 6.5)
+  double delta = 0.1;           ///< Delta: minimal f_I spacing of consecutive constrictions on an arc
+  double end_margin = 0.0;      ///< constrictions closer than this (f_I) to an arc end node are dropped (0 = thesis)
+  int min_arc_vertices = 8;     ///< arcs with fewer regular vertices get no constriction (too short to filter)
+  double samples_per_unit = 512; ///< resampling density of g on the f_I grid (samples per unit of f_I, at most #arc vertices)
+  double tip_offset = 0.02;     ///< extremity / root joints sit at the contour this far (f_I) inside their arc, so that they lie inside the shape
+  ProgressCallback progress;    ///< optional progress report
+};
+
+/// The control skeleton of a mesh.
+struct ControlSkeleton {
+  std::vector<Joint> joints;
+  std::vector<Bone> bones;
+  std::vector<int> vertex_bone;       ///< #V: bone of each vertex (-1 only for vertices of faceless components)
+  std::vector<Vec3> vertex_point;     ///< #V: the contour barycenter of each vertex (its skeleton point)
+  std::vector<ArcSignal> signals;     ///< one per Reeb arc (index = arc id)
+  int count(JointType type) const;    ///< number of joints of this type
+  std::vector<int> children(int joint) const;  ///< joints whose parent is `joint`
+};
+
+/// Builds the control skeleton from the enhanced Reeb graph `graph` of `mesh`.
+///
+/// Reads attr::morse_f_initial (positions along arcs, SPEC §3) and, for the
+/// contour measure g(v) = contour_field_sum[0][v] / (2 contour_perimeter[v])
+/// (eq. 6.4), expects field 0 of the graph to be the signed curvature index.
+/// Per arc, g is resampled on a uniform f_I grid, filtered (eq. 6.5-6.6) and
+/// its negative minima at least `delta` apart become constriction joints.
+/// Node joints: the minimum is the root, saddles are branches, maxima are
+/// extremities; the nodes of an unfolded degenerate saddle (same vertex,
+/// zero-length arcs) collapse into one branch joint. Bones join consecutive
+/// joints along each arc; the hierarchy is a breadth-first tree from each
+/// component's root. Every vertex maps to the bone of its arc segment (node
+/// vertices to the bone that reaches them from the root side).
+/// Publishes attr::skeleton_bone. O(V log V) (FFT per arc).
+/// Throws MissingAttributeError without f_I, InvalidInputError when the graph
+/// does not match the mesh or has no contour field.
+ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph,
+                                 const SkeletonParams& params = {});
+
+/// Parameters of the whole pipeline (extract_skeleton).
+struct PipelineParams {
+  SkeletonParams skeleton;      ///< constriction and joint parameters
+  double epsilon = 0.05;        ///< feature-vertex radius of the Morse function (SPEC §3, eq. 5.5)
+  ProgressCallback progress;    ///< optional progress report of every stage
+};
+
+/// Wall-clock seconds of each stage of extract_skeleton.
+struct StageTimes {
+  double cap = 0, curvature = 0, morse = 0, reeb = 0, skeleton = 0;
+};
+
+/// The one-call pipeline on a mesh as loaded: caps its boundaries, computes
+/// the curvature index, the Morse function of §5.2 and the enhanced Reeb graph
+/// with the curvature index as contour field, then compute_skeleton. Cap
+/// vertices are removed from the result: vertex_bone and vertex_point have
+/// one entry per vertex of the input mesh. `mesh` is left unchanged except
+/// for published properties when it was closed; when it had holes, the
+/// analysis runs on a capped copy. Fills `times` when given.
+ControlSkeleton extract_skeleton(Mesh& mesh, const PipelineParams& params = {}, StageTimes* times = nullptr);
+
+}  // namespace reeb::skeleton

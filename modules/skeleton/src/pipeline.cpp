@@ -1,0 +1,86 @@
+#include <chrono>
+
+#include "reeb/mesh/attributes.h"
+#include "reeb/mesh/cap.h"
+#include "reeb/mesh/curvature.h"
+#include "reeb/mesh/errors.h"
+#include "reeb/morse/morse.h"
+#include "reeb/reebgraph/reeb_graph.h"
+#include "reeb/skeleton/skeleton.h"
+
+namespace reeb::skeleton {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+bool has_boundary(const Mesh& mesh) {
+  for (auto h : mesh.halfedges())
+    if (mesh.is_boundary(h)) return true;
+  return false;
+}
+
+}  // namespace
+
+ControlSkeleton extract_skeleton(Mesh& mesh, const PipelineParams& params, StageTimes* times) {
+  if (mesh.n_faces() == 0) throw InvalidInputError("extract_skeleton: the mesh has no faces");
+  StageTimes t;
+  auto t0 = Clock::now();
+  const bool open = has_boundary(mesh);
+  Mesh capped;
+  if (open) {
+    capped = mesh;
+    cap_boundaries(capped);
+  }
+  Mesh& work = open ? capped : mesh;
+  t.cap = seconds_since(t0);
+
+  t0 = Clock::now();
+  compute_curvature(work);
+  t.curvature = seconds_since(t0);
+
+  t0 = Clock::now();
+  morse::MorseParams mp;
+  mp.epsilon = params.epsilon;
+  mp.progress = params.progress;
+  morse::compute_morse_function(work, mp);
+  t.morse = seconds_since(t0);
+
+  t0 = Clock::now();
+  auto ci_prop = require(work, attr::curvature_index);
+  std::vector<double> ci(work.n_vertices());
+  for (auto v : work.vertices()) ci[v.idx()] = ci_prop[v];
+  reebgraph::ReebParams rp;
+  rp.fields = {&ci};
+  rp.progress = params.progress;
+  reebgraph::ReebGraph graph = reebgraph::compute_reeb_graph(work, rp);
+  t.reeb = seconds_since(t0);
+
+  t0 = Clock::now();
+  SkeletonParams sp = params.skeleton;
+  if (!sp.progress) sp.progress = params.progress;
+  ControlSkeleton sk = compute_skeleton(work, graph, sp);
+  if (open) {
+    // Report on the original vertices only (cap vertices are dropped).
+    auto orig = require(work, attr::original_vertex);
+    std::vector<int> bone(mesh.n_vertices(), -1);
+    std::vector<Vec3> point(mesh.n_vertices(), Vec3(0, 0, 0));
+    for (auto v : work.vertices()) {
+      int o = orig[v];
+      if (o < 0 || o >= static_cast<int>(mesh.n_vertices())) continue;
+      bone[o] = sk.vertex_bone[v.idx()];
+      point[o] = sk.vertex_point[v.idx()];
+    }
+    sk.vertex_bone = std::move(bone);
+    sk.vertex_point = std::move(point);
+    auto bone_prop = publish(mesh, attr::skeleton_bone);
+    for (auto v : mesh.vertices()) bone_prop[v] = sk.vertex_bone[v.idx()];
+  }
+  t.skeleton = seconds_since(t0);
+  if (times) *times = t;
+  return sk;
+}
+
+}  // namespace reeb::skeleton

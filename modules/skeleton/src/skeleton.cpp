@@ -1,0 +1,315 @@
+#include "reeb/skeleton/skeleton.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "reeb/mesh/attributes.h"
+#include "reeb/mesh/errors.h"
+
+namespace reeb::skeleton {
+
+const char* joint_type_name(JointType type) {
+  switch (type) {
+    case JointType::root: return "root";
+    case JointType::branch: return "branch";
+    case JointType::extremity: return "extremity";
+    case JointType::constriction: return "constriction";
+  }
+  return "?";
+}
+
+JointType parse_joint_type(const std::string& name) {
+  for (JointType t : {JointType::root, JointType::branch, JointType::extremity, JointType::constriction})
+    if (name == joint_type_name(t)) return t;
+  throw InvalidInputError("unknown joint type '" + name + "' (expected root, branch, extremity or constriction)");
+}
+
+int ControlSkeleton::count(JointType type) const {
+  return static_cast<int>(std::count_if(joints.begin(), joints.end(), [&](const Joint& j) { return j.type == type; }));
+}
+
+std::vector<int> ControlSkeleton::children(int joint) const {
+  std::vector<int> out;
+  for (const auto& j : joints)
+    if (j.parent == joint) out.push_back(j.id);
+  return out;
+}
+
+namespace {
+
+int find(std::vector<int>& uf, int x) {
+  while (uf[x] != x) x = uf[x] = uf[uf[x]];
+  return x;
+}
+
+/// A joint-to-joint segment of one arc before orientation: arc vertex indices [lo, hi).
+struct Segment {
+  int a = -1, b = -1;  // joints at the low-f and high-f ends
+  int arc = -1;
+  std::size_t lo = 0, hi = 0;
+};
+
+}  // namespace
+
+ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, const SkeletonParams& params) {
+  const std::size_t nv = mesh.n_vertices();
+  auto fail = [](const std::string& what) { throw InvalidInputError("compute_skeleton: " + what); };
+  if (graph.vertex_arc.size() != nv || graph.vertex_node.size() != nv || graph.contour_barycenter.size() != nv ||
+      graph.contour_perimeter.size() != nv)
+    fail("the Reeb graph was computed for another mesh (" + std::to_string(graph.vertex_arc.size()) +
+         " vertices, mesh has " + std::to_string(nv) + ")");
+  if (graph.contour_field_sum.empty() || graph.contour_field_sum[0].size() != nv)
+    fail("the Reeb graph has no contour field 0 (compute it with the curvature index as field 0)");
+  if (!(params.cutoff >= 0) || !(params.delta >= 0) || !(params.end_margin >= 0) || !(params.tip_offset >= 0) ||
+      !(params.samples_per_unit > 0))
+    fail("cutoff, delta, end_margin and tip_offset must be >= 0 and samples_per_unit > 0");
+  auto f_prop = require(mesh, attr::morse_f_initial);
+  std::vector<double> fi(nv);
+  for (auto v : mesh.vertices()) fi[v.idx()] = f_prop[v];
+
+  ControlSkeleton sk;
+  const auto& nodes = graph.nodes;
+  const auto& arcs = graph.arcs;
+  const int n_nodes = static_cast<int>(nodes.size());
+  const int n_arcs = static_cast<int>(arcs.size());
+
+  // --- node joints: nodes sharing a vertex (unfolded degenerate saddles) collapse.
+  std::vector<int> uf(n_nodes);
+  std::iota(uf.begin(), uf.end(), 0);
+  for (const auto& a : arcs)
+    if (a.vertices.empty() && nodes[a.from].vertex == nodes[a.to].vertex) uf[find(uf, a.from)] = find(uf, a.to);
+  {
+    std::vector<int> first_at(nv, -1);
+    for (const auto& n : nodes) {
+      if (n.vertex < 0 || static_cast<std::size_t>(n.vertex) >= nv) fail("a Reeb node has an invalid vertex");
+      int& f = first_at[n.vertex];
+      if (f < 0) f = n.id;
+      else uf[find(uf, n.id)] = find(uf, f);
+    }
+  }
+  // The lowest minimum of each component is its root.
+  std::vector<int> comp_root_node(std::max(graph.components, 1), -1);
+  for (const auto& n : nodes) {
+    if (n.type != reebgraph::NodeType::minimum) continue;
+    int c = std::clamp(n.component, 0, static_cast<int>(comp_root_node.size()) - 1);
+    int& r = comp_root_node[c];
+    if (r < 0 || n.f < nodes[r].f) r = n.id;
+  }
+  std::vector<int> node_joint(n_nodes, -1);
+  std::vector<int> group_joint(n_nodes, -1);
+  for (const auto& n : nodes) {
+    int g = find(uf, n.id);
+    if (group_joint[g] < 0) {
+      Joint j;
+      j.id = static_cast<int>(sk.joints.size());
+      j.vertex = n.vertex;
+      j.component = n.component;
+      j.f_initial = fi[n.vertex];
+      j.position = graph.contour_barycenter[n.vertex];
+      j.type = JointType::branch;
+      sk.joints.push_back(j);
+      group_joint[g] = j.id;
+    }
+    node_joint[n.id] = group_joint[g];
+    Joint& j = sk.joints[group_joint[g]];
+    // Precedence when several nodes collapse: root > branch > extremity.
+    if (n.type == reebgraph::NodeType::split_saddle || n.type == reebgraph::NodeType::merge_saddle) {
+      if (j.type != JointType::root) j.type = JointType::branch;
+    } else if (n.type == reebgraph::NodeType::minimum &&
+               comp_root_node[std::clamp(n.component, 0, static_cast<int>(comp_root_node.size()) - 1)] == n.id) {
+      j.type = JointType::root;
+    }
+  }
+  // Extrema alone in their group: extremity (maxima, and minima that are not the root).
+  {
+    std::vector<int> group_size(n_nodes, 0), saddles(n_nodes, 0);
+    for (const auto& n : nodes) {
+      ++group_size[find(uf, n.id)];
+      if (n.type == reebgraph::NodeType::split_saddle || n.type == reebgraph::NodeType::merge_saddle)
+        ++saddles[find(uf, n.id)];
+    }
+    for (const auto& n : nodes) {
+      int g = find(uf, n.id);
+      Joint& j = sk.joints[group_joint[g]];
+      if (j.type == JointType::root) continue;
+      if (saddles[g] == 0) j.type = JointType::extremity;
+    }
+  }
+
+  // --- per-arc signals and constrictions.
+  sk.signals.resize(n_arcs);
+  LowPassFilter filter;
+  std::vector<Segment> segments;
+  std::vector<double> pos, val;
+  for (int ai = 0; ai < n_arcs; ++ai) {
+    const auto& a = arcs[ai];
+    report_progress(params.progress, "skeleton: arcs", static_cast<double>(ai) / std::max(1, n_arcs));
+    ArcSignal& sig = sk.signals[ai];
+    sig.arc = ai;
+    const int ja = node_joint[a.from], jb = node_joint[a.to];
+    const std::size_t m = a.vertices.size();
+    if (m == 0 && ja == jb) continue;  // zero-length arc of an unfolded saddle
+    // Monotone positions (f_I is not exactly monotone in the sweep order f).
+    std::vector<double> mono(m);
+    pos.assign(m, 0.0);
+    val.assign(m, 0.0);
+    double run = -INFINITY;
+    for (std::size_t i = 0; i < m; ++i) {
+      int v = a.vertices[i];
+      pos[i] = fi[v];
+      double per = graph.contour_perimeter[v];
+      val[i] = per > 0 ? graph.contour_field_sum[0][v] / (2.0 * per) : NAN;
+      run = std::max(run, fi[v]);
+      mono[i] = run;
+    }
+    std::vector<std::size_t> cuts;  // arc vertex indices where a constriction joint starts a new segment
+    if (m > 0) {
+      double lo = *std::min_element(pos.begin(), pos.end()), hi = *std::max_element(pos.begin(), pos.end());
+      auto samples = static_cast<std::size_t>(std::lround((hi - lo) * params.samples_per_unit));
+      samples = std::clamp<std::size_t>(samples, 1, m);
+      sig.g = resample_uniform(pos, val, samples);
+      sig.g_hat = filter.apply(sig.g, params.cutoff);
+      if (static_cast<int>(m) >= params.min_arc_vertices && !sig.g_hat.values.empty()) {
+        std::vector<std::size_t> minima = negative_minima(sig.g_hat, params.delta);
+        const double f_lo = std::min(fi[nodes[a.from].vertex], lo), f_hi = std::max(fi[nodes[a.to].vertex], hi);
+        for (std::size_t k : minima) {
+          double x = sig.g_hat.position(k);
+          if (x - f_lo < params.end_margin || f_hi - x < params.end_margin) continue;
+          auto idx = static_cast<std::size_t>(std::lower_bound(mono.begin(), mono.end(), x) - mono.begin());
+          idx = std::min(idx, m - 1);
+          if (!cuts.empty() && idx <= cuts.back()) continue;
+          if (idx == 0) continue;  // would give an empty segment
+          cuts.push_back(idx);
+          sig.minima.push_back(k);
+          Joint j;
+          j.id = static_cast<int>(sk.joints.size());
+          j.type = JointType::constriction;
+          j.vertex = a.vertices[idx];
+          j.arc = ai;
+          j.component = nodes[a.from].component;
+          j.f_initial = fi[j.vertex];
+          j.g_hat = sig.g_hat.values[k];
+          j.position = graph.contour_barycenter[j.vertex];
+          sk.joints.push_back(j);
+        }
+      }
+    }
+    // Segments along the arc: [from-node, c1, c2, ..., to-node].
+    int prev = ja;
+    std::size_t start = 0;
+    int first_constriction = static_cast<int>(sk.joints.size()) - static_cast<int>(cuts.size());
+    for (std::size_t c = 0; c < cuts.size(); ++c) {
+      segments.push_back({prev, first_constriction + static_cast<int>(c), ai, start, cuts[c]});
+      prev = first_constriction + static_cast<int>(c);
+      start = cuts[c];
+    }
+    segments.push_back({prev, jb, ai, start, m});
+  }
+  report_progress(params.progress, "skeleton: arcs", 1.0);
+
+  // --- extremity and root joints move inside the shape, tip_offset along their arc.
+  {
+    const int nj = static_cast<int>(sk.joints.size());
+    std::vector<int> degree(nj, 0);
+    for (const auto& s : segments) ++degree[s.a], ++degree[s.b];
+    for (const auto& s : segments) {
+      for (int end = 0; end < 2; ++end) {
+        int jid = end == 0 ? s.a : s.b;
+        Joint& j = sk.joints[jid];
+        if ((j.type != JointType::extremity && j.type != JointType::root) || degree[jid] != 1) continue;
+        const auto& verts = arcs[s.arc].vertices;
+        if (s.hi <= s.lo) continue;
+        // Walk from the joint's end into the segment, at most half of it.
+        std::size_t n = s.hi - s.lo, best = end == 0 ? s.lo : s.hi - 1;
+        for (std::size_t k = 0; k < (n + 1) / 2; ++k) {
+          std::size_t idx = end == 0 ? s.lo + k : s.hi - 1 - k;
+          best = idx;
+          if (std::abs(fi[verts[idx]] - j.f_initial) >= params.tip_offset) break;
+        }
+        j.position = graph.contour_barycenter[verts[best]];
+      }
+    }
+  }
+
+  // --- hierarchy: breadth-first tree from each root over the segments.
+  const int nj = static_cast<int>(sk.joints.size());
+  std::vector<std::vector<int>> adj(nj);
+  for (int s = 0; s < static_cast<int>(segments.size()); ++s) {
+    adj[segments[s].a].push_back(s);
+    if (segments[s].b != segments[s].a) adj[segments[s].b].push_back(s);
+  }
+  std::vector<int> depth(nj, -1), parent_seg(nj, -1);
+  std::vector<int> queue;
+  auto bfs_from = [&](int r) {
+    depth[r] = 0;
+    queue.assign(1, r);
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      int u = queue[q];
+      for (int s : adj[u]) {
+        int w = segments[s].a == u ? segments[s].b : segments[s].a;
+        if (depth[w] >= 0) continue;
+        depth[w] = depth[u] + 1;
+        parent_seg[w] = s;
+        sk.joints[w].parent = u;
+        queue.push_back(w);
+      }
+    }
+  };
+  for (int j = 0; j < nj; ++j)
+    if (sk.joints[j].type == JointType::root && depth[j] < 0) bfs_from(j);
+  for (int j = 0; j < nj; ++j)
+    if (depth[j] < 0) bfs_from(j);  // a component without minimum (should not happen)
+
+  // --- bones, oriented parent -> child.
+  std::vector<int> seg_bone(segments.size(), -1);
+  for (int s = 0; s < static_cast<int>(segments.size()); ++s) {
+    const Segment& seg = segments[s];
+    Bone b;
+    b.id = static_cast<int>(sk.bones.size());
+    b.arc = seg.arc;
+    bool forward;  // parent at the low-f end
+    if (parent_seg[seg.b] == s) {
+      forward = true, b.tree = true;
+    } else if (parent_seg[seg.a] == s) {
+      forward = false, b.tree = true;
+    } else {
+      forward = depth[seg.a] <= depth[seg.b], b.tree = false;
+    }
+    b.from = forward ? seg.a : seg.b;
+    b.to = forward ? seg.b : seg.a;
+    const auto& verts = arcs[seg.arc].vertices;
+    b.polyline.reserve(seg.hi - seg.lo + 2);
+    b.polyline.push_back(sk.joints[seg.a].position);
+    for (std::size_t i = seg.lo; i < seg.hi; ++i) {
+      if (i == seg.lo && seg.lo > 0) continue;  // the constriction vertex is the joint itself
+      b.polyline.push_back(graph.contour_barycenter[verts[i]]);
+    }
+    b.polyline.push_back(sk.joints[seg.b].position);
+    if (!forward) std::reverse(b.polyline.begin(), b.polyline.end());
+    seg_bone[s] = b.id;
+    sk.bones.push_back(std::move(b));
+  }
+
+  // --- vertex -> bone.
+  sk.vertex_bone.assign(nv, -1);
+  sk.vertex_point.resize(nv);
+  for (std::size_t v = 0; v < nv; ++v) sk.vertex_point[v] = graph.contour_barycenter[v];
+  for (int s = 0; s < static_cast<int>(segments.size()); ++s) {
+    const auto& verts = arcs[segments[s].arc].vertices;
+    for (std::size_t i = segments[s].lo; i < segments[s].hi; ++i) sk.vertex_bone[verts[i]] = seg_bone[s];
+  }
+  std::vector<int> joint_bone(nj, -1);  // the bone reaching each joint from the root side
+  for (const auto& b : sk.bones)
+    if (b.tree) joint_bone[b.to] = b.id;
+  for (const auto& b : sk.bones)
+    if (joint_bone[b.from] < 0) joint_bone[b.from] = b.id;  // roots: any bone leaving them
+  for (const auto& n : nodes) sk.vertex_bone[n.vertex] = joint_bone[node_joint[n.id]];
+
+  auto bone_prop = publish(mesh, attr::skeleton_bone);
+  for (auto v : mesh.vertices()) bone_prop[v] = sk.vertex_bone[v.idx()];
+  return sk;
+}
+
+}  // namespace reeb::skeleton

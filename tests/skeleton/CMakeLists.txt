@@ -1,0 +1,6 @@
+file(GLOB skeleton_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+set(skeleton_test_libs reeb::skeleton)
+if(TARGET reeb_shapes)
+  list(APPEND skeleton_test_libs reeb::shapes)
+endif()
+reeb_add_test(skeleton SOURCES ${skeleton_tests} LIBS ${skeleton_test_libs})

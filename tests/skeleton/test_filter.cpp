@@ -1,0 +1,131 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "reeb/mesh/errors.h"
+#include "reeb/skeleton/filter.h"
+
+using namespace reeb;
+using namespace reeb::skeleton;
+
+namespace {
+UniformSignal sample(double length, std::size_t n, double (*fn)(double)) {
+  UniformSignal s;
+  s.start = 0;
+  s.step = length / static_cast<double>(n - 1);
+  for (std::size_t i = 0; i < n; ++i) s.values.push_back(fn(s.position(i)));
+  return s;
+}
+}  // namespace
+
+TEST_CASE("low-pass: keeps low cosines, removes high ones", "[skeleton][filter]") {
+  // On [0, 1] with n samples, cos(2 pi k x) has k cycles per unit.
+  const std::size_t n = 400;
+  auto s = sample(1.0, n, [](double x) { return std::cos(2 * M_PI * 3 * x) + 0.5 * std::cos(2 * M_PI * 40 * x); });
+  UniformSignal out = low_pass(s, 8.0);
+  // An ideal filter rings (Gibbs) near the ends of a non-periodic grid: check
+  // the interior tightly and the ends loosely.
+  double inner = 0, ends = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double e = std::abs(out.values[i] - std::cos(2 * M_PI * 3 * out.position(i)));
+    (i >= n / 20 && i < n - n / 20 ? inner : ends) = std::max(i >= n / 20 && i < n - n / 20 ? inner : ends, e);
+  }
+  CHECK(inner < 0.01);
+  CHECK(ends < 0.06);
+  // A cut-off above 40 keeps the signal.
+  UniformSignal all = low_pass(s, 60.0);
+  for (std::size_t i = n / 20; i < n - n / 20; ++i) CHECK(all.values[i] == Approx(s.values[i]).margin(0.01));
+}
+
+TEST_CASE("low-pass: the cut-off is per unit of position, not per arc", "[skeleton][filter]") {
+  // 3 cycles over an arc of length 0.25 is 12 cycles per unit: above f_tau = 8.
+  auto s = sample(0.25, 200, [](double x) { return std::cos(2 * M_PI * 12 * x); });
+  UniformSignal out = low_pass(s, 8.0);
+  for (double v : out.values) CHECK(std::abs(v) < 0.1);
+  UniformSignal kept = low_pass(s, 13.0);
+  for (std::size_t i = 0; i < s.values.size(); ++i) CHECK(kept.values[i] == Approx(s.values[i]).margin(0.05));
+}
+
+TEST_CASE("low-pass: a cut-off of 0 leaves the mean, short signals pass through", "[skeleton][filter]") {
+  auto s = sample(1.0, 64, [](double x) { return 2.0 + std::sin(7 * x); });
+  double mean = 0;
+  for (double v : s.values) mean += v;
+  mean /= 64;
+  for (double v : low_pass(s, 0.0).values) CHECK(v == Approx(mean));
+  UniformSignal tiny;
+  tiny.step = 0.1;
+  tiny.values = {1.0, -2.0};
+  CHECK(low_pass(tiny, 8).values == tiny.values);
+  CHECK_THROWS_AS(low_pass(s, -1.0), InvalidInputError);
+  CHECK_THROWS_AS(low_pass(s, NAN), InvalidInputError);
+}
+
+TEST_CASE("low-pass: plans are reused across lengths", "[skeleton][filter]") {
+  LowPassFilter f;
+  for (int rep = 0; rep < 3; ++rep)
+    for (std::size_t n : {5u, 17u, 128u, 1000u}) {
+      auto s = sample(1.0, n, [](double x) { return std::cos(2 * M_PI * 2 * x); });
+      UniformSignal out = f.apply(s, 8.0);
+      for (std::size_t i = 0; i < n; ++i) CHECK(out.values[i] == Approx(s.values[i]).margin(0.05));
+    }
+}
+
+TEST_CASE("negative minima: known minima of a synthetic signal", "[skeleton][filter]") {
+  // Minima of cos(2 pi 2 x) - 0.2 on [0, 1]: x = 0.25 and 0.75 (value -1.2).
+  auto s = sample(1.0, 401, [](double x) { return std::cos(2 * M_PI * 2 * x) - 0.2; });
+  auto m = negative_minima(s, 0.1);
+  REQUIRE(m.size() == 2);
+  CHECK(s.position(m[0]) == Approx(0.25).margin(0.003));
+  CHECK(s.position(m[1]) == Approx(0.75).margin(0.003));
+  // Delta larger than their spacing keeps only one (the deeper one when they differ).
+  auto d = sample(1.0, 401, [](double x) { return std::cos(2 * M_PI * 2 * x) - 0.2 + 0.1 * x; });
+  auto one = negative_minima(d, 0.6);
+  REQUIRE(one.size() == 1);
+  CHECK(d.position(one[0]) == Approx(0.25).margin(0.01));
+}
+
+TEST_CASE("negative minima: positive minima, endpoints and flat signals are not constrictions", "[skeleton][filter]") {
+  auto pos = sample(1.0, 201, [](double x) { return std::cos(2 * M_PI * 2 * x) + 1.5; });
+  CHECK(negative_minima(pos, 0.1).empty());
+  auto ramp = sample(1.0, 201, [](double x) { return x - 2.0; });  // minimum at the first sample only
+  CHECK(negative_minima(ramp, 0.1).empty());
+  auto flat = sample(1.0, 50, [](double) { return -1.0; });
+  CHECK(negative_minima(flat, 0.1).empty());
+  // A plateau minimum counts once, at its middle.
+  UniformSignal p;
+  p.step = 0.1;
+  p.values = {0, -1, -2, -2, -2, -1, 0};
+  auto m = negative_minima(p, 0.0);
+  REQUIRE(m.size() == 1);
+  CHECK(m[0] == 3);
+}
+
+TEST_CASE("filter + minima: noisy signal with two dips", "[skeleton][filter]") {
+  // Two Gaussian dips at 0.3 and 0.7 plus high-frequency noise (60 cycles per unit).
+  auto s = sample(1.0, 500, [](double x) {
+    return 0.2 - std::exp(-std::pow((x - 0.3) / 0.05, 2)) - 0.8 * std::exp(-std::pow((x - 0.7) / 0.05, 2)) +
+           0.3 * std::sin(2 * M_PI * 60 * x);
+  });
+  auto raw = negative_minima(s, 0.0);
+  CHECK(raw.size() > 10);  // the noise alone makes many minima
+  auto m = negative_minima(low_pass(s, 8.0), 0.1);
+  REQUIRE(m.size() == 2);
+  CHECK(s.position(m[0]) == Approx(0.3).margin(0.02));
+  CHECK(s.position(m[1]) == Approx(0.7).margin(0.02));
+}
+
+TEST_CASE("resample: box means on a uniform grid, empty cells interpolated", "[skeleton][filter]") {
+  std::vector<double> x = {0.0, 0.5, 0.5, 1.0, 0.9, NAN};
+  std::vector<double> y = {0.0, 1.0, 3.0, 4.0, 4.0, 7.0};
+  UniformSignal u = resample_uniform(x, y, 5);  // grid 0, .25, .5, .75, 1
+  REQUIRE(u.values.size() == 5);
+  CHECK(u.start == 0.0);
+  CHECK(u.step == Approx(0.25));
+  CHECK(u.values[0] == 0.0);
+  CHECK(u.values[1] == Approx(1.0));  // interpolated between 0 and 2
+  CHECK(u.values[2] == Approx(2.0));  // mean of 1 and 3
+  CHECK(u.values[4] == Approx(4.0));
+  CHECK_THROWS_AS(resample_uniform(x, {1.0}, 5), InvalidInputError);
+  CHECK(resample_uniform({}, {}, 3).values.empty());
+  CHECK(resample_uniform({0.3, 0.3}, {1.0, 2.0}, 8).values == std::vector<double>{1.5});
+}
