@@ -1,0 +1,197 @@
+// reebtool skeleton: control skeleton of a mesh (thesis chapter 6).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "command.h"
+#include "common.h"
+#include "reeb/mesh/errors.h"
+#include "reeb/mesh/io.h"
+#include "reeb/skeleton/skeleton.h"
+#if __has_include("reeb/render/render.h")
+#include "reeb/render/render.h"
+#define REEBTOOL_HAS_RENDER 1
+#endif
+
+namespace {
+
+using reebtool::json;
+namespace sk = reeb::skeleton;
+
+struct Options {
+  std::string mesh;
+  std::string json_out;
+  std::string obj_out;
+  std::string ply_out;
+  std::string png_out;
+  double cutoff = 8.0;
+  double delta = 0.1;
+  double epsilon = 0.05;
+  double end_margin = 0.0;
+  double tip_offset = 0.02;
+  bool times = false;
+};
+
+std::array<std::uint8_t, 3> bone_color(int bone) {
+#ifdef REEBTOOL_HAS_RENDER
+  return reeb::render::label_color(bone);
+#else
+  // Golden-ratio hue walk (used only when the render module is absent).
+  double h = std::fmod(0.61803398875 * (bone + 1), 1.0) * 6.0;
+  double x = 1 - std::abs(std::fmod(h, 2.0) - 1);
+  double rgb[3] = {0, 0, 0};
+  int i = static_cast<int>(h);
+  const int idx[6][3] = {{0, 1, 2}, {1, 0, 2}, {2, 0, 1}, {2, 1, 0}, {1, 2, 0}, {0, 2, 1}};
+  rgb[idx[i][0]] = 0.9, rgb[idx[i][1]] = 0.9 * x, rgb[idx[i][2]] = 0.2;
+  return {static_cast<std::uint8_t>(255 * rgb[0]), static_cast<std::uint8_t>(255 * rgb[1]),
+          static_cast<std::uint8_t>(255 * rgb[2])};
+#endif
+}
+
+json skeleton_json(const sk::ControlSkeleton& s, const Options& o, const reeb::Mesh& mesh) {
+  json j;
+  j["mesh"] = o.mesh;
+  j["vertices"] = mesh.n_vertices();
+  j["parameters"] = {{"cutoff", o.cutoff}, {"delta", o.delta}, {"epsilon", o.epsilon},
+                     {"end_margin", o.end_margin}, {"tip_offset", o.tip_offset}};
+  j["counts"] = {{"root", s.count(sk::JointType::root)},
+                 {"branch", s.count(sk::JointType::branch)},
+                 {"extremity", s.count(sk::JointType::extremity)},
+                 {"constriction", s.count(sk::JointType::constriction)},
+                 {"bones", s.bones.size()}};
+  json joints = json::array();
+  for (const auto& jt : s.joints)
+    joints.push_back({{"id", jt.id}, {"type", sk::joint_type_name(jt.type)}, {"parent", jt.parent},
+                      {"position", reebtool::to_json(jt.position)}, {"component", jt.component},
+                      {"f_initial", jt.f_initial}});
+  j["joints"] = joints;
+  json bones = json::array();
+  for (const auto& b : s.bones)
+    bones.push_back({{"id", b.id}, {"from", b.from}, {"to", b.to}, {"arc", b.arc}, {"tree", b.tree}});
+  j["bones"] = bones;
+  j["vertex_bone"] = s.vertex_bone;
+  return j;
+}
+
+std::ofstream open_out(const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw reeb::InvalidInputError(path + ": cannot open for writing");
+  out.precision(17);
+  return out;
+}
+
+void write_obj(const sk::ControlSkeleton& s, const std::string& path) {
+  auto out = open_out(path);
+  out << "# reebtool control skeleton: " << s.joints.size() << " joints (first vertices), " << s.bones.size()
+      << " bones as polylines\n";
+  for (const auto& j : s.joints) out << "v " << j.position[0] << ' ' << j.position[1] << ' ' << j.position[2] << '\n';
+  std::size_t next = s.joints.size() + 1;  // OBJ indices are 1-based
+  for (const auto& b : s.bones) {
+    // Joint vertices at the ends, the interior contour barycenters in between.
+    out << "o bone_" << b.id << '\n';
+    std::vector<std::size_t> ids;
+    ids.push_back(static_cast<std::size_t>(b.from) + 1);
+    for (std::size_t i = 1; i + 1 < b.polyline.size(); ++i) {
+      const auto& p = b.polyline[i];
+      out << "v " << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
+      ids.push_back(next++);
+    }
+    ids.push_back(static_cast<std::size_t>(b.to) + 1);
+    out << 'l';
+    for (auto id : ids) out << ' ' << id;
+    out << '\n';
+  }
+  if (!out) throw reeb::InvalidInputError(path + ": write failed");
+}
+
+void write_ply(const reeb::Mesh& mesh, const sk::ControlSkeleton& s, const std::string& path) {
+  auto out = open_out(path);
+  out << "ply\nformat ascii 1.0\ncomment reebtool: mesh coloured by skeleton bone\nelement vertex "
+      << mesh.n_vertices()
+      << "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar "
+         "green\nproperty uchar blue\nproperty int bone\nelement face "
+      << mesh.n_faces() << "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (auto v : mesh.vertices()) {
+    const auto& p = mesh.point(v);
+    int b = s.vertex_bone[v.idx()];
+    auto c = b >= 0 ? bone_color(b) : std::array<std::uint8_t, 3>{128, 128, 128};
+    out << p[0] << ' ' << p[1] << ' ' << p[2] << ' ' << int(c[0]) << ' ' << int(c[1]) << ' ' << int(c[2]) << ' '
+        << b << '\n';
+  }
+  for (auto f : mesh.faces()) {
+    out << '3';
+    for (auto v : mesh.fv_range(f)) out << ' ' << v.idx();
+    out << '\n';
+  }
+  if (!out) throw reeb::InvalidInputError(path + ": write failed");
+}
+
+#ifdef REEBTOOL_HAS_RENDER
+// RENDER_VIEW_PLACEHOLDER
+#endif
+
+}  // namespace
+
+REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone map) of a mesh, thesis ch. 6",
+                 [](CLI::App& sub) -> reebtool::Runner {
+  auto o = std::make_shared<Options>();
+  sub.add_option("mesh", o->mesh, "Input mesh (off, obj, ply, stl, om)")->required();
+  sub.add_option("-o,--output", o->json_out, "Skeleton JSON (joints, bones, vertex_bone); '-' = stdout");
+  sub.add_option("--obj", o->obj_out, "Skeleton as OBJ v/l polylines");
+  sub.add_option("--ply", o->ply_out, "Mesh coloured by bone (PLY)");
+  sub.add_option("--png", o->png_out, "Picture of the mesh coloured by bone with the skeleton (PNG)");
+  sub.add_option("--cutoff", o->cutoff, "Low-pass cut-off f_tau, cycles per unit of f_I (eq. 6.5)")->capture_default_str();
+  sub.add_option("--delta", o->delta, "Minimal f_I spacing of constrictions on an arc")->capture_default_str();
+  sub.add_option("--epsilon", o->epsilon, "Feature-vertex radius of the Morse function (eq. 5.5)")->capture_default_str();
+  sub.add_option("--end-margin", o->end_margin, "Drop constrictions closer than this (f_I) to an arc end")->capture_default_str();
+  sub.add_option("--tip-offset", o->tip_offset, "Extremity/root joints sit this far (f_I) inside their arc")->capture_default_str();
+  sub.add_flag("--times", o->times, "Print the time of each stage on stderr");
+  return [o] {
+    reeb::LoadReport report;
+    reeb::Mesh mesh = reeb::load_mesh(o->mesh, &report);
+    for (const auto& r : report.repairs) reebtool::note(o->mesh + ": " + r);
+    for (const auto& r : report.drop_reasons) reebtool::note(o->mesh + ": dropped " + r);
+    sk::PipelineParams p;
+    p.epsilon = o->epsilon;
+    p.skeleton.cutoff = o->cutoff;
+    p.skeleton.delta = o->delta;
+    p.skeleton.end_margin = o->end_margin;
+    p.skeleton.tip_offset = o->tip_offset;
+    p.progress = reebtool::make_progress();
+    sk::StageTimes t;
+    sk::ControlSkeleton s;
+    try {
+      s = sk::extract_skeleton(mesh, p, &t);
+    } catch (const reeb::Error& e) {
+      throw reeb::ComputationError(o->mesh + ": " + e.what());
+    }
+    reebtool::end_progress();
+    std::ostringstream msg;
+    msg << o->mesh << ": " << s.joints.size() << " joints (" << s.count(sk::JointType::root) << " root, "
+        << s.count(sk::JointType::branch) << " branch, " << s.count(sk::JointType::extremity) << " extremity, "
+        << s.count(sk::JointType::constriction) << " constriction), " << s.bones.size() << " bones";
+    reebtool::note(msg.str());
+    if (o->times) {
+      std::ostringstream tm;
+      tm.precision(4);
+      tm << "times (s): cap " << t.cap << ", curvature " << t.curvature << ", morse " << t.morse << ", reeb graph "
+         << t.reeb << ", skeleton " << t.skeleton;
+      reebtool::note(tm.str());
+    }
+    if (!o->json_out.empty()) reebtool::write_json(skeleton_json(s, *o, mesh), o->json_out);
+    if (!o->obj_out.empty()) write_obj(s, o->obj_out);
+    if (!o->ply_out.empty()) write_ply(mesh, s, o->ply_out);
+    if (!o->png_out.empty()) {
+#ifdef REEBTOOL_HAS_RENDER
+      write_view(mesh, s, o->png_out);
+#else
+      throw reeb::InvalidInputError(o->png_out + ": this build has no render module (PNG output unavailable)");
+#endif
+    }
+    if (o->json_out.empty() && o->obj_out.empty() && o->ply_out.empty() && o->png_out.empty())
+      reebtool::write_json(skeleton_json(s, *o, mesh), "-");
+    return 0;
+  };
+});
