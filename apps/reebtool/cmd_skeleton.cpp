@@ -130,6 +130,10 @@ void write_ply(const reeb::Mesh& mesh, const sk::ControlSkeleton& s, const std::
 
 #ifdef REEBTOOL_HAS_RENDER
 // RENDER_VIEW_PLACEHOLDER
+#else
+void write_view(const reeb::Mesh&, const sk::ControlSkeleton&, const std::string& path) {
+  throw reeb::InvalidInputError(path + ": this build has no render module (PNG output unavailable)");
+}
 #endif
 
 }  // namespace
@@ -183,13 +187,7 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
     if (!o->json_out.empty()) reebtool::write_json(skeleton_json(s, *o, mesh), o->json_out);
     if (!o->obj_out.empty()) write_obj(s, o->obj_out);
     if (!o->ply_out.empty()) write_ply(mesh, s, o->ply_out);
-    if (!o->png_out.empty()) {
-#ifdef REEBTOOL_HAS_RENDER
-      write_view(mesh, s, o->png_out);
-#else
-      throw reeb::InvalidInputError(o->png_out + ": this build has no render module (PNG output unavailable)");
-#endif
-    }
+    if (!o->png_out.empty()) write_view(mesh, s, o->png_out);
     if (o->json_out.empty() && o->obj_out.empty() && o->ply_out.empty() && o->png_out.empty())
       reebtool::write_json(skeleton_json(s, *o, mesh), "-");
     return 0;

@@ -1,7 +1,11 @@
 #include <chrono>
+#include <memory>
 
 #include "reeb/mesh/attributes.h"
+#if __has_include("reeb/mesh/cap.h")
 #include "reeb/mesh/cap.h"
+#define REEB_SKELETON_HAS_CAP 1
+#endif
 #include "reeb/mesh/curvature.h"
 #include "reeb/mesh/errors.h"
 #include "reeb/morse/morse.h"
@@ -29,12 +33,16 @@ ControlSkeleton extract_skeleton(Mesh& mesh, const PipelineParams& params, Stage
   StageTimes t;
   auto t0 = Clock::now();
   const bool open = has_boundary(mesh);
-  Mesh capped;
+  std::unique_ptr<Mesh> capped;
   if (open) {
-    capped = mesh;
-    cap_boundaries(capped);
+#ifdef REEB_SKELETON_HAS_CAP
+    capped = std::make_unique<Mesh>(mesh);
+    cap_boundaries(*capped);
+#else
+    throw InvalidInputError("extract_skeleton: the mesh has boundaries and this build cannot cap them");
+#endif
   }
-  Mesh& work = open ? capped : mesh;
+  Mesh& work = capped ? *capped : mesh;
   t.cap = seconds_since(t0);
 
   t0 = Clock::now();
