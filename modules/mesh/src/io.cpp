@@ -924,8 +924,11 @@ Mesh build(const std::string& path, Soup& soup, LoadReport& rep, const LoadParam
   Triangles tr = triangulate(path, soup, rep);
   std::vector<Vec3>& points = soup.points;
   if (tr.t.empty())
-    fail(path, "no usable faces (all " + plural(soup.n_polygons(), "face", "faces") + " were dropped: " +
-                   (rep.drop_reasons.empty() ? std::string("?") : rep.drop_reasons.front()) + ")");
+  {
+    std::string reasons;
+    for (const auto& d : rep.drop_reasons) reasons += (reasons.empty() ? "" : "; ") + d;
+    fail(path, "no usable faces (all " + plural(soup.n_polygons(), "face", "faces") + " were dropped: " + reasons + ")");
+  }
   drop_duplicate_faces(tr, points.size(), rep);
   Adjacency adj = build_adjacency(path, tr, points.size());
   orient(path, tr, adj, params, rep);
@@ -1011,11 +1014,11 @@ Mesh load_om(const std::string& path, const std::string& data, LoadReport& rep) 
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
       fail(path, "vertex " + std::to_string(v.idx()) + " has a non-finite coordinate " + describe_point(p));
   }
-  if (mesh.n_faces() < nf) {
-    rep.dropped_faces = nf - mesh.n_faces();
-    rep.drop_reasons.push_back(plural(rep.dropped_faces, "face", "faces") + " the .om reader could not add");
-  }
-  if (mesh.n_faces() == 0) fail(path, "no usable faces");
+  // OpenMesh's reader stops quietly at the end of the data: a short read is a truncated file.
+  if (mesh.n_faces() < nf || mesh.n_vertices() < nv)
+    fail(path, "truncated or corrupt .om file: read " + std::to_string(mesh.n_vertices()) + " of " +
+                   std::to_string(nv) + " vertices and " + std::to_string(mesh.n_faces()) + " of " +
+                   std::to_string(nf) + " faces");
   return mesh;
 }
 
