@@ -633,6 +633,15 @@ Triangles triangulate(const std::string& path, const Soup& s, LoadReport& rep) {
       ++few;
       continue;
     }
+    if (poly.size() == 3) {  // the common case, without allocations
+      if (poly[0] == poly[1] || poly[1] == poly[2] || poly[2] == poly[0]) {
+        ++repeated;
+        continue;
+      }
+      tr.t.push_back({poly[0], poly[1], poly[2]});
+      tr.source.push_back(p);
+      continue;
+    }
     // Consecutive repeats (a b b c) only restate a vertex: drop the repeat.
     std::vector<int> q;
     q.reserve(poly.size());
@@ -757,15 +766,21 @@ void drop_duplicate_faces(Triangles& tr, std::size_t nv, LoadReport& rep) {
   rep.drop_reasons.push_back(plural(dropped, "face", "faces") + " duplicating an earlier face (same 3 vertices)");
 }
 
-Adjacency build_adjacency(const std::string& path, const Triangles& tr, std::size_t nv) {
-  Adjacency adj;
+/// Fills `adj`; returns false (without checking anything else) when the
+/// soup has duplicate faces, which must be dropped first.
+bool build_adjacency(const std::string& path, const Triangles& tr, std::size_t nv, Adjacency& adj) {
   adj.across.assign(3 * tr.t.size(), -1);
   adj.same.assign(3 * tr.t.size(), 0);
   std::size_t nonmanifold = 0;
   int ex_a = -1, ex_b = -1;
   std::size_t ex_k = 0;
+  bool duplicates = false;
   for_each_edge(tr.t, nv, [&](const EdgeEntry* b, const EdgeEntry* e, int lo) {
     const std::size_t k = static_cast<std::size_t>(e - b);
+    if (k >= 2)
+      for (auto x = b; x != e; ++x)
+        for (auto y = x + 1; y != e; ++y)
+          if (third_vertex(tr.t[x->face], x->local) == third_vertex(tr.t[y->face], y->local)) duplicates = true;
     if (k == 2) {
       const int fa = b[0].face, fb = b[1].face;
       const bool dir_a = tr.t[fa][b[0].local] == lo, dir_b = tr.t[fb][b[1].local] == lo;
@@ -780,11 +795,12 @@ Adjacency build_adjacency(const std::string& path, const Triangles& tr, std::siz
       }
     }
   });
+  if (duplicates) return false;
   if (nonmanifold)
     fail(path, "non-manifold edge: the edge between vertices " + std::to_string(ex_a) + " and " +
                    std::to_string(ex_b) + " is shared by " + std::to_string(ex_k) + " faces (" +
                    plural(nonmanifold, "such edge", "such edges") + " in the file)");
-  return adj;
+  return true;
 }
 
 /// BFS over the face graph: makes the orientation consistent in every
@@ -923,14 +939,20 @@ Mesh build(const std::string& path, Soup& soup, LoadReport& rep, const LoadParam
   if (soup.merge_duplicates && params.repair) merge_exact_duplicates(soup, rep);
   Triangles tr = triangulate(path, soup, rep);
   std::vector<Vec3>& points = soup.points;
+  const std::size_t n_polygons = soup.n_polygons();
+  std::vector<std::size_t>().swap(soup.offsets);
+  std::vector<Index>().swap(soup.indices);
   if (tr.t.empty())
   {
     std::string reasons;
     for (const auto& d : rep.drop_reasons) reasons += (reasons.empty() ? "" : "; ") + d;
-    fail(path, "no usable faces (all " + plural(soup.n_polygons(), "face", "faces") + " were dropped: " + reasons + ")");
+    fail(path, "no usable faces (all " + plural(n_polygons, "face", "faces") + " were dropped: " + reasons + ")");
   }
-  drop_duplicate_faces(tr, points.size(), rep);
-  Adjacency adj = build_adjacency(path, tr, points.size());
+  Adjacency adj;
+  if (!build_adjacency(path, tr, points.size(), adj)) {
+    drop_duplicate_faces(tr, points.size(), rep);
+    build_adjacency(path, tr, points.size(), adj);
+  }
   orient(path, tr, adj, params, rep);
   check_vertex_fans(path, tr, adj, points, params, rep);
 
@@ -1087,6 +1109,13 @@ Vec3 face_normal(const Flat& fl, const std::array<int, 3>& t) {
   return l > 0 ? n / l : Vec3(0, 0, 0);
 }
 
+void check_not_empty(const std::string& path, const std::string& data) {
+  if (data.empty()) fail(path, "empty file");
+  for (char ch : data)
+    if (!is_space(ch)) return;
+  fail(path, "empty file (only whitespace)");
+}
+
 }  // namespace
 
 std::string mesh_extension(const std::string& path) {
@@ -1107,20 +1136,16 @@ Mesh load_mesh(const std::string& path, LoadReport* report, const LoadParams& pa
   if (ext != "off" && ext != "obj" && ext != "ply" && ext != "stl" && ext != "om")
     fail(path, "unknown mesh format '" + (ext.empty() ? std::string("(no extension)") : "." + ext) +
                    "' (expected .off, .obj, .ply, .stl or .om)");
-  const std::string data = read_whole_file(path);
-  if (data.empty()) fail(path, "empty file");
-  bool blank = true;
-  for (char ch : data)
-    if (!is_space(ch)) {
-      blank = false;
-      break;
-    }
-  if (blank) fail(path, "empty file (only whitespace)");
   if (ext == "om") {
     rep.format = "om";
+    const std::string data = read_whole_file(path);
+    check_not_empty(path, data);
     return load_om(path, data, rep);
   }
   Soup soup;
+  {
+  const std::string data = read_whole_file(path);
+  check_not_empty(path, data);
   if (ext == "off") {
     rep.format = "off";
     soup = parse_off(path, data);
@@ -1131,6 +1156,7 @@ Mesh load_mesh(const std::string& path, LoadReport* report, const LoadParams& pa
     soup = parse_ply(path, data, rep.format);
   } else {
     soup = parse_stl(path, data, rep.format);
+  }
   }
   rep.declared_vertices = soup.declared_vertices;
   rep.declared_faces = soup.declared_faces;
