@@ -1,7 +1,7 @@
 #include "reeb/morse/morse.h"
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -15,17 +15,25 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// CPU time of the calling thread: the computation is single-threaded, and
+// unlike wall-clock time this does not count time lost to other processes.
+double thread_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 class Stopwatch {
  public:
   double lap() {
-    const auto now = std::chrono::steady_clock::now();
-    const double s = std::chrono::duration<double>(now - last_).count();
+    const double now = thread_seconds();
+    const double s = now - last_;
     last_ = now;
     return s;
   }
 
  private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  double last_ = thread_seconds();
 };
 
 int find(std::vector<int>& parent, int x) {
@@ -38,8 +46,10 @@ int find(std::vector<int>& parent, int x) {
 
 // 0-dimensional persistence of the super-level sets of `f` (when `maxima`)
 // or of its sub-level sets, over `vertices` (sorted by index).
+// `local` (#V) maps the vertices of `vertices` to their position and every
+// other vertex to -1.
 void sweep(const geodesics::GeodesicSolver& adj, const std::vector<double>& f, const std::vector<int>& vertices,
-           bool maxima, std::vector<Extremum>& out) {
+           const std::vector<int>& local, bool maxima, std::vector<Extremum>& out) {
   const int n = static_cast<int>(vertices.size());
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -50,15 +60,11 @@ void sweep(const geodesics::GeodesicSolver& adj, const std::vector<double>& f, c
   std::sort(order.begin(), order.end(), earlier);
   std::vector<int> parent(n, -1), birth(n, -1);
   std::vector<int> slot(n, -1);  // index in `out` of the extremum born at local vertex i
-  auto local = [&](int v) {
-    auto it = std::lower_bound(vertices.begin(), vertices.end(), v);
-    return it != vertices.end() && *it == v ? static_cast<int>(it - vertices.begin()) : -1;
-  };
   for (int i : order) {
     const int v = vertices[i];
     int root = -1;
     for (int k = adj.begin(v); k < adj.end(v); ++k) {
-      const int j = local(adj.neighbor(k));
+      const int j = local[adj.neighbor(k)];
       if (j < 0 || parent[j] < 0) continue;
       int r = find(parent, j);
       if (root < 0) {
@@ -94,9 +100,15 @@ std::vector<Extremum> extrema_persistence(const geodesics::GeodesicSolver& adj, 
   std::vector<int> sorted = vertices;
   std::sort(sorted.begin(), sorted.end());
   sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  std::vector<int> local(adj.num_vertices(), -1);
+  for (std::size_t i = 0; i < sorted.size(); ++i) {
+    if (sorted[i] < 0 || sorted[i] >= adj.num_vertices())
+      throw InvalidInputError("extrema_persistence: " + std::to_string(sorted[i]) + " is not a vertex");
+    local[sorted[i]] = static_cast<int>(i);
+  }
   std::vector<Extremum> out;
-  sweep(adj, f, sorted, true, out);
-  sweep(adj, f, sorted, false, out);
+  sweep(adj, f, sorted, local, true, out);
+  sweep(adj, f, sorted, local, false, out);
   return out;
 }
 
@@ -124,6 +136,7 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
 
   res.f_initial.assign(nv, 0.0);
   std::vector<char> near1(nv, 0), near2(nv, 0), blocked(nv, 0);
+  std::vector<int> local(nv, -1);
   const std::size_t nc = dr.components.size();
   for (std::size_t c = 0; c < nc; ++c) {
     report_progress(params.progress, "morse: features", static_cast<double>(c) / nc);
@@ -134,11 +147,14 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
 
     // F1, F2: extrema of f1, f2, persistence-filtered.
     Stopwatch step;
+    for (std::size_t i = 0; i < verts.size(); ++i) local[verts[i]] = static_cast<int>(i);
     std::vector<int> F[2];
     int found[2] = {0, 0};
     const std::vector<double>* fields[2] = {&dr.f1, &dr.f2};
     for (int i = 0; i < 2; ++i) {
-      const auto ext = extrema_persistence(solver, *fields[i], verts);
+      std::vector<Extremum> ext;
+      sweep(solver, *fields[i], verts, local, true, ext);
+      sweep(solver, *fields[i], verts, local, false, ext);
       found[i] = static_cast<int>(ext.size());
       for (const auto& e : ext)
         if (params.persistence == 0 || e.persistence > params.persistence * diam) F[i].push_back(e.vertex);

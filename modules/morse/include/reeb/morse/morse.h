@@ -53,7 +53,7 @@ CriticalPoints classify_critical(const geodesics::GeodesicSolver& adjacency, con
 /// (one component): for maxima, the 0-dimensional persistence of super-level
 /// sets (union-find sweep downwards, elder rule, ties by vertex index); for
 /// minima, the same on sub-level sets. The global extrema get +inf.
-/// Returns (vertex, persistence) pairs, maxima first then minima. O(k log k).
+/// Returns (vertex, persistence) pairs, maxima first then minima. O(V + k log k).
 struct Extremum {
   int vertex;
   bool maximum;
@@ -86,7 +86,7 @@ struct ComponentMorse {
   int f2_kept = 0;
 };
 
-/// Wall-clock seconds spent in each step of compute_morse_function().
+/// CPU seconds of the calling thread spent in each step of compute_morse_function().
 struct MorseTimings {
   double setup = 0;         ///< adjacency, components
   double diameter = 0;      ///< f0, f1, f2 searches
