@@ -47,20 +47,17 @@ int original_index(reeb::Mesh& m, int v) {
   return reeb::require(m, reeb::attr::original_vertex)[reeb::VertexHandle(v)];
 }
 
-}  // namespace
-
-REEBTOOL_COMMAND("features", "Feature vertices, diameter and critical points of the Morse function",
-                 [](CLI::App& sub) -> reebtool::Runner {
+reebtool::Runner setup(CLI::App& sub) {
   auto opts = std::make_shared<Options>();
   sub.add_option("mesh", opts->mesh, "Input mesh (off obj ply stl om)")->required();
   sub.add_flag("--json", opts->json, "Print the result as JSON on stdout");
-  sub.add_option("--epsilon", opts->epsilon, "Normalized radius of the F1/F2 intersection (eq. 5.5)", true)
-      ->check(CLI::Range(1e-9, 1.0));
-  sub.add_option("--geodesic", opts->geodesic, "Geodesic method: dijkstra or fmm", true)
-      ->check(CLI::IsMember({"dijkstra", "fmm"}));
+  sub.add_option("--epsilon", opts->epsilon, "Normalized radius of the F1/F2 intersection (eq. 5.5)")
+      ->check(CLI::Range(1e-9, 1.0))->capture_default_str();
+  sub.add_option("--geodesic", opts->geodesic, "Geodesic method: dijkstra or fmm")
+      ->check(CLI::IsMember({"dijkstra", "fmm"}))->capture_default_str();
   sub.add_option("--persistence", opts->persistence,
-                 "Persistence threshold tau (fraction of the diameter) on the extrema of f1, f2; 0 = thesis", true)
-      ->check(CLI::Range(0.0, 1.0));
+                 "Persistence threshold tau (fraction of the diameter) on the extrema of f1, f2; 0 = thesis")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   return [opts] {
     reeb::LoadReport report;
     reeb::Mesh mesh = reeb::load_mesh(opts->mesh, &report);
@@ -139,4 +136,8 @@ REEBTOOL_COMMAND("features", "Feature vertices, diameter and critical points of 
     }
     return 0;
   };
-});
+}
+
+}  // namespace
+
+REEBTOOL_COMMAND("features", "Feature vertices, diameter and critical points of the Morse function", setup);
