@@ -32,6 +32,8 @@ struct Options {
   double end_margin = 0.0;
   double tip_offset = 0.02;
   bool times = false;
+  std::vector<double> view, up;
+  int size = 800;
 };
 
 std::array<std::uint8_t, 3> bone_color(int bone) {
@@ -129,9 +131,41 @@ void write_ply(const reeb::Mesh& mesh, const sk::ControlSkeleton& s, const std::
 }
 
 #ifdef REEBTOOL_HAS_RENDER
-// RENDER_VIEW_PLACEHOLDER
+reeb::render::Color joint_color(sk::JointType t) {
+  switch (t) {
+    case sk::JointType::root: return {20, 20, 20};
+    case sk::JointType::branch: return {30, 90, 220};
+    case sk::JointType::extremity: return {30, 160, 60};
+    case sk::JointType::constriction: return {225, 30, 30};
+  }
+  return {0, 0, 0};
+}
+
+/// The mesh coloured (lightly) by bone, bones drawn as polylines on top, joints as discs.
+void write_view(const reeb::Mesh& mesh, const sk::ControlSkeleton& s, const std::string& path,
+                const std::vector<double>& view, const std::vector<double>& up, int size) {
+  reeb::render::RenderParams rp;
+  rp.width = rp.height = size;
+  if (view.size() == 3) rp.view = reeb::Vec3(view[0], view[1], view[2]);
+  if (up.size() == 3) rp.up = reeb::Vec3(up[0], up[1], up[2]);
+  rp.vertex_colors.reserve(mesh.n_vertices());
+  for (int b : s.vertex_bone) {
+    auto c = reeb::render::label_color(b);
+    // Pastel: mix with white so that the overlay stands out.
+    for (auto& x : c) x = static_cast<std::uint8_t>(0.55 * x + 0.45 * 255);
+    rp.vertex_colors.push_back(c);
+  }
+  const double px = size / 800.0;
+  for (const auto& b : s.bones)
+    for (std::size_t i = 0; i + 1 < b.polyline.size(); ++i)
+      rp.segments.push_back({b.polyline[i], b.polyline[i + 1], {30, 30, 30}, 3.0 * px});
+  for (const auto& j : s.joints)
+    rp.points.push_back({j.position, joint_color(j.type), (j.type == sk::JointType::constriction ? 6.0 : 5.0) * px});
+  reeb::render::write_png(reeb::render::render(mesh, rp), path);
+}
 #else
-void write_view(const reeb::Mesh&, const sk::ControlSkeleton&, const std::string& path) {
+void write_view(const reeb::Mesh&, const sk::ControlSkeleton&, const std::string& path, const std::vector<double>&,
+                const std::vector<double>&, int) {
   throw reeb::InvalidInputError(path + ": this build has no render module (PNG output unavailable)");
 }
 #endif
@@ -151,6 +185,9 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
   sub.add_option("--epsilon", o->epsilon, "Feature-vertex radius of the Morse function (eq. 5.5)")->capture_default_str();
   sub.add_option("--end-margin", o->end_margin, "Drop constrictions closer than this (f_I) to an arc end")->capture_default_str();
   sub.add_option("--tip-offset", o->tip_offset, "Extremity/root joints sit this far (f_I) inside their arc")->capture_default_str();
+  sub.add_option("--view", o->view, "PNG: direction from the object towards the camera (x y z)")->expected(3);
+  sub.add_option("--up", o->up, "PNG: world direction shown upwards (x y z)")->expected(3);
+  sub.add_option("--size", o->size, "PNG: width and height in pixels")->capture_default_str()->check(CLI::Range(16, 8192));
   sub.add_flag("--times", o->times, "Print the time of each stage on stderr");
   return [o] {
     reeb::LoadReport report;
@@ -187,7 +224,7 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
     if (!o->json_out.empty()) reebtool::write_json(skeleton_json(s, *o, mesh), o->json_out);
     if (!o->obj_out.empty()) write_obj(s, o->obj_out);
     if (!o->ply_out.empty()) write_ply(mesh, s, o->ply_out);
-    if (!o->png_out.empty()) write_view(mesh, s, o->png_out);
+    if (!o->png_out.empty()) write_view(mesh, s, o->png_out, o->view, o->up, o->size);
     if (o->json_out.empty() && o->obj_out.empty() && o->ply_out.empty() && o->png_out.empty())
       reebtool::write_json(skeleton_json(s, *o, mesh), "-");
     return 0;
