@@ -69,3 +69,95 @@ TEST_CASE("geodesics: sphere against great-circle distances", "[geodesics]") {
   CHECK(ef < 0.01);
   CHECK(ef < ej);
 }
+
+TEST_CASE("geodesics: obtuse triangles (sheared grid) stay below 1 % with fast marching", "[geodesics]") {
+  Mesh m = test::grid(101, 101);
+  for (auto v : m.vertices()) {  // shift every other row by half a cell: every triangle gets a 117 degree angle
+    Vec3 p = m.point(v);
+    if ((v.idx() / 101) % 2) p[0] += 0.005;
+    m.set_point(v, p);
+  }
+  const VertexHandle src(50 * 101 + 50);
+  const Vec3 c = m.point(src);
+  auto exact = [&](const Vec3& p) { return (p - c).norm(); };
+  const double ef = mean_relative_error(m, geodesic_distance(m, {src}, with(Method::fast_marching)).distance, exact, 0.05);
+  const double ej = mean_relative_error(m, geodesic_distance(m, {src}, with(Method::dijkstra)).distance, exact, 0.05);
+  WARN("sheared grid: mean relative error dijkstra " << ej << ", fast marching " << ef);
+  CHECK(ef < 0.01);
+}
+
+TEST_CASE("geodesics: multi-source, nearest source, radius bound, reuse", "[geodesics]") {
+  Mesh m = test::grid(51, 51);
+  const int a = 10 * 51 + 10, b = 40 * 51 + 40;
+  for (auto method : {Method::dijkstra, Method::fast_marching}) {
+    GeodesicSolver solver(m, with(method));
+    solver.solve({a});
+    const std::vector<double> da = solver.distances();
+    solver.solve({b});
+    const std::vector<double> db = solver.distances();
+    solver.solve({a, b});
+    for (auto v : m.vertices()) {
+      const int i = v.idx();
+      // Label = the nearer source under the method's own metric (first order near the bisector).
+      if (std::abs(da[i] - db[i]) > 0.02) CHECK(solver.nearest_sources()[i] == (da[i] < db[i] ? 0 : 1));
+      // Fast marching never mixes two fronts in a triangle: slightly above the min near the bisector.
+      if (std::abs(da[i] - db[i]) > 0.02) CHECK(solver.distances()[i] == Approx(std::min(da[i], db[i])).epsilon(1e-3));
+    }
+    // Bounded search: only vertices within the radius, every one of them.
+    solver.solve({a}, 0.1);
+    int inside = 0;
+    for (auto v : m.vertices()) {
+      const double d = solver.distances()[v.idx()];
+      if (std::isinf(d)) {
+        CHECK(solver.nearest_sources()[v.idx()] == -1);
+      } else {
+        CHECK(d <= 0.1);
+        ++inside;
+      }
+    }
+    CHECK(inside == static_cast<int>(solver.reached().size()));
+    CHECK(inside > 50);
+    CHECK(inside < 200);
+    // A second search on the same solver forgets the first.
+    solver.solve({b}, 0.05);
+    CHECK(std::isinf(solver.distances()[a]));
+    CHECK(solver.distances()[b] == 0);
+    for (std::size_t i = 1; i < solver.reached().size(); ++i)
+      CHECK(solver.distances()[solver.reached()[i]] >= solver.distances()[solver.reached()[i - 1]] - 1e-12);
+  }
+}
+
+TEST_CASE("geodesics: custom edge metric uses Dijkstra with those lengths", "[geodesics]") {
+  Mesh m = test::grid(11, 11);
+  GeodesicParams p;
+  p.method = Method::fast_marching;
+  p.edge_length = [](const Mesh&, HalfedgeHandle) { return 1.0; };  // hop count
+  GeodesicSolver solver(m, p);
+  CHECK(solver.method() == Method::dijkstra);
+  solver.solve({0});
+  CHECK(solver.distances()[120] == 10.0);  // opposite corner: 10 diagonal hops
+  p.edge_length = [](const Mesh&, HalfedgeHandle) { return -1.0; };
+  CHECK_THROWS_AS(GeodesicSolver(m, p), InvalidInputError);
+}
+
+TEST_CASE("geodesics: diameter of a sphere and of separate components", "[geodesics]") {
+  Mesh m = test::icosphere(4, 2.0);
+  GeodesicSolver solver(m);
+  const auto d = approximate_diameters(m, solver);
+  REQUIRE(d.components.size() == 1);
+  CHECK(d.components[0].length == Approx(2 * M_PI).epsilon(0.03));
+  CHECK((m.point(VertexHandle(d.components[0].v1)) + m.point(VertexHandle(d.components[0].v2))).norm() < 0.2);
+  CHECK(d.f1[d.components[0].v1] == 0);
+  CHECK(d.f2[d.components[0].v2] == 0);
+}
+
+TEST_CASE("geodesics: bad input throws", "[geodesics]") {
+  Mesh m = test::tetrahedron();
+  CHECK_THROWS_AS(geodesic_distance(m, {VertexHandle(17)}), InvalidInputError);
+  GeodesicSolver solver(m);
+  CHECK_THROWS_AS(solver.solve({-1}), InvalidInputError);
+  CHECK_THROWS_AS(solver.solve({0}, -2.0), InvalidInputError);
+  Mesh bad = test::tetrahedron();
+  bad.set_point(VertexHandle(0), Vec3(std::numeric_limits<double>::infinity(), 0, 0));
+  CHECK_THROWS_AS(GeodesicSolver(bad), InvalidInputError);
+}

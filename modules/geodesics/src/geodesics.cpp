@@ -194,12 +194,11 @@ void GeodesicSolver::fast_marching(const std::vector<int>&, double radius) {
       double nd = d + len_[k];
       int src = source_[v];
       for (int w : {left_[k], right_[k]}) {
-        if (w < 0 || !frozen_[w]) continue;
+        // Two fronts of different sources are never combined in one triangle:
+        // their virtual sources differ, and mixing them underestimates.
+        if (w < 0 || !frozen_[w] || source_[w] != source_[v]) continue;
         const double t = triangle_update(n, v, w);
-        if (t < nd) {
-          nd = t;
-          src = dist_[w] < d ? source_[w] : source_[v];
-        }
+        if (t < nd) nd = t;
       }
       if (nd < dist_[n]) {
         if (dist_[n] == kInf) touched_.push_back(n);

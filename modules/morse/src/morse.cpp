@@ -119,6 +119,9 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
   if (!(params.persistence >= 0 && params.persistence <= 1))
     throw InvalidInputError("compute_morse_function: persistence must be in [0, 1] (got " +
                             std::to_string(params.persistence) + ")");
+  if (!(params.witness >= 0 && params.witness <= 1))
+    throw InvalidInputError("compute_morse_function: witness must be in [0, 1] (got " +
+                            std::to_string(params.witness) + ")");
   if (mesh.n_faces() == 0) throw InvalidInputError("compute_morse_function: the mesh has no faces");
 
   MorseResult res;
@@ -148,7 +151,7 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
     // F1, F2: extrema of f1, f2, persistence-filtered.
     Stopwatch step;
     for (std::size_t i = 0; i < verts.size(); ++i) local[verts[i]] = static_cast<int>(i);
-    std::vector<int> F[2];
+    std::vector<int> F[2], W[2];  // candidates (persistent extrema) and witnesses
     int found[2] = {0, 0};
     const std::vector<double>* fields[2] = {&dr.f1, &dr.f2};
     for (int i = 0; i < 2; ++i) {
@@ -156,8 +159,11 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
       sweep(solver, *fields[i], verts, local, true, ext);
       sweep(solver, *fields[i], verts, local, false, ext);
       found[i] = static_cast<int>(ext.size());
-      for (const auto& e : ext)
+      for (const auto& e : ext) {
         if (params.persistence == 0 || e.persistence > params.persistence * diam) F[i].push_back(e.vertex);
+        if (params.persistence == 0 || e.persistence > params.witness * params.persistence * diam)
+          W[i].push_back(e.vertex);
+      }
     }
     cm.f1_extrema = found[0];
     cm.f2_extrema = found[1];
@@ -169,7 +175,7 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
     const double r = params.epsilon * diam;
     std::vector<char>* near[2] = {&near1, &near2};
     for (int i = 0; i < 2; ++i) {
-      solver.solve(F[i], r);
+      solver.solve(W[i], r);
       for (int v : solver.reached())
         if (solver.distances()[v] < r || diam == 0) (*near[i])[v] = 1;
     }

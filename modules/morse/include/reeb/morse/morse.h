@@ -69,6 +69,9 @@ struct MorseParams {
   /// τ: an extremum of f1 / f2 takes part in the intersection only when its persistence exceeds
   /// τ · diameter (SPEC.md §3 "robustness"); 0 = the thesis' literal method. Default from measurements (docs/morse.md).
   double persistence = 0.05;
+  /// Witness threshold, as a fraction of τ: a candidate (an extremum of f1 or f2 above τ) is kept when
+  /// extrema of f1 and of f2 above witness · τ lie within ε of it. 1 = both sides filtered alike.
+  double witness = 1.0;
   /// Geodesic method used for f0, f1, f2, the intersection and f_I.
   geodesics::Method method = geodesics::Method::fast_marching;
   /// Progress callback (stage name, fraction).
