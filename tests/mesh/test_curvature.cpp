@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <string>
 #include <vector>
 
 #include "reeb/mesh/attributes.h"
 #include "reeb/mesh/curvature.h"
 #include "reeb/mesh/errors.h"
+#include "reeb/mesh/io.h"
 #include "test_support.h"
 
 using namespace reeb;
@@ -304,4 +307,44 @@ TEST_CASE("compute_curvature publishes every property", "[curvature]") {
   CHECK(has(m, attr::k1));
   CHECK(has(m, attr::k2));
   CHECK(has(m, attr::curvature_index));
+}
+
+TEST_CASE("Gauss-Bonnet holds to 1e-9 on every closed mesh of the shared data", "[curvature][data]") {
+  REEB_REQUIRE_SHARED_DATA(data);
+  namespace fs = std::filesystem;
+  std::vector<std::string> files;
+  for (const char* sub : {"/cgal", "/psb/off"})
+    if (fs::is_directory(data + sub))
+      for (const auto& e : fs::directory_iterator(data + sub))
+        if (e.path().extension() == ".off") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  REQUIRE(files.size() >= 40);
+  int closed = 0;
+  for (const auto& file : files) {
+    INFO(file);
+    Mesh m = load_mesh(file);
+    bool is_closed = true;
+    for (auto v : m.vertices())
+      if (m.is_boundary(v)) {
+        is_closed = false;
+        break;
+      }
+    if (!is_closed) continue;
+    ++closed;
+    const double chi = euler(m);
+    CHECK(total_angle_defect(m) == Approx(2 * M_PI * chi).margin(1e-9));
+    Curvature c = curvature(m);
+    CHECK(all_finite(c.mean));
+    CHECK(all_finite(c.gaussian));
+    CHECK(all_finite(c.index));
+    CHECK(std::all_of(c.index.begin(), c.index.end(), [](double x) { return x >= -1 && x <= 1; }));
+    // Integrated K (sum of K * A over the interior, no filled vertices on a
+    // closed mesh with positive areas) is the same total.
+    if (c.filled_vertices == 0) {
+      double integral = 0;
+      for (std::size_t v = 0; v < c.gaussian.size(); ++v) integral += c.gaussian[v] * c.mixed_area[v];
+      CHECK(integral == Approx(2 * M_PI * chi).margin(1e-7));
+    }
+  }
+  CHECK(closed >= 40);
 }

@@ -14,44 +14,44 @@ namespace reeb {
 namespace {
 
 struct FlatMesh {
-  std::vector<Vec3> points;
+  const Vec3* points = nullptr;  // the mesh's own contiguous point array
+  std::size_t nv = 0;
   std::vector<std::array<int, 3>> faces;
-  std::vector<std::pair<int, int>> edges;
+  std::vector<std::pair<int, int>> edges;  // filled on demand (add_edges)
   std::vector<char> boundary;
 };
 
-FlatMesh flatten(const Mesh& mesh, bool with_edges) {
+FlatMesh flatten(const Mesh& mesh) {
   FlatMesh m;
-  const std::size_t nv = mesh.n_vertices();
-  m.points.resize(nv);
-  m.boundary.assign(nv, 0);
-  for (auto v : mesh.all_vertices()) {
-    const Vec3& p = mesh.point(v);
+  m.nv = mesh.n_vertices();
+  m.points = m.nv ? mesh.points() : nullptr;
+  for (std::size_t v = 0; v < m.nv; ++v) {
+    const Vec3& p = m.points[v];
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-      throw InvalidInputError("curvature: vertex " + std::to_string(v.idx()) + " has a non-finite coordinate");
-    m.points[v.idx()] = p;
+      throw InvalidInputError("curvature: vertex " + std::to_string(v) + " has a non-finite coordinate");
   }
   m.faces.reserve(mesh.n_faces());
   for (auto f : mesh.faces()) {
-    std::array<int, 3> t{};
-    int k = 0;
-    for (auto v : mesh.fv_range(f)) {
-      if (k < 3) t[k] = v.idx();
-      ++k;
-    }
-    if (k != 3) throw InvalidInputError("curvature: face " + std::to_string(f.idx()) + " is not a triangle");
-    m.faces.push_back(t);
+    const HalfedgeHandle h0 = mesh.halfedge_handle(f), h1 = mesh.next_halfedge_handle(h0),
+                         h2 = mesh.next_halfedge_handle(h1);
+    if (mesh.next_halfedge_handle(h2) != h0)
+      throw InvalidInputError("curvature: face " + std::to_string(f.idx()) + " is not a triangle");
+    m.faces.push_back({mesh.to_vertex_handle(h0).idx(), mesh.to_vertex_handle(h1).idx(),
+                       mesh.to_vertex_handle(h2).idx()});
   }
+  m.boundary.assign(m.nv, 0);
   for (auto v : mesh.vertices())
     if (mesh.is_boundary(v)) m.boundary[v.idx()] = 1;
-  if (with_edges) {
-    m.edges.reserve(mesh.n_edges());
-    for (auto e : mesh.edges()) {
-      auto h = mesh.halfedge_handle(e, 0);
-      m.edges.emplace_back(mesh.from_vertex_handle(h).idx(), mesh.to_vertex_handle(h).idx());
-    }
-  }
   return m;
+}
+
+void add_edges(const Mesh& mesh, FlatMesh& m) {
+  if (!m.edges.empty()) return;
+  m.edges.reserve(mesh.n_edges());
+  for (auto e : mesh.edges()) {
+    auto h = mesh.halfedge_handle(e, 0);
+    m.edges.emplace_back(mesh.from_vertex_handle(h).idx(), mesh.to_vertex_handle(h).idx());
+  }
 }
 
 /// Corner angles of one triangle, robust to zero-length edges and zero area:
@@ -95,7 +95,7 @@ double clamped_cot(double dot, double area2, double max_cot) {
 
 /// Connected components of the face graph through shared vertices (union-find).
 std::vector<int> vertex_components(const FlatMesh& m, int& count) {
-  const int nv = static_cast<int>(m.points.size());
+  const int nv = static_cast<int>(m.nv);
   std::vector<int> parent(nv);
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int x) {
@@ -132,7 +132,7 @@ void check_params(const CurvatureParams& p) {
 }
 
 std::vector<double> defects_of(const FlatMesh& m) {
-  const std::size_t nv = m.points.size();
+  const std::size_t nv = m.nv;
   std::vector<double> angle_sum(nv, 0.0);
   std::vector<char> used(nv, 0);
   for (const auto& t : m.faces) {
@@ -152,8 +152,8 @@ std::vector<double> defects_of(const FlatMesh& m) {
 
 Curvature curvature(const Mesh& mesh, const CurvatureParams& params) {
   check_params(params);
-  const FlatMesh m = flatten(mesh, true);
-  const std::size_t nv = m.points.size();
+  FlatMesh m = flatten(mesh);
+  const std::size_t nv = m.nv;
   const double max_cot = params.max_cotangent;
 
   Curvature r;
@@ -164,7 +164,7 @@ Curvature curvature(const Mesh& mesh, const CurvatureParams& params) {
 
   // Origin for the enclosed-volume test (keeps the triple products well conditioned).
   Vec3 origin(0, 0, 0);
-  for (const auto& p : m.points) origin += p;
+  for (std::size_t v = 0; v < nv; ++v) origin += m.points[v];
   if (nv) origin /= static_cast<double>(nv);
   int ncomp = 0;
   const std::vector<int> comp = params.orient_outward ? vertex_components(m, ncomp) : std::vector<int>();
@@ -217,24 +217,35 @@ Curvature curvature(const Mesh& mesh, const CurvatureParams& params) {
   const double mean_area = m.faces.empty() ? 0.0 : total_area / static_cast<double>(nv);
   const double area_floor = 1e-10 * mean_area;
   std::vector<char> valid(nv, 0);
+  std::size_t invalid = 0;
   for (std::size_t v = 0; v < nv; ++v) {
     if (!used[v]) continue;
+    ++invalid;
     r.angle_defect[v] = (m.boundary[v] ? M_PI : 2 * M_PI) - angle_sum[v];
     const double A = r.mixed_area[v];
     if (m.boundary[v] || !(A > area_floor)) continue;
     valid[v] = 1;
+    --invalid;
     const double nn = normal[v].norm();
     const double proj = nn > 0 ? OpenMesh::dot(laplace[v], normal[v]) / nn : 0.0;
     const double h = params.project_on_normal ? proj : (proj < 0 ? -1.0 : 1.0) * laplace[v].norm();
     r.mean[v] = h / (4 * A);
     r.gaussian[v] = r.angle_defect[v] / A;
   }
+  std::vector<Vec3>().swap(laplace);
+  std::vector<Vec3>().swap(normal);
+  std::vector<double>().swap(angle_sum);
 
   // Invalid vertices (boundary, zero mixed area) take the mean of valid neighbours;
   // a few passes let the values cross small degenerate patches.
-  std::vector<double> sum_h(nv), sum_k(nv);
-  std::vector<int> cnt(nv);
-  for (int pass = 0; pass < 4; ++pass) {
+  std::vector<double> sum_h, sum_k;
+  if (invalid > 0 || params.smoothing_passes > 0) {
+    add_edges(mesh, m);
+    sum_h.resize(nv);
+    sum_k.resize(nv);
+  }
+  std::vector<int> cnt(invalid > 0 ? nv : 0);
+  for (int pass = 0; pass < 4 && invalid > 0; ++pass) {
     std::fill(sum_h.begin(), sum_h.end(), 0.0);
     std::fill(sum_k.begin(), sum_k.end(), 0.0);
     std::fill(cnt.begin(), cnt.end(), 0);
@@ -328,7 +339,7 @@ void compute_curvature(Mesh& mesh, const CurvatureParams& params) {
   }
 }
 
-std::vector<double> angle_defects(const Mesh& mesh) { return defects_of(flatten(mesh, false)); }
+std::vector<double> angle_defects(const Mesh& mesh) { return defects_of(flatten(mesh)); }
 
 double total_angle_defect(const Mesh& mesh) {
   const std::vector<double> d = angle_defects(mesh);

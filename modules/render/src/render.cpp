@@ -139,7 +139,7 @@ Camera make_camera(const Mesh& mesh, const RenderParams& p, int ws, int hs) {
   return cam;
 }
 
-inline std::uint8_t to_byte(double x) { return static_cast<std::uint8_t>(std::lround(std::clamp(x, 0.0, 255.0))); }
+inline std::uint8_t to_byte(double x) { return static_cast<std::uint8_t>(std::clamp(x, 0.0, 255.0) + 0.5); }
 
 Color hsv(double h, double s, double v) {
   h = (h - std::floor(h)) * 6;
@@ -227,42 +227,45 @@ Image render(const Mesh& mesh, const RenderParams& params) {
   std::vector<double> sx(nv), sy(nv), sd(nv);
   for (auto v : mesh.all_vertices()) cam.project(mesh.point(v), sx[v.idx()], sy[v.idx()], sd[v.idx()]);
   std::vector<std::array<int, 3>> faces;
-  std::vector<int> face_index;  // original face index (colours)
+  std::vector<int> face_index;  // original face index, only for per-face colours
+  const bool face_colored = !params.face_colors.empty();
   faces.reserve(mesh.n_faces());
-  face_index.reserve(mesh.n_faces());
+  if (face_colored) face_index.reserve(mesh.n_faces());
   for (auto f : mesh.faces()) {
     auto it = mesh.cfv_begin(f);
     std::array<int, 3> t{};
     for (int k = 0; k < 3; ++k, ++it) t[k] = it->idx();
     faces.push_back(t);
-    face_index.push_back(f.idx());
+    if (face_colored) face_index.push_back(f.idx());
   }
   const std::size_t nf = faces.size();
 
-  // Face normals in camera space, flipped towards the viewer (two-sided lighting).
-  std::vector<Vec3> fnormal(nf);
-  std::vector<Vec3> vnormal(params.smooth_shading ? nv : 0, Vec3(0, 0, 0));
+  // Lighting happens in world space: the camera-space light is turned into a world direction.
+  const Vec3 lc = params.light.normalized();
+  const Vec3 light = lc[0] * cam.u + lc[1] * cam.v + lc[2] * cam.w;
   const Vec3 eye = cam.center + cam.eye_distance * cam.w;
-  std::vector<char> flip(nf, 0);
-  for (std::size_t i = 0; i < nf; ++i) {
-    const auto& t = faces[i];
-    const Vec3 &a = mesh.point(VertexHandle(t[0])), &b = mesh.point(VertexHandle(t[1])),
-               &c = mesh.point(VertexHandle(t[2]));
-    const Vec3 n = OpenMesh::cross(b - a, c - a);
-    if (params.smooth_shading)
-      for (int k = 0; k < 3; ++k) vnormal[t[k]] += n;
+  const Vec3* pts = nv ? mesh.points() : nullptr;
+  // Unit normal of face i turned towards the viewer (two-sided lighting); recomputed
+  // per sample rather than stored (memory traffic dominates on big meshes).
+  auto facing_normal = [&](const std::array<int, 3>& t) {
+    const Vec3 &a = pts[t[0]], &b = pts[t[1]], &c = pts[t[2]];
+    Vec3 n = OpenMesh::cross(b - a, c - a);
+    const double len = n.norm();
+    if (!(len > 0)) return cam.w;
+    n /= len;
     const Vec3 to_viewer = cam.perspective ? eye - (a + b + c) / 3.0 : cam.w;
-    flip[i] = OpenMesh::dot(n, to_viewer) < 0;
-    const double len = n.norm();
-    fnormal[i] = len > 0 ? n / len : cam.w;
-  }
-  auto to_camera = [&](const Vec3& n) {
-    return Vec3(OpenMesh::dot(n, cam.u), OpenMesh::dot(n, cam.v), OpenMesh::dot(n, cam.w));
+    return OpenMesh::dot(n, to_viewer) < 0 ? Vec3(-n) : n;
   };
-  for (auto& n : fnormal) n = to_camera(n);
-  for (auto& n : vnormal) {
-    const double len = n.norm();
-    n = len > 0 ? to_camera(n / len) : Vec3(0, 0, 0);
+  std::vector<Vec3> vnormal(params.smooth_shading ? nv : 0, Vec3(0, 0, 0));
+  if (params.smooth_shading) {
+    for (const auto& t : faces) {
+      const Vec3 n = OpenMesh::cross(pts[t[1]] - pts[t[0]], pts[t[2]] - pts[t[0]]);
+      for (int k = 0; k < 3; ++k) vnormal[t[k]] += n;
+    }
+    for (auto& n : vnormal) {
+      const double len = n.norm();
+      n = len > 0 ? n / len : Vec3(0, 0, 0);
+    }
   }
 
   // Rasterisation into a z-buffer holding face id and barycentrics.
@@ -270,7 +273,6 @@ Image render(const Mesh& mesh, const RenderParams& params) {
   std::vector<float> depth(npx, std::numeric_limits<float>::infinity());
   std::vector<int> fid(npx, -1);
   const bool need_bary = params.smooth_shading || (params.face_colors.empty() && !params.vertex_colors.empty());
-  std::vector<float> bary1(need_bary ? npx : 0), bary2(need_bary ? npx : 0);
   for (std::size_t i = 0; i < nf; ++i) {
     const auto& t = faces[i];
     const double x0 = sx[t[0]], y0 = sy[t[0]], x1 = sx[t[1]], y1 = sy[t[1]], x2 = sx[t[2]], y2 = sy[t[2]];
@@ -298,19 +300,14 @@ Image render(const Mesh& mesh, const RenderParams& params) {
         if (d < depth[idx]) {
           depth[idx] = d;
           fid[idx] = static_cast<int>(i);
-          if (need_bary) {
-            bary1[idx] = static_cast<float>(b1);
-            bary2[idx] = static_cast<float>(b2);
-          }
         }
       }
     }
   }
 
   // Shading.
-  const Vec3 light = params.light.normalized();
   std::vector<std::uint8_t> rgb(3 * npx);
-  for (std::size_t idx = 0; idx < npx; ++idx) {
+  for (std::size_t idx = 0, x = 0, y = 0; idx < npx; ++idx, x = (x + 1 == static_cast<std::size_t>(ws) ? (++y, 0) : x + 1)) {
     std::uint8_t* px = &rgb[3 * idx];
     const int i = fid[idx];
     if (i < 0) {
@@ -321,21 +318,25 @@ Image render(const Mesh& mesh, const RenderParams& params) {
     }
     const auto& t = faces[i];
     double b1 = 0, b2 = 0;
-    if (need_bary) {
-      b1 = bary1[idx];
-      b2 = bary2[idx];
+    if (need_bary) {  // recomputed here rather than stored per sample (memory traffic)
+      const double x0 = sx[t[0]], y0 = sy[t[0]];
+      const double e1x = sx[t[1]] - x0, e1y = sy[t[1]] - y0, e2x = sx[t[2]] - x0, e2y = sy[t[2]] - y0;
+      const double inv = 1.0 / (e1x * e2y - e2x * e1y);
+      const double px_ = x + 0.5 - x0, py_ = y + 0.5 - y0;
+      b1 = std::clamp((px_ * e2y - py_ * e2x) * inv, 0.0, 1.0);
+      b2 = std::clamp((e1x * py_ - e1y * px_) * inv, 0.0, 1.0 - b1);
     }
     const double b0 = 1 - b1 - b2;
-    Vec3 n;
+    const Vec3 nf_ = facing_normal(t);
+    Vec3 n = nf_;
     if (params.smooth_shading) {
       n = b0 * vnormal[t[0]] + b1 * vnormal[t[1]] + b2 * vnormal[t[2]];
       const double len = n.norm();
-      n = len > 0 ? n / len : fnormal[i];
-      if (OpenMesh::dot(n, fnormal[i]) < 0) n = fnormal[i];  // inconsistent neighbours: fall back to flat
-    } else {
-      n = fnormal[i];
+      n = len > 0 ? n / len : nf_;
+      const double side = OpenMesh::dot(n, nf_);
+      if (side < 0) n = -n;          // face seen from its back: turn the vertex normals with it
+      if (std::abs(side) < 0.2) n = nf_;  // normals disagree (crease, inconsistent neighbours): flat
     }
-    if (flip[i]) n = -n;
     const double lambert = std::max(0.0, OpenMesh::dot(n, light));
     const double shade = params.ambient + params.diffuse * lambert;
     double c[3];
