@@ -1,0 +1,212 @@
+// bench_pipeline: time and peak memory of every stage of the skeleton
+// pipeline (load, cap, curvature, Morse function, Reeb graph with contour
+// summaries, skeleton) and end to end, on meshes given on the command line.
+//
+//   bench_pipeline [--repeats R] [--json OUT.json] MESH...
+//   bench_pipeline --generate humanoid:10000,100000,1000000,4000000 --dir DIR ...
+//
+// With --generate, humanoids of about the given triangle counts are
+// generated (reeb::shapes), written to DIR as OFF and then measured like any
+// other file, so "load" is a real file load. Prints one Markdown row per mesh
+// and writes every figure as JSON. Times are medians over R runs (R defaults
+// to 5, 3 above 1M triangles, 1 above 3M); peak memory is the process's peak
+// resident set during the stage (VmHWM, reset before each stage).
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "reeb/mesh/attributes.h"
+#include "reeb/mesh/cap.h"
+#include "reeb/mesh/curvature.h"
+#include "reeb/mesh/io.h"
+#include "reeb/morse/morse.h"
+#include "reeb/reebgraph/reeb_graph.h"
+#include "reeb/shapes/shapes.h"
+#include "reeb/skeleton/skeleton.h"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+void reset_peak_rss() {
+  std::ofstream clear("/proc/self/clear_refs");
+  clear << "5";
+}
+
+double peak_rss_mb() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return 0;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct StageStats {
+  std::vector<double> seconds;
+  double peak_mb = 0;
+};
+
+/// Runs the staged pipeline once, adding each stage's time to `stats`.
+void run_once(const std::string& path, std::map<std::string, StageStats>& stats,
+              std::map<std::string, std::vector<double>>& morse_steps, std::size_t& faces) {
+  auto stage = [&](const std::string& name, const std::function<void()>& fn) {
+    reset_peak_rss();
+    auto t0 = Clock::now();
+    fn();
+    stats[name].seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    stats[name].peak_mb = std::max(stats[name].peak_mb, peak_rss_mb());
+  };
+  reeb::Mesh mesh;
+  reeb::morse::MorseResult morse;
+  reeb::reebgraph::ReebGraph graph;
+  std::vector<double> index;
+  stage("load", [&] { mesh = reeb::load_mesh(path); });
+  faces = mesh.n_faces();
+  stage("cap", [&] { reeb::cap_boundaries(mesh); });
+  stage("curvature", [&] {
+    reeb::compute_curvature(mesh);
+    auto ci = reeb::require(mesh, reeb::attr::curvature_index);
+    index.resize(mesh.n_vertices());
+    for (auto v : mesh.vertices()) index[v.idx()] = ci[v];
+  });
+  stage("morse", [&] { morse = reeb::morse::compute_morse_function(mesh); });
+  morse_steps["diameter"].push_back(morse.timings.diameter);
+  morse_steps["extrema"].push_back(morse.timings.extrema);
+  morse_steps["intersection"].push_back(morse.timings.intersection);
+  morse_steps["initial"].push_back(morse.timings.initial);
+  morse_steps["flood"].push_back(morse.timings.flood);
+  stage("reeb", [&] {
+    reeb::reebgraph::ReebParams rp;
+    rp.fields = {&index};
+    graph = reeb::reebgraph::compute_reeb_graph(mesh, morse.f, rp);
+  });
+  stage("skeleton", [&] { reeb::skeleton::compute_skeleton(mesh, graph); });
+
+  // End to end through the public one-call pipeline, load included.
+  stage("end_to_end", [&] {
+    reeb::Mesh m = reeb::load_mesh(path);
+    reeb::skeleton::extract_skeleton(m);
+  });
+}
+
+int target_resolution(reeb::shapes::Kind kind, double triangles) {
+  // Triangle count grows as resolution^2: calibrate once at a small size.
+  reeb::shapes::ShapeParams p;
+  p.kind = kind;
+  p.resolution = std::max(40, reeb::shapes::min_resolution(p));
+  const double t0 = static_cast<double>(reeb::shapes::generate_shape(p).mesh.n_faces());
+  return static_cast<int>(std::lround(p.resolution * std::sqrt(triangles / t0)));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int repeats = 0;
+  std::string json_out, gen_spec, dir = "bench-meshes";
+  std::vector<std::string> meshes;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "bench_pipeline: " << a << " needs a value\n";
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--repeats") repeats = std::stoi(next());
+    else if (a == "--json") json_out = next();
+    else if (a == "--generate") gen_spec = next();
+    else if (a == "--dir") dir = next();
+    else if (a == "--help" || a == "-h") {
+      std::cout << "usage: bench_pipeline [--repeats R] [--json OUT] [--generate KIND:N1,N2,... --dir DIR] MESH...\n";
+      return 0;
+    } else meshes.push_back(a);
+  }
+
+  json results = json::array();
+  std::vector<std::string> generated;
+  if (!gen_spec.empty()) {
+    const auto colon = gen_spec.find(':');
+    const auto kind = reeb::shapes::parse_kind(gen_spec.substr(0, colon));
+    fs::create_directories(dir);
+    std::stringstream ss(gen_spec.substr(colon + 1));
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      const double target = std::stod(item);
+      reeb::shapes::ShapeParams p;
+      p.kind = kind;
+      p.resolution = target_resolution(kind, target);
+      auto t0 = Clock::now();
+      auto shape = reeb::shapes::generate_shape(p);
+      const double gen_s = std::chrono::duration<double>(Clock::now() - t0).count();
+      const std::string path = (fs::path(dir) / (gen_spec.substr(0, colon) + "_" + item + ".off")).string();
+      reeb::save_mesh(shape.mesh, path);
+      std::cerr << "generated " << path << ": " << shape.mesh.n_faces() << " triangles in " << gen_s << " s\n";
+      generated.push_back(path);
+    }
+    meshes.insert(meshes.begin(), generated.begin(), generated.end());
+  }
+
+  std::printf("| mesh | triangles | load | cap | curvature | morse | reeb | skeleton | end to end | Mtri/s (e2e) | peak MB |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const auto& path : meshes) {
+    std::map<std::string, StageStats> stats;
+    std::map<std::string, std::vector<double>> morse_steps;
+    std::size_t faces = 0;
+    try {
+      run_once(path, stats, morse_steps, faces);  // also warms the file cache
+      int r = repeats > 0 ? repeats : (faces > 3000000 ? 1 : faces > 1000000 ? 3 : 5);
+      stats.clear();
+      morse_steps.clear();
+      for (int k = 0; k < r; ++k) run_once(path, stats, morse_steps, faces);
+    } catch (const std::exception& e) {
+      std::cerr << "bench_pipeline: " << path << ": " << e.what() << '\n';
+      continue;
+    }
+    json row;
+    row["mesh"] = path;
+    row["generated"] = std::find(generated.begin(), generated.end(), path) != generated.end();
+    row["triangles"] = faces;
+    double peak = 0;
+    for (auto& [name, s] : stats) {
+      row["stages"][name] = {{"median_s", median(s.seconds)}, {"runs", s.seconds.size()}, {"peak_rss_mb", s.peak_mb}};
+      peak = std::max(peak, s.peak_mb);
+    }
+    for (auto& [name, s] : morse_steps) row["morse_steps"][name] = median(s);
+    row["peak_rss_mb"] = peak;
+    const double e2e = median(stats["end_to_end"].seconds);
+    row["triangles_per_second"] = faces / e2e;
+    results.push_back(row);
+    auto ms = [&](const char* s) { return 1000.0 * median(stats[s].seconds); };
+    std::printf("| %s | %zu | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.2f | %.0f |\n",
+                fs::path(path).filename().c_str(), faces, ms("load"), ms("cap"), ms("curvature"), ms("morse"),
+                ms("reeb"), ms("skeleton"), ms("end_to_end"), faces / e2e / 1e6, peak);
+    std::fflush(stdout);
+  }
+  if (!json_out.empty()) {
+    std::ofstream out(json_out);
+    out << results.dump(2) << '\n';
+  }
+  return 0;
+}
