@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "reeb/mesh/attributes.h"
+#include "reeb/mesh/cap.h"
 #include "reeb/mesh/errors.h"
 #include "reeb/mesh/io.h"
 #include "reeb/morse/morse.h"
@@ -256,6 +257,7 @@ ShapeSignature compute_signature(Mesh& mesh, const SignatureParams& params) {
 ShapeSignature compute_signature_file(const std::string& path, const SignatureParams& params) {
   Mesh mesh = load_mesh(path);
   try {
+    cap_boundaries(mesh);  // holes are closed for the analysis (SPEC.md §2)
     return compute_signature(mesh, params);
   } catch (const InvalidInputError& e) {
     throw InvalidInputError(path + ": " + e.what());

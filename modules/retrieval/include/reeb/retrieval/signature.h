@@ -74,7 +74,8 @@ ShapeSignature signature_from_graph(Mesh& mesh, const reebgraph::ReebGraph& grap
 /// publish. Throws InvalidInputError for meshes they refuse.
 ShapeSignature compute_signature(Mesh& mesh, const SignatureParams& params = {});
 
-/// load_mesh(path) then compute_signature(); errors name the file.
+/// load_mesh(path), cap_boundaries() (holes closed by fans), then
+/// compute_signature(); errors name the file.
 ShapeSignature compute_signature_file(const std::string& path, const SignatureParams& params = {});
 
 /// Reeb patterns of a dual graph (Def. 89) and their structural signatures:
