@@ -87,7 +87,8 @@ json check_eq73(const std::string& data) {
       for (auto& c : checks)
         if (!c.holds)
           bad.push_back({{"root", c.root}, {"n_disk", c.n_disk}, {"n_annulus", c.n_annulus},
-                         {"surface_genus", c.surface_genus}, {"boundary_loops", c.boundary_loops}});
+                         {"surface_genus", c.surface_genus}, {"boundary_loops", c.boundary_loops},
+                         {"loop_edges", c.loop_edges}, {"pinches", c.pinched_vertices}});
       row["charts"] = sig.charts.size();
       row["loops"] = sig.loops;
       row["patterns"] = checks.size();

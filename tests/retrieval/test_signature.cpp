@@ -6,6 +6,7 @@
 
 #include "reeb/mesh/attributes.h"
 #include "reeb/mesh/errors.h"
+#include "reeb/retrieval/index.h"
 #include "reeb/retrieval/signature.h"
 #include "reeb/retrieval/similarity.h"
 #include "test_support.h"
@@ -234,4 +235,70 @@ TEST_CASE("partial similarity of hand-made dual graphs", "[retrieval][similarity
     CHECK_THROWS_AS(partial_similarity(hand, other), InvalidInputError);
     CHECK(partial_similarity(hand, ShapeSignature()).score == 0);
   }
+}
+
+#include "reeb/mesh/cap.h"
+#include "reeb/mesh/io.h"
+#include "reeb/morse/morse.h"
+
+namespace {
+// eq. 7.3 on every pattern, with the genus of the pattern's sub-graph; and the
+// genus of the pattern's faces (V - E + F, boundary loops) where those faces
+// form a surface with a single boundary. Returns (patterns, single-boundary face sets).
+std::pair<int, int> check_eq73_on(const std::string& path) {
+  INFO(path);
+  Mesh mesh = load_mesh(path);
+  cap_boundaries(mesh);
+  morse::compute_morse_function(mesh);
+  auto graph = reebgraph::compute_reeb_graph(mesh);
+  SignatureParams sp;
+  sp.d2 = false;
+  auto sig = signature_from_graph(mesh, graph, sp);
+  REQUIRE(sig.charts.size() == graph.arcs.size());
+  for (auto& c : sig.charts)
+    for (float x : c.stretch) CHECK(std::isfinite(x));
+  auto checks = check_structural_signatures(mesh, graph, sig);
+  REQUIRE(checks.size() == sig.patterns.size());
+  int single = 0;
+  for (std::size_t i = 0; i < checks.size(); ++i) {
+    const auto& p = sig.patterns[i];
+    INFO("pattern rooted at chart " << checks[i].root << ": n_D " << checks[i].n_disk << ", n_A "
+                                    << checks[i].n_annulus << ", graph genus " << p.graph_genus << ", surface genus "
+                                    << checks[i].surface_genus << ", boundary loops " << checks[i].boundary_loops);
+    CHECK(p.graph_genus >= 0);
+    CHECK(p.n_disk == p.n_annulus + 1 - 3 * p.graph_genus);
+    if (checks[i].boundary_loops == 1) {
+      ++single;
+      CHECK(checks[i].holds);
+      CHECK(checks[i].surface_genus == p.graph_genus);
+    }
+  }
+  return {static_cast<int>(checks.size()), single};
+}
+}  // namespace
+
+TEST_CASE("eq. 7.3 holds on every Reeb pattern of the small CGAL meshes", "[retrieval][signature][data]") {
+  REEB_REQUIRE_SHARED_DATA(data);
+  int patterns = 0, single = 0;
+  for (const char* name : {"hand.off", "eight.off", "cactus.off", "elk.off", "double-torus-example.off"}) {
+    auto [p, s] = check_eq73_on(data + "/cgal/" + name);
+    patterns += p;
+    single += s;
+  }
+  CHECK(patterns > 0);
+  // Known limitation of the chart faces (docs/retrieval.md): a few face sets have extra boundary loops.
+  CHECK(single >= patterns - 1);
+}
+
+TEST_CASE("eq. 7.3 holds on every Reeb pattern of every mesh in ../shared/data", "[retrieval][signature][data][slow]") {
+  REEB_REQUIRE_SHARED_DATA(data);
+  auto files = retrieval::collect_mesh_files({data + "/cgal", data + "/psb/off"});
+  int patterns = 0, single = 0;
+  for (auto& f : files) {
+    auto [p, s] = check_eq73_on(f);
+    patterns += p;
+    single += s;
+  }
+  WARN(single << " of " << patterns << " pattern face sets have a single boundary loop");
+  CHECK(single >= 0.85 * patterns);
 }

@@ -288,8 +288,12 @@ std::vector<PatternCheck> check_structural_signatures(const Mesh& mesh, const re
     for (int c : p.charts)
       for (int f : chart_faces[static_cast<std::size_t>(c)]) fmark[static_cast<std::size_t>(f)] = stamp;
     long V = 0, E = 0, F = 0;
-    std::unordered_map<int, int> boundary_next;  // boundary half-edge from -> to (a manifold boundary is a set of cycles)
-    std::vector<int> boundary_vertices;
+    std::vector<HalfedgeHandle> boundary;  // half-edges whose face is in the set and whose opposite is not
+    std::unordered_map<int, int> outgoing;  // boundary vertex -> boundary half-edges leaving it
+    auto in_set = [&](HalfedgeHandle h) {
+      auto f = mesh.face_handle(h);
+      return f.is_valid() && fmark[static_cast<std::size_t>(f.idx())] == stamp;
+    };
     for (int c : p.charts)
       for (int fi : chart_faces[static_cast<std::size_t>(c)]) {
         FaceHandle f(fi);
@@ -300,33 +304,40 @@ std::vector<PatternCheck> check_structural_signatures(const Mesh& mesh, const re
             vmark[static_cast<std::size_t>(a)] = stamp;
             ++V;
           }
-          auto opp = mesh.face_handle(mesh.opposite_halfedge_handle(h));
-          bool inside = opp.is_valid() && fmark[static_cast<std::size_t>(opp.idx())] == stamp;
-          if (!inside) {
+          if (!in_set(mesh.opposite_halfedge_handle(h))) {
             ++E;  // boundary edge, counted once
-            boundary_next[a] = b;
-            boundary_vertices.push_back(a);
+            boundary.push_back(h);
+            ++outgoing[a];
           } else if (a < b) {
             ++E;  // interior edge, counted from one side
           }
         }
       }
-    // Boundary loops: follow the cycles.
-    int loops = 0;
+    // Boundary loops by walking the boundary half-edges around their end vertex inside the set,
+    // so that a vertex where the boundary touches itself (a pinch) is split, as on the manifold
+    // obtained by cutting the pinch.
+    int loops = 0, pinches = 0;
+    for (auto& [v, n] : outgoing) {
+      (void)v;
+      if (n > 1) pinches += n - 1;
+    }
     std::unordered_map<int, bool> seen;
-    for (int v : boundary_vertices) {
-      if (seen[v]) continue;
+    for (auto h0 : boundary) {
+      if (seen[h0.idx()]) continue;
       ++loops;
-      int w = v;
-      while (!seen[w]) {
-        seen[w] = true;
-        auto it = boundary_next.find(w);
-        if (it == boundary_next.end()) break;
-        w = it->second;
+      chk.loop_edges.push_back(0);
+      auto h = h0;
+      for (std::size_t guard = 0; !seen[h.idx()] && guard <= boundary.size(); ++guard) {
+        seen[h.idx()] = true;
+        ++chk.loop_edges.back();
+        auto n = mesh.next_halfedge_handle(h);
+        while (in_set(mesh.opposite_halfedge_handle(n))) n = mesh.next_halfedge_handle(mesh.opposite_halfedge_handle(n));
+        h = n;
       }
     }
-    long chi = V - E + F;
+    long chi = (V + pinches) - E + F;
     chk.boundary_loops = loops;
+    chk.pinched_vertices = pinches;
     long twice_g = 2 - chi - loops;
     chk.surface_genus = static_cast<int>(twice_g / 2);
     chk.holds = loops == 1 && twice_g % 2 == 0 && p.n_disk == p.n_annulus + 1 - 3 * chk.surface_genus;

@@ -92,7 +92,9 @@ struct PatternCheck {
   int root = -1;
   int n_disk = 0, n_annulus = 0;
   int surface_genus = 0;   ///< from V - E + F of the pattern's faces and their boundary loops
-  int boundary_loops = 0;  ///< boundary loops of the pattern's faces (1 expected)
+  int boundary_loops = 0;  ///< boundary loops of the pattern's faces (1 expected), pinches cut
+  std::vector<int> loop_edges;  ///< edges of each boundary loop
+  int pinched_vertices = 0;  ///< extra copies of boundary vertices where the boundary touches itself
   bool holds = false;      ///< n_D == n_A + 1 - 3 g and boundary_loops == 1
 };
 
