@@ -88,6 +88,10 @@ inline constexpr FaceAttribute<int> face_component{"mesh:face_component"};
 inline constexpr VertexAttribute<int> original_vertex{"mesh:original_vertex"};
 inline constexpr FaceAttribute<int> original_face{"mesh:original_face"};
 
+// ---- shapes ----------------------------------------------------------------
+/// Generated shapes: id of the body part that produced each face (index into GroundTruth::part_names).
+inline constexpr FaceAttribute<int> shape_part{"shapes:part"};
+
 // ---- morse -----------------------------------------------------------------
 /// Initial function f_I = 1 - normalized geodesic distance to the nearest feature (eq. 5.6-5.7).
 inline constexpr VertexAttribute<double> morse_f_initial{"morse:f_initial"};
