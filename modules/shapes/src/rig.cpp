@@ -271,7 +271,7 @@ void build_hand(Rig& rig) {
     Vec3 dir = Vec3(std::cos(deg(42)), std::sin(deg(42)), 0.3).normalized();
     Vec3 hinge = OpenMesh::cross(dir, palm_normal).normalized();
     Chain ch{"thumb", {}, 1.12};
-    Vec3 p(0.3, 0.2, 0.03);
+    Vec3 p(0.28, 0.36, 0.03);
     ch.j[0] = b.joint("thumb_cmc", wrist, p, 1.0, hinge, -0.1);
     p += dir * 0.36;
     ch.j[1] = b.joint("thumb_mcp", ch.j[0], p, 1.0, hinge);
@@ -283,7 +283,7 @@ void build_hand(Rig& rig) {
     chains.push_back(ch);
   }
   int stump = b.blob("wrist", forearm, {forearm, wrist},
-                     {ellipsoid(Vec3(0, -0.3, 0), Vec3(0.3, 0.42, 0.17)), ellipsoid(Vec3(0, 0.05, 0), Vec3(0.33, 0.2, 0.15))});
+                     {ellipsoid(Vec3(0, -0.3, 0), Vec3(0.24, 0.42, 0.14)), ellipsoid(Vec3(0, 0.03, 0), Vec3(0.3, 0.17, 0.13))});
   b.tip("wrist_end", stump, Vec3(0, -0.72, 0));
   b.blob("palm", wrist, palm_touches, {ellipsoid(Vec3(0, 0.45, 0), Vec3(0.44, 0.5, 0.15))});
   for (const Chain& ch : chains) {
@@ -417,8 +417,9 @@ struct Ring {
 
 std::vector<Ring> part_rings(const Rig& rig, const std::vector<Prim>& prims, int part) {
   std::vector<Ring> rings;
-  for (int pi : rig.parts[part].prims) {
-    const Prim& p = prims[pi];
+  const auto& ids = rig.parts[part].prims;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    const Prim& p = prims[ids[k]];
     if (p.type == PrimType::round_cone) {
       Vec3 axis = p.b - p.a;
       Vec3 n = axis.normalized(), e1(0, 0, 0), e2(0, 0, 0);
@@ -433,8 +434,9 @@ std::vector<Ring> part_rings(const Rig& rig, const std::vector<Prim>& prims, int
           double phi = 2 * kPi * a / na;
           ring.points.push_back(ring.center + (e1 * std::cos(phi) + e2 * std::sin(phi)) * r);
         }
-        if (i == nt) ring.points.push_back(p.b + n * p.r2);
-        if (i == 0) ring.points.push_back(p.a - n * p.r1);
+        // end caps only at the ends of the limb, not between its cones
+        if (i == nt && k + 1 == ids.size()) ring.points.push_back(p.b + n * p.r2);
+        if (i == 0 && k == 0) ring.points.push_back(p.a - n * p.r1);
         rings.push_back(std::move(ring));
       }
     } else {
@@ -639,7 +641,9 @@ Pose choose_pose(const Rig& rig, const ShapeParams& params, bool force_random, s
         found = true;
       }
     }
-    // not found after 400 tries: keep the rest pose (plus explicit rotations)
+    if (!found)
+      throw ComputationError("shapes: no collision-free random pose found for " + rig.kind + " (seed " +
+                             std::to_string(random_seed) + ")");
   }
   if (!pose.explicit_.empty()) {
     auto xf = joint_transforms(rig, pose, 1.0);
