@@ -4,6 +4,7 @@
 #include <ctime>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <string>
 
@@ -119,6 +120,9 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
   if (!(params.persistence >= 0 && params.persistence <= 1))
     throw InvalidInputError("compute_morse_function: persistence must be in [0, 1] (got " +
                             std::to_string(params.persistence) + ")");
+  if (!(params.witness >= 0 && params.witness <= 1))
+    throw InvalidInputError("compute_morse_function: witness must be in [0, 1] (got " +
+                            std::to_string(params.witness) + ")");
   if (mesh.n_faces() == 0) throw InvalidInputError("compute_morse_function: the mesh has no faces");
 
   MorseResult res;
@@ -128,6 +132,13 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
   geodesics::GeodesicParams gp;
   gp.method = params.method;
   geodesics::GeodesicSolver solver(mesh, gp);
+  std::unique_ptr<geodesics::GeodesicSolver> initial_solver;  // custom f_I metric (segmentation, eq. 8.1)
+  if (params.initial_edge_length) {
+    geodesics::GeodesicParams ip;
+    ip.edge_length = params.initial_edge_length;
+    initial_solver = std::make_unique<geodesics::GeodesicSolver>(mesh, ip);
+  }
+  geodesics::GeodesicSolver& fi_solver = initial_solver ? *initial_solver : solver;
   res.timings.setup = clock.lap();
 
   report_progress(params.progress, "morse: diameter", 0);
@@ -148,7 +159,7 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
     // F1, F2: extrema of f1, f2, persistence-filtered.
     Stopwatch step;
     for (std::size_t i = 0; i < verts.size(); ++i) local[verts[i]] = static_cast<int>(i);
-    std::vector<int> F[2];
+    std::vector<int> F[2], W[2];  // candidates (persistent extrema) and witnesses
     int found[2] = {0, 0};
     const std::vector<double>* fields[2] = {&dr.f1, &dr.f2};
     for (int i = 0; i < 2; ++i) {
@@ -156,8 +167,11 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
       sweep(solver, *fields[i], verts, local, true, ext);
       sweep(solver, *fields[i], verts, local, false, ext);
       found[i] = static_cast<int>(ext.size());
-      for (const auto& e : ext)
+      for (const auto& e : ext) {
         if (params.persistence == 0 || e.persistence > params.persistence * diam) F[i].push_back(e.vertex);
+        if (params.persistence == 0 || e.persistence > params.witness * params.persistence * diam)
+          W[i].push_back(e.vertex);
+      }
     }
     cm.f1_extrema = found[0];
     cm.f2_extrema = found[1];
@@ -169,7 +183,7 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
     const double r = params.epsilon * diam;
     std::vector<char>* near[2] = {&near1, &near2};
     for (int i = 0; i < 2; ++i) {
-      solver.solve(F[i], r);
+      solver.solve(W[i], r);
       for (int v : solver.reached())
         if (solver.distances()[v] < r || diam == 0) (*near[i])[v] = 1;
     }
@@ -195,10 +209,10 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
     res.timings.intersection += step.lap();
 
     // f_I = 1 - δ_n(·, nearest feature) (eq. 5.6-5.7), normalized by the component's maximum.
-    solver.solve(cm.features, kInf);
+    fi_solver.solve(cm.features, kInf);
     double dmax = 0;
-    for (int v : verts) dmax = std::max(dmax, solver.distances()[v]);
-    for (int v : verts) res.f_initial[v] = dmax > 0 ? 1.0 - solver.distances()[v] / dmax : 1.0;
+    for (int v : verts) dmax = std::max(dmax, fi_solver.distances()[v]);
+    for (int v : verts) res.f_initial[v] = dmax > 0 ? 1.0 - fi_solver.distances()[v] / dmax : 1.0;
     res.timings.initial += step.lap();
 
     for (int v : cm.features) res.features.push_back(VertexHandle(v));

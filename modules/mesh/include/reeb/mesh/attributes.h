@@ -88,6 +88,10 @@ inline constexpr FaceAttribute<int> face_component{"mesh:face_component"};
 inline constexpr VertexAttribute<int> original_vertex{"mesh:original_vertex"};
 inline constexpr FaceAttribute<int> original_face{"mesh:original_face"};
 
+// ---- shapes ----------------------------------------------------------------
+/// Generated shapes: id of the body part that produced each face (index into GroundTruth::part_names).
+inline constexpr FaceAttribute<int> shape_part{"shapes:part"};
+
 // ---- morse -----------------------------------------------------------------
 /// Initial function f_I = 1 - normalized geodesic distance to the nearest feature (eq. 5.6-5.7).
 inline constexpr VertexAttribute<double> morse_f_initial{"morse:f_initial"};
@@ -113,6 +117,14 @@ inline constexpr FaceAttribute<int> reeb_chart{"reebgraph:chart"};
 // ---- skeleton --------------------------------------------------------------
 /// Bone of each vertex.
 inline constexpr VertexAttribute<int> skeleton_bone{"skeleton:bone"};
+
+// ---- segmentation ----------------------------------------------------------
+/// Node of the simplified segmentation abstract graph of each face (§8.2.2).
+inline constexpr FaceAttribute<int> segment_node{"segmentation:node"};
+/// Segment of each face at the coarsest / finest level of the hierarchy (§8.2.3).
+/// Every level k is also published as "segmentation:level_<k>" (int, coarsest = 0).
+inline constexpr FaceAttribute<int> segment_coarsest{"segmentation:coarsest"};
+inline constexpr FaceAttribute<int> segment_finest{"segmentation:finest"};
 
 }  // namespace attr
 }  // namespace reeb
