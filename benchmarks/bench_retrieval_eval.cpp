@@ -230,7 +230,7 @@ int main(int argc, char** argv) {
 
   // C + D. Collection of `collection` shapes: query time and the partial-matching benchmark.
 #ifdef REEB_HAVE_SHAPES
-  {
+  if (collection > 0) {
     using shapes::Kind;
     const std::vector<Kind> kinds = {Kind::humanoid, Kind::hand, Kind::quadruped, Kind::star, Kind::torus};
     double gen_seconds = 0;
@@ -284,7 +284,39 @@ int main(int argc, char** argv) {
                   sigs.size(), match_times[match_times.size() / 2], match_times.back(), qsec / 9);
     }
     cj["query_signature_seconds_mean"] = qsec / 9;
-    if (!curves["reeb"].empty()) {
+    // The same collection in a SQLite index: load + deserialise + rank, as `reebtool query` does.
+    {
+      std::string db = (fs::temp_directory_path() / ("bench_retrieval_c_" + std::to_string(::getpid()) + ".sqlite")).string();
+      {
+        ShapeIndex index(db);
+        for (std::size_t i = 0; i < sigs.size(); ++i) {
+          IndexEntry e;
+          e.path = "generated/" + std::to_string(i);
+          e.hash = "0";
+          e.format_version = kSignatureFormatVersion;
+          e.signature = serialize(sigs[i]);
+          index.put(e);
+        }
+      }
+      std::vector<double> full;
+      for (auto& q : queries) {
+        if (!q.ok) continue;
+        auto t0 = Clock::now();
+        ShapeIndex index(db, ShapeIndex::Mode::read_only);
+        auto loaded = load_signatures(index);
+        auto ranked = rank(q.sig, loaded.signatures, Method::reeb);
+        full.push_back(seconds_since(t0));
+      }
+      for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(db + suffix);
+      std::sort(full.begin(), full.end());
+      if (!full.empty()) {
+        cj["query_open_load_rank_seconds_median"] = full[full.size() / 2];
+        cj["query_open_load_rank_seconds_max"] = full.back();
+        std::printf("query through the index (open + integrity check + load %zu blobs + rank): median %.4f s, max %.4f s\n",
+                    sigs.size(), full[full.size() / 2], full.back());
+      }
+    }
+    if (!curves["reeb"].empty() && !sigs.empty()) {
       auto reeb_curve = mean_curve(curves["reeb"]), d2_curve = mean_curve(curves["d2"]);
       double gain = ndcg_gain(reeb_curve, d2_curve);
       cj["ndcg_reeb"] = reeb_curve;

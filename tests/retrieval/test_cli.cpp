@@ -14,6 +14,7 @@
 
 #include "reeb/mesh/io.h"
 #include "reeb/retrieval/index.h"
+#include "reeb_available.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -40,6 +41,7 @@ std::vector<std::string> write_collection(const std::string& dir) {
 }  // namespace
 
 TEST_CASE("reebtool index, query and evalret on a small collection", "[retrieval][cli]") {
+  REEB_REQUIRE_REEBGRAPH();
   std::string dir = test::scratch_dir("ret_cli");
   fs::create_directories(dir + "/meshes");
   auto files = write_collection(dir + "/meshes");
@@ -125,6 +127,7 @@ TEST_CASE("reebtool retrieval commands report bad input clearly", "[retrieval][c
 #ifdef REEBTOOL_PATH
 TEST_CASE("reebtool index killed with SIGKILL resumes to a complete index", "[retrieval][cli][slow]") {
   REEB_REQUIRE_SHARED_DATA(data);
+  REEB_REQUIRE_REEBGRAPH();
   std::string dir = test::scratch_dir("ret_cli_kill");
   std::string db = dir + "/index.sqlite";
   std::string psb = data + "/psb/off";

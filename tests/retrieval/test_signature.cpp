@@ -240,6 +240,7 @@ TEST_CASE("partial similarity of hand-made dual graphs", "[retrieval][similarity
 #include "reeb/mesh/cap.h"
 #include "reeb/mesh/io.h"
 #include "reeb/morse/morse.h"
+#include "reeb_available.h"
 
 namespace {
 // eq. 7.3 on every pattern, with the genus of the pattern's sub-graph; and the
@@ -279,6 +280,7 @@ std::pair<int, int> check_eq73_on(const std::string& path) {
 
 TEST_CASE("eq. 7.3 holds on every Reeb pattern of the small CGAL meshes", "[retrieval][signature][data]") {
   REEB_REQUIRE_SHARED_DATA(data);
+  REEB_REQUIRE_REEBGRAPH();
   int patterns = 0, single = 0;
   for (const char* name : {"hand.off", "eight.off", "cactus.off", "elk.off", "double-torus-example.off"}) {
     auto [p, s] = check_eq73_on(data + "/cgal/" + name);
@@ -292,6 +294,7 @@ TEST_CASE("eq. 7.3 holds on every Reeb pattern of the small CGAL meshes", "[retr
 
 TEST_CASE("eq. 7.3 holds on every Reeb pattern of every mesh in ../shared/data", "[retrieval][signature][data][slow]") {
   REEB_REQUIRE_SHARED_DATA(data);
+  REEB_REQUIRE_REEBGRAPH();
   auto files = retrieval::collect_mesh_files({data + "/cgal", data + "/psb/off"});
   int patterns = 0, single = 0;
   for (auto& f : files) {
