@@ -69,8 +69,15 @@ struct MorseParams {
   /// τ: an extremum of f1 / f2 takes part in the intersection only when its persistence exceeds
   /// τ · diameter (SPEC.md §3 "robustness"); 0 = the thesis' literal method. Default from measurements (docs/morse.md).
   double persistence = 0.05;
+  /// Witness threshold, as a fraction of τ: a candidate (an extremum of f1 or f2 above τ) is kept when
+  /// extrema of f1 and of f2 above witness · τ lie within ε of it. 1 = both sides filtered alike.
+  double witness = 1.0;
   /// Geodesic method used for f0, f1, f2, the intersection and f_I.
   geodesics::Method method = geodesics::Method::fast_marching;
+  /// Edge metric of the f_I search only (eq. 5.6), e.g. the curvature-weighted metric of
+  /// eq. 8.1 that the segmentation uses for f_δκ (§8.2.2); features are still found with
+  /// `method`. Empty = f_I uses the same geodesics as the other steps.
+  geodesics::EdgeLength initial_edge_length;
   /// Progress callback (stage name, fraction).
   ProgressCallback progress;
 };
