@@ -1,6 +1,7 @@
 #include "reeb/shapes/shapes.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -18,6 +19,7 @@ namespace {
 
 const char* const kKindNames[] = {"sphere", "ellipsoid", "torus", "genus", "star", "hand", "humanoid", "quadruped"};
 constexpr int kMaxResolution = 3000;
+constexpr int kMinResolution = 6;  // below this even a sphere is a crude polyhedron
 
 void check_params(const ShapeParams& p) {
   if (p.kind == Kind::star && (p.arms < 2 || p.arms > 12))
@@ -34,7 +36,7 @@ void check_params(const ShapeParams& p) {
 }
 
 int resolution_of(const ShapeParams& p, const Rig& rig) {
-  int min_res = std::max(8, static_cast<int>(std::ceil(rig.extent / rig.h_max)));
+  int min_res = std::max(kMinResolution, static_cast<int>(std::ceil(rig.extent / rig.h_max)));
   if (p.resolution == 0) return std::max(min_res, default_resolution(p.kind));
   if (p.resolution < min_res)
     throw InvalidInputError("shapes: resolution " + std::to_string(p.resolution) + " is too low for " + rig.kind +
@@ -54,8 +56,23 @@ void build_mesh(const PolygonizeResult& poly, Mesh& mesh) {
   }
 }
 
+/// The three edge-neighbours of every face (-1 across a boundary), copied
+/// out of OpenMesh once so that the sweeps below run on a flat array.
+std::vector<std::array<int, 3>> face_neighbours(const Mesh& mesh) {
+  std::vector<std::array<int, 3>> adj(mesh.n_faces());
+  for (auto fh : mesh.faces()) {
+    int k = 0;
+    for (auto h : mesh.fh_range(fh)) {
+      auto g = mesh.opposite_face_handle(h);
+      adj[fh.idx()][k++] = g.is_valid() ? g.idx() : -1;
+    }
+  }
+  return adj;
+}
+
 /// Throws ComputationError unless the mesh is closed, has one component and the genus `genus`.
-void verify_topology(const Mesh& mesh, int genus, const std::string& kind) {
+void verify_topology(const Mesh& mesh, const std::vector<std::array<int, 3>>& adj, int genus,
+                     const std::string& kind) {
   for (auto vh : mesh.vertices())
     if (mesh.is_boundary(vh) || mesh.is_isolated(vh))
       throw ComputationError("shapes: " + kind + " mesh is not closed (bug)");
@@ -68,12 +85,12 @@ void verify_topology(const Mesh& mesh, int genus, const std::string& kind) {
     seen[f0] = 1;
     stack.push_back(static_cast<int>(f0));
     while (!stack.empty()) {
-      FaceHandle fh(stack.back());
+      int f = stack.back();
       stack.pop_back();
-      for (auto g : mesh.ff_range(fh))
-        if (!seen[g.idx()]) {
-          seen[g.idx()] = 1;
-          stack.push_back(g.idx());
+      for (int g : adj[f])
+        if (g >= 0 && !seen[g]) {
+          seen[g] = 1;
+          stack.push_back(g);
         }
     }
   }
@@ -87,8 +104,8 @@ void verify_topology(const Mesh& mesh, int genus, const std::string& kind) {
 
 /// Makes every part label one edge-connected patch: islands (all but the
 /// largest component of a label) join the largest neighbouring main patch.
-void make_parts_contiguous(const Mesh& mesh, std::vector<int>& label) {
-  const int nf = static_cast<int>(mesh.n_faces());
+void make_parts_contiguous(const std::vector<std::array<int, 3>>& adj, std::vector<int>& label) {
+  const int nf = static_cast<int>(adj.size());
   std::vector<int> comp(nf), stack;
   for (int pass = 0; pass < 1000; ++pass) {
     std::fill(comp.begin(), comp.end(), -1);
@@ -105,10 +122,10 @@ void make_parts_contiguous(const Mesh& mesh, std::vector<int>& label) {
         int f = stack.back();
         stack.pop_back();
         ++comp_size[c];
-        for (auto g : mesh.ff_range(FaceHandle(f)))
-          if (comp[g.idx()] < 0 && label[g.idx()] == label[f]) {
-            comp[g.idx()] = c;
-            stack.push_back(g.idx());
+        for (int g : adj[f])
+          if (g >= 0 && comp[g] < 0 && label[g] == label[f]) {
+            comp[g] = c;
+            stack.push_back(g);
           }
       }
     }
@@ -127,12 +144,11 @@ void make_parts_contiguous(const Mesh& mesh, std::vector<int>& label) {
     std::vector<std::vector<std::pair<int, int>>> votes(comp_size.size());
     for (int f = 0; f < nf; ++f) {
       if (is_main[comp[f]]) continue;
-      for (auto g : mesh.ff_range(FaceHandle(f))) {
-        int cg = comp[g.idx()];
-        if (!is_main[cg]) continue;
+      for (int g : adj[f]) {
+        if (g < 0 || !is_main[comp[g]]) continue;
         auto& v = votes[comp[f]];
-        auto it = std::find_if(v.begin(), v.end(), [&](const auto& e) { return e.first == label[g.idx()]; });
-        if (it == v.end()) v.push_back({label[g.idx()], 1});
+        auto it = std::find_if(v.begin(), v.end(), [&](const auto& e) { return e.first == label[g]; });
+        if (it == v.end()) v.push_back({label[g], 1});
         else ++it->second;
       }
     }
@@ -209,13 +225,12 @@ void mesh_rig(const Rig& rig, const std::vector<Prim>& prims, int resolution, Me
   PolygonizeResult poly = polygonize(prims, rig.blend, lo, hi, h, progress);
   report_progress(progress, "build mesh", 0.0);
   build_mesh(poly, mesh);
-  report_progress(progress, "built", 0.0);
   poly.vertices = {};
   poly.faces = {};
-  verify_topology(mesh, rig.genus, rig.kind);
-  report_progress(progress, "verified", 0.0);
+  std::vector<std::array<int, 3>> adj = face_neighbours(mesh);
+  verify_topology(mesh, adj, rig.genus, rig.kind);
   face_part = std::move(poly.face_part);
-  make_parts_contiguous(mesh, face_part);
+  make_parts_contiguous(adj, face_part);
   report_progress(progress, "build mesh", 1.0);
 }
 
@@ -263,7 +278,7 @@ int default_resolution(Kind kind) {
 int min_resolution(const ShapeParams& params) {
   check_params(params);
   Rig rig = build_rig(params);
-  return std::max(8, static_cast<int>(std::ceil(rig.extent / rig.h_max)));
+  return std::max(kMinResolution, static_cast<int>(std::ceil(rig.extent / rig.h_max)));
 }
 
 Shape generate_shape(const ShapeParams& params) {
