@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   };
   std::vector<Row> rows = {
       {Kind::sphere, {6, 16, 64, 128, 192}},
+      {Kind::ellipsoid, {8, 64, 265}},
       {Kind::torus, {10, 32, 128}},
       {Kind::genus, {96, 192}},
       {Kind::star, {70, 140, 280}},
@@ -32,7 +33,7 @@ int main(int argc, char** argv) {
   if (full) {
     rows[0].resolutions.push_back(270);
     rows[0].resolutions.push_back(380);
-    rows[5].resolutions.push_back(800);
+    rows[6].resolutions.push_back(800);
   }
   std::printf("| kind | resolution | vertices | triangles | triangles / N^2 | wall s | CPU s |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
