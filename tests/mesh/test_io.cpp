@@ -348,3 +348,35 @@ TEST_CASE("save rejects unknown extensions and unwritable paths", "[mesh][io]") 
   CHECK_THROWS_AS(save_mesh(t, scratch_dir("io_save") + "/x.xyz"), InvalidInputError);
   CHECK_THROWS_AS(save_mesh(t, "/nonexistent_dir_reeb/x.off"), InvalidInputError);
 }
+
+TEST_CASE("hostile headers are rejected cleanly", "[mesh][io]") {
+  const std::string dir = scratch_dir("io_hostile");
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"huge_counts.off", "OFF\n9223372036854775807 9223372036854775807 0\n0 0 0\n"},
+      {"negative_count.off", "OFF\n-3 1 0\n"},
+      {"huge_face.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n1000000000 0 1 2\n"},
+      {"two_coords.off", "OFF\n3 1 0\n0 0\n1 0 0\n0 1 0\n3 0 1 2\n"},
+      {"huge_coordinate.off", "OFF\n3 1 0\n1e300 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"},
+      {"overflow_coordinate.off", "OFF\n3 1 0\n1e999 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"},
+      {"huge_element.ply",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 4611686018427387904\nproperty double x\n"
+       "property double y\nproperty double z\nend_header\n"},
+      {"no_end_header.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"},
+      {"ascii_list_too_long.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n200 0 1 2\n"},
+      {"faces_only.obj", "f 1 2 3\n"},
+      {"index_zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"},
+      {"text.stl", "solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n"},
+      {"garbage.stl", "solid x\nhello world\n"},
+      {"short.om", "OM"},
+  };
+  for (const auto& [name, text] : files) {
+    INFO(name);
+    const std::string path = dir + "/" + name;
+    write_text(path, text);
+    CHECK_THROWS_AS(load_mesh(path), InvalidInputError);
+  }
+  CHECK(load_error(dir + "/huge_coordinate.off").find("beyond 1e150") != std::string::npos);
+  CHECK(load_error(dir + "/overflow_coordinate.off").find("non-finite") != std::string::npos);
+}

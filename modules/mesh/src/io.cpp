@@ -418,7 +418,7 @@ Soup parse_ply(const std::string& path, const std::string& data, std::string& fo
       if (is_face && p.list && (p.name == "vertex_indices" || p.name == "vertex_index")) iface = static_cast<int>(k);
     }
     if (format == 0) min_bytes = 2 * e.props.size();
-    if (min_bytes * e.count > r.remaining() + (format == 0 ? 1 : 0))
+    if (min_bytes > 0 && e.count > (r.remaining() + (format == 0 ? 1 : 0)) / min_bytes)
       fail(path, "truncated PLY: element '" + e.name + "' declares " + std::to_string(e.count) +
                      " items, more than the data can hold");
     if (is_vertex) {
@@ -564,6 +564,9 @@ std::string describe_point(const Vec3& p) {
   return os.str();
 }
 
+/// Larger coordinates overflow squared lengths and areas.
+constexpr double kMaxCoordinate = 1e150;
+
 struct Triangles {
   std::vector<std::array<int, 3>> t;
   std::vector<std::size_t> source;  // polygon of the file that gave each triangle
@@ -614,6 +617,9 @@ Triangles triangulate(const std::string& path, const Soup& s, LoadReport& rep) {
     for (int k = 0; k < 3; ++k)
       if (!std::isfinite(s.points[i][k]))
         fail(path, "vertex " + std::to_string(i) + " has a non-finite coordinate " + describe_point(s.points[i]));
+      else if (std::abs(s.points[i][k]) > kMaxCoordinate)
+        fail(path, "vertex " + std::to_string(i) + " has a coordinate beyond 1e150 " + describe_point(s.points[i]) +
+                       " (squared lengths would overflow)");
   if (s.declared_faces == 0 || s.n_polygons() == 0) fail(path, "no faces (the file declares none)");
   Triangles tr;
   tr.t.reserve(s.indices.size() >= 2 * s.n_polygons() ? s.indices.size() - 2 * s.n_polygons() : 0);
@@ -1035,6 +1041,8 @@ Mesh load_om(const std::string& path, const std::string& data, LoadReport& rep) 
     const Vec3& p = mesh.point(v);
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
       fail(path, "vertex " + std::to_string(v.idx()) + " has a non-finite coordinate " + describe_point(p));
+    if (std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])}) > kMaxCoordinate)
+      fail(path, "vertex " + std::to_string(v.idx()) + " has a coordinate beyond 1e150 " + describe_point(p));
   }
   // OpenMesh's reader stops quietly at the end of the data: a short read is a truncated file.
   if (mesh.n_faces() < nf || mesh.n_vertices() < nv)
