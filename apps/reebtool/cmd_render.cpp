@@ -22,6 +22,7 @@ struct Options {
   std::string output;
   std::string color_by = "none";
   std::vector<double> view;
+  std::vector<double> up;
   std::vector<int> size;
   std::string skeleton;
   bool flat = false;
@@ -82,6 +83,7 @@ REEBTOOL_COMMAND("render", "Render a mesh (and optionally its skeleton) to a PNG
   sub.add_option("--view", opts->view, "Direction from the object towards the camera, x,y,z (default 0.55,0.35,1)")
       ->delimiter(',')
       ->expected(3);
+  sub.add_option("--up", opts->up, "World direction shown upwards, x,y,z (default 0,1,0)")->delimiter(',')->expected(3);
   sub.add_option("--size", opts->size, "Image size W,H in pixels (default 800,800)")->delimiter(',')->expected(2);
   sub.add_option("--skeleton", opts->skeleton, "Skeleton JSON (from reebtool skeleton) drawn over the mesh");
   sub.add_flag("--flat", opts->flat, "Flat shading (one normal per face)");
@@ -98,6 +100,7 @@ REEBTOOL_COMMAND("render", "Render a mesh (and optionally its skeleton) to a PNG
       rp.height = opts->size[1];
     }
     if (!opts->view.empty()) rp.view = reeb::Vec3(opts->view[0], opts->view[1], opts->view[2]);
+    if (!opts->up.empty()) rp.up = reeb::Vec3(opts->up[0], opts->up[1], opts->up[2]);
     rp.smooth_shading = !opts->flat;
     rp.perspective = opts->perspective;
     rp.overlay_depth_test = !opts->xray;

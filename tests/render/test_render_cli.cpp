@@ -18,7 +18,7 @@ TEST_CASE("reebtool render writes a PNG of the requested size", "[render][cli]")
   for (const std::string color : {"none", "curvature_index", "mean_curvature", "component"}) {
     INFO(color);
     auto r = test::run_reebtool("render '" + dir + "/torus.off' -o '" + dir + "/t.png' --size 120,90 --color-by " +
-                                color + " --view 0,1,1 --skeleton '" + dir + "/skel.json'");
+                                color + " --view 0,1,1 --up 0,0,1 --skeleton '" + dir + "/skel.json'");
     REQUIRE(r.exit_code == 0);
     render::Image img = render::read_png(dir + "/t.png");
     CHECK(img.width == 120);
