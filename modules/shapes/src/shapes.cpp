@@ -310,9 +310,7 @@ std::vector<Shape> generate_animation(const ShapeParams& params, int frames) {
   int resolution = resolution_of(params, rig);
   bool no_pose = !params.random_pose && params.pose.empty();
   Pose pose = choose_pose(rig, params, no_pose, params.random_pose.value_or(params.seed));
-  // the whole path must keep the clearances too, otherwise the truth would lie
-  // about contact; frames in between are checked as they are produced
-  std::vector<Rigid> rest_xf = joint_transforms(rig, Pose{}, 0.0);
+  // skinning never changes connectivity, so every frame keeps the rest topology
   std::vector<int> face_part;
   Mesh rest;
   mesh_rig(rig, rig.prims, resolution, rest, face_part, params.progress);
@@ -369,7 +367,6 @@ std::vector<Shape> generate_animation(const ShapeParams& params, int frames) {
     out.push_back(std::move(frame));
     report_progress(params.progress, "animate", static_cast<double>(i + 1) / frames);
   }
-  (void)rest_xf;
   return out;
 }
 
