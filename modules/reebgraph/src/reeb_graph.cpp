@@ -3,10 +3,19 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <deque>
+#include <memory>
+#include <new>
 #include <numeric>
 #include <string>
 #include <utility>
+
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
 
 #include "reeb/mesh/attributes.h"
 #include "reeb/mesh/errors.h"
@@ -53,6 +62,25 @@ struct Sum {
   }
   double value() const { return s + c; }
 };
+
+// Large arrays are written once, page by page; on Linux, ask for transparent
+// huge pages (a 4 KiB page fault costs ~50 us on virtual machines).
+template <class T>
+void reserve_huge(std::vector<T>& v, std::size_t n) {
+  std::vector<T>().swap(v);
+  v.reserve(n);
+#ifdef __linux__
+  const std::uintptr_t page = std::uintptr_t(1) << 21;
+  const auto p = reinterpret_cast<std::uintptr_t>(v.data());
+  const std::uintptr_t b = (p + page - 1) & ~(page - 1), e = (p + n * sizeof(T)) & ~(page - 1);
+  if (e > b) madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
+#endif
+}
+template <class T>
+void fill_huge(std::vector<T>& v, std::size_t n, const T& x) {
+  reserve_huge(v, n);
+  v.assign(n, x);
+}
 
 void check_input(const Mesh& mesh, const std::vector<double>& f, const ReebParams& params) {
   const std::size_t nv = mesh.n_vertices();
@@ -108,14 +136,16 @@ class Sweep {
   ReebGraph& g_;
   const Vec3* pts_ = nullptr;
   int nv_ = 0;
-  std::vector<int> to_, nxt_, out_, deg_;
+  int to(int h) const { return mesh_.to_vertex_handle(HalfedgeHandle(h)).idx(); }
+  int nxt(int h) const { return mesh_.next_halfedge_handle(HalfedgeHandle(h)).idx(); }
+  int out(int v) const { return mesh_.halfedge_handle(VertexHandle(v)).idx(); }
   std::vector<const double*> fields_;
   int stride_ = 4;  // sums per curve: perimeter, 3 x weighted midpoint, fields
 
   // ---- sweep state --------------------------------------------------------
   std::vector<int> rank_, order_;
   std::vector<int> label_;           // per edge: curve id (valid while crossing)
-  std::vector<int> nruns_, nlower_;  // per vertex: lower link components, swept neighbours
+  std::vector<int> nruns_, nupper_;  // per vertex: lower link components, unswept neighbours
   int t_ = 0;                        // sweep step: vertices with rank < t_ are swept
 
   // ---- curves -------------------------------------------------------------
@@ -126,7 +156,10 @@ class Sweep {
   std::vector<std::size_t> mlist_clean_;
 
   // ---- per-step scratch ---------------------------------------------------
-  std::vector<int> stamp_, qstamp_;
+  struct Free {
+    void operator()(int* p) const { std::free(p); }
+  };
+  std::unique_ptr<int[], Free> stamp_, qstamp_;
   int stamp_id_ = 0;
   std::vector<int> nb_, ho_;
   std::vector<char> sw_;
@@ -195,16 +228,16 @@ class Sweep {
   // the number of components on each root, into runs_tmp_.
   void runs_of(int u, int thr) {
     runs_tmp_.clear();
-    const int h0 = out_[u];
+    const int h0 = out(u);
     int h = h0;
     // Find a starting position that is unswept (if any) so blocks are not cut.
     int start = -1;
     do {
-      if (rank_[to_[h]] >= thr) {
+      if (rank_[to(h)] >= thr) {
         start = h;
         break;
       }
-      h = nxt_[h ^ 1];
+      h = nxt(h ^ 1);
     } while (h != h0);
     if (start < 0) {  // whole link swept: one run
       runs_tmp_.emplace_back(find(label_[h0 >> 1]), 1);
@@ -213,7 +246,7 @@ class Sweep {
     h = start;
     bool in_run = false;
     do {
-      const bool s = rank_[to_[h]] < thr;
+      const bool s = rank_[to(h)] < thr;
       if (s && !in_run) {
         const int r = find(label_[h >> 1]);
         bool found = false;
@@ -226,7 +259,7 @@ class Sweep {
         if (!found) runs_tmp_.emplace_back(r, 1);
       }
       in_run = s;
-      h = nxt_[h ^ 1];
+      h = nxt(h ^ 1);
     } while (h != start);
   }
 
@@ -279,37 +312,69 @@ void Sweep::run() {
   for (auto* x : params_.fields) fields_.push_back(x->data());
   stride_ = 4 + static_cast<int>(fields_.size());
 
-  to_.resize(nh);
-  nxt_.resize(nh);
-  for (int h = 0; h < nh; ++h) {
-    const HalfedgeHandle hh(h);
-    to_[h] = mesh_.to_vertex_handle(hh).idx();
-    nxt_[h] = mesh_.next_halfedge_handle(hh).idx();
-  }
-  out_.resize(nv_);
-  deg_.assign(nv_, 0);
-  for (int v = 0; v < nv_; ++v) out_[v] = mesh_.halfedge_handle(VertexHandle(v)).idx();
-  for (int h = 0; h < nh; ++h) ++deg_[to_[h ^ 1]];
+  // Unswept neighbours of each vertex (its valence to start with).
+  fill_huge(nupper_, nv_, 0);
+  for (int h = 0; h < nh; ++h) ++nupper_[to(h ^ 1)];
 
-  order_.resize(nv_);
-  std::iota(order_.begin(), order_.end(), 0);
-  std::sort(order_.begin(), order_.end(), [&](int a, int b) { return f_[a] < f_[b] || (f_[a] == f_[b] && a < b); });
+  // Sweep order: LSD radix sort (16-bit digits, stable) of the order-preserving
+  // integer image of f, starting from index order: ties stay by index.
+  {
+    std::vector<std::uint64_t> key, key2;
+    std::vector<int> idx2;
+    reserve_huge(key, nv_);
+    fill_huge(key2, nv_, std::uint64_t(0));
+    fill_huge(idx2, nv_, 0);
+    fill_huge(order_, nv_, 0);
+    for (int v = 0; v < nv_; ++v) {
+      double x = f_[v] == 0.0 ? 0.0 : f_[v];  // -0 == +0
+      std::uint64_t b;
+      std::memcpy(&b, &x, sizeof b);
+      key.push_back((b >> 63) ? ~b : (b | (std::uint64_t(1) << 63)));
+      order_[v] = v;
+    }
+    std::vector<int> count(1 << 16);
+    for (int pass = 0; pass < 4; ++pass) {
+      const int shift = 16 * pass;
+      std::fill(count.begin(), count.end(), 0);
+      for (int i = 0; i < nv_; ++i) ++count[(key[i] >> shift) & 0xffff];
+      bool trivial = false;
+      for (int c : count)
+        if (c == nv_) trivial = true;
+      if (trivial) continue;
+      int sum = 0;
+      for (auto& c : count) {
+        const int n = c;
+        c = sum;
+        sum += n;
+      }
+      for (int i = 0; i < nv_; ++i) {
+        const int pos = count[(key[i] >> shift) & 0xffff]++;
+        key2[pos] = key[i];
+        idx2[pos] = order_[i];
+      }
+      key.swap(key2);
+      order_.swap(idx2);
+    }
+  }
+  reserve_huge(rank_, nv_);
   rank_.resize(nv_);
   for (int i = 0; i < nv_; ++i) rank_[order_[i]] = i;
 
-  label_.assign(nh / 2, -1);
-  nruns_.assign(nv_, 0);
-  nlower_.assign(nv_, 0);
-  stamp_.assign(nv_, 0);
-  qstamp_.assign(nv_, 0);
+  fill_huge(label_, nh / 2, -1);
+  fill_huge(nruns_, nv_, 0);
+  // Stamps are touched only around saddles: zero pages from calloc, no memset.
+  stamp_.reset(static_cast<int*>(std::calloc(nv_, sizeof(int))));
+  qstamp_.reset(static_cast<int*>(std::calloc(nv_, sizeof(int))));
+  if (!stamp_ || !qstamp_) throw std::bad_alloc();
 
-  g_.vertex_arc.assign(nv_, -1);
-  g_.vertex_node.assign(nv_, -1);
-  g_.contour_size.assign(nv_, 0);
-  g_.contour_barycenter.assign(nv_, Vec3(0, 0, 0));
-  g_.contour_perimeter.assign(nv_, 0);
-  g_.contour_field_sum.assign(fields_.size(), std::vector<double>(nv_, 0.0));
-  g_.face_chart.assign(mesh_.n_faces(), -1);
+  fill_huge(g_.vertex_arc, nv_, -1);
+  fill_huge(g_.vertex_node, nv_, -1);
+  fill_huge(g_.contour_size, nv_, 0);
+  fill_huge(g_.contour_barycenter, nv_, Vec3(0, 0, 0));
+  fill_huge(g_.contour_perimeter, nv_, 0.0);
+  g_.contour_field_sum.resize(fields_.size());
+  for (auto& x : g_.contour_field_sum) fill_huge(x, nv_, 0.0);
+  fill_huge(g_.face_chart, mesh_.n_faces(), -1);
 
   const int report_every = std::max(1, nv_ / 100);
   for (t_ = 0; t_ < nv_; ++t_) {
@@ -326,15 +391,13 @@ void Sweep::sweep_vertex(int v) {
   ho_.clear();
   sw_.clear();
   {
-    const int h0 = out_[v];
+    const int h0 = out(v);
     int h = h0;
     do {
-      nb_.push_back(to_[h]);
+      nb_.push_back(to(h));
       ho_.push_back(h);
-      sw_.push_back(swept(to_[h]));
-      h = nxt_[h ^ 1];
-      if (nb_.size() > static_cast<std::size_t>(deg_[v]))
-        throw InvalidInputError("reebgraph: non-manifold vertex " + std::to_string(v));
+      sw_.push_back(swept(to(h)));
+      h = nxt(h ^ 1);
     } while (h != h0);
   }
   const int d = static_cast<int>(nb_.size());
@@ -391,7 +454,7 @@ void Sweep::sweep_vertex(int v) {
     const bool p = sw_[(i + d - 1) % d], q = sw_[(i + 1) % d];
     int nr = nruns_[u];
     if (p && q)
-      nr -= (nlower_[u] + 1 == deg_[u]) ? 0 : 1;
+      nr -= (nupper_[u] == 1) ? 0 : 1;
     else if (!p && !q)
       nr += 1;
     if (nruns_[u] >= 2 || nr >= 2) w_.push_back(u);
@@ -413,10 +476,10 @@ void Sweep::sweep_vertex(int v) {
       label_[ho_[i] >> 1] = c;
       const bool p = sw_[(i + d - 1) % d], q = sw_[j];
       if (p && q)
-        nruns_[u] -= (nlower_[u] + 1 == deg_[u]) ? 0 : 1;
+        nruns_[u] -= (nupper_[u] == 1) ? 0 : 1;
       else if (!p && !q)
         nruns_[u] += 1;
-      ++nlower_[u];
+      --nupper_[u];
     }
   }
   ++t_;  // new state: v swept
@@ -459,7 +522,7 @@ void Sweep::sweep_saddle(int v, int d, int k) {
     }
     for (auto& r : runs) {
       r.root = find(label_[ho_[r.s] >> 1]);
-      r.exit_h = nxt_[ho_[(r.e + 1) % d]] ^ 1;
+      r.exit_h = nxt(ho_[(r.e + 1) % d]) ^ 1;
     }
   }
   // Distinct old roots, in order of first run.
@@ -546,11 +609,11 @@ void Sweep::sweep_saddle(int v, int d, int k) {
         Walker& w = walkers[q];
         if (w.done) continue;
         const int h = w.h;
-        const int y = to_[h];
+        const int y = to(h);
         w.elems.push_back(h >> 1);
         if (nruns_[y] >= 2) add_w(y);
-        const int nh = nxt_[h];
-        const int z = to_[nh];
+        const int nh = nxt(h);
+        const int z = to(nh);
         int hn;
         if (swept(z)) {
           hn = nh ^ 1;
@@ -559,9 +622,9 @@ void Sweep::sweep_saddle(int v, int d, int k) {
             add_edge(w.acc.data(), y, z, 1.0);
             ++w.ncut;
           }
-          hn = nxt_[nh] ^ 1;
+          hn = nxt(nh) ^ 1;
         }
-        if (to_[hn] == v) {
+        if (to(hn) == v) {
           int entered = -1;
           for (int j : js)
             if (runs[j].entry_h == hn) entered = j;
@@ -616,7 +679,7 @@ void Sweep::sweep_saddle(int v, int d, int k) {
     const bool p = sw_[(i + d - 1) % d], q = sw_[(i + 1) % d];
     int nr = nruns_[u];
     if (p && q)
-      nr -= (nlower_[u] + 1 == deg_[u]) ? 0 : 1;
+      nr -= (nupper_[u] == 1) ? 0 : 1;
     else if (!p && !q)
       nr += 1;
     newruns[i] = nr;
@@ -737,7 +800,7 @@ void Sweep::sweep_saddle(int v, int d, int k) {
     }
     label_[ho_[i] >> 1] = L;
     nruns_[nb_[i]] = newruns[i];
-    ++nlower_[nb_[i]];
+    --nupper_[nb_[i]];
   }
 
   // ---- Phase C: new state ---------------------------------------------------
@@ -757,12 +820,11 @@ void Sweep::sweep_saddle(int v, int d, int k) {
 void connect_charts(const Mesh& mesh, std::vector<int>& chart, int ncharts) {
   const int nf = static_cast<int>(chart.size());
   const int ne = static_cast<int>(mesh.n_edges());
-  std::vector<int> ef(2 * ne);
-  for (int e = 0; e < ne; ++e) {
-    ef[2 * e] = mesh.face_handle(HalfedgeHandle(2 * e)).idx();
-    ef[2 * e + 1] = mesh.face_handle(HalfedgeHandle(2 * e + 1)).idx();
-  }
-  std::vector<int> uf(nf), size(nf), best(ncharts), best_size(ncharts);
+  auto face = [&](int h) { return mesh.face_handle(HalfedgeHandle(h)).idx(); };
+  std::vector<int> uf, size, target, best(ncharts), best_size(ncharts);
+  fill_huge(uf, nf, 0);
+  fill_huge(size, nf, 0);
+  fill_huge(target, nf, -1);
   auto find = [&](int x) {
     while (uf[x] != x) x = uf[x] = uf[uf[x]];
     return x;
@@ -770,7 +832,7 @@ void connect_charts(const Mesh& mesh, std::vector<int>& chart, int ncharts) {
   for (int round = 0; round < 8; ++round) {
     std::iota(uf.begin(), uf.end(), 0);
     for (int e = 0; e < ne; ++e) {
-      const int a = ef[2 * e], b = ef[2 * e + 1];
+      const int a = face(2 * e), b = face(2 * e + 1);
       if (chart[a] == chart[b]) uf[find(a)] = find(b);
     }
     std::fill(size.begin(), size.end(), 0);
@@ -787,7 +849,7 @@ void connect_charts(const Mesh& mesh, std::vector<int>& chart, int ncharts) {
     // Pieces to move: vote over their boundary edges.
     std::vector<std::pair<int, int>> votes;  // (piece root, neighbour chart)
     for (int e = 0; e < ne; ++e) {
-      const int a = ef[2 * e], b = ef[2 * e + 1];
+      const int a = face(2 * e), b = face(2 * e + 1);
       if (chart[a] == chart[b]) continue;
       const int ra = find(a), rb = find(b);
       if (ra != best[chart[a]]) votes.emplace_back(ra, chart[b]);
@@ -795,7 +857,7 @@ void connect_charts(const Mesh& mesh, std::vector<int>& chart, int ncharts) {
     }
     if (votes.empty()) return;
     std::sort(votes.begin(), votes.end());
-    std::vector<int> target(nf, -1);
+    std::fill(target.begin(), target.end(), -1);
     for (std::size_t i = 0; i < votes.size();) {
       std::size_t j = i, best_j = i, best_n = 0;
       while (j < votes.size() && votes[j].first == votes[i].first) {
