@@ -134,17 +134,24 @@ class Sweep {
   const std::vector<double>& f_;
   const ReebParams& params_;
   ReebGraph& g_;
-  const Vec3* pts_ = nullptr;
   int nv_ = 0;
   int to(int h) const { return mesh_.to_vertex_handle(HalfedgeHandle(h)).idx(); }
   int nxt(int h) const { return mesh_.next_halfedge_handle(HalfedgeHandle(h)).idx(); }
   int out(int v) const { return mesh_.halfedge_handle(VertexHandle(v)).idx(); }
+  // Connectivity in sweep order (vertices are ranks): the neighbours of
+  // vertex t in rotation order are nbr_[off_[t] .. off_[t+1]), with
+  // face(n_i -> t) = (n_i -> t, t -> n_{i+1}, n_{i+1} -> n_i). A slot is a
+  // halfedge t -> n_i: opp_ its opposite slot, face_ its face (OpenMesh index).
+  std::vector<int> off_, nbr_, opp_, face_;
+  std::vector<Vec3> pos_;                  // positions by rank
+  std::vector<std::vector<double>> fld_;   // fields by rank
   std::vector<const double*> fields_;
+  int prev_slot(int s, int owner) const { return s == off_[owner] ? off_[owner + 1] - 1 : s - 1; }
   int stride_ = 4;  // sums per curve: perimeter, 3 x weighted midpoint, fields
 
   // ---- sweep state --------------------------------------------------------
   std::vector<int> rank_, order_;
-  std::vector<int> label_;           // per edge: curve id (valid while crossing)
+  std::vector<int> lab_;             // per slot x -> y with x swept: curve id (valid while crossing)
   std::vector<int> nruns_, nupper_;  // per vertex: lower link components, unswept neighbours
   int t_ = 0;                        // sweep step: vertices with rank < t_ are swept
 
@@ -166,7 +173,7 @@ class Sweep {
   std::vector<int> w_;                        // W: vertices whose excess contribution is re-evaluated
   std::vector<std::pair<int, int>> runs_tmp_;  // (root, count)
 
-  bool swept(int u) const { return rank_[u] < t_; }
+  bool swept(int u) const { return u < t_; }
 
   int find(int c) {
     while (parent_[c] != c) {
@@ -191,8 +198,8 @@ class Sweep {
 
   // Adds sign * (contribution of polygon edge bc) to acc.
   void add_edge(Sum* acc, int b, int c, double sign) {
-    const Vec3& pb = pts_[b];
-    const Vec3& pc = pts_[c];
+    const Vec3& pb = pos_[b];
+    const Vec3& pc = pos_[c];
     const double len = (pb - pc).norm();
     const double sl = sign * len;
     acc[0].add(sl);
@@ -228,27 +235,24 @@ class Sweep {
   // the number of components on each root, into runs_tmp_.
   void runs_of(int u, int thr) {
     runs_tmp_.clear();
-    const int h0 = out(u);
-    int h = h0;
-    // Find a starting position that is unswept (if any) so blocks are not cut.
+    const int b = off_[u], d = off_[u + 1] - b;
+    // Start at an unswept neighbour (if any) so that no run is cut in two.
     int start = -1;
-    do {
-      if (rank_[to(h)] >= thr) {
-        start = h;
+    for (int i = 0; i < d; ++i)
+      if (nbr_[b + i] >= thr) {
+        start = i;
         break;
       }
-      h = nxt(h ^ 1);
-    } while (h != h0);
     if (start < 0) {  // whole link swept: one run
-      runs_tmp_.emplace_back(find(label_[h0 >> 1]), 1);
+      runs_tmp_.emplace_back(find(lab_[opp_[b]]), 1);
       return;
     }
-    h = start;
     bool in_run = false;
-    do {
-      const bool s = rank_[to(h)] < thr;
-      if (s && !in_run) {
-        const int r = find(label_[h >> 1]);
+    for (int q = 0; q < d; ++q) {
+      const int i = (start + q) % d;
+      const bool sw = nbr_[b + i] < thr;
+      if (sw && !in_run) {
+        const int r = find(lab_[opp_[b + i]]);
         bool found = false;
         for (auto& p : runs_tmp_)
           if (p.first == r) {
@@ -258,9 +262,8 @@ class Sweep {
           }
         if (!found) runs_tmp_.emplace_back(r, 1);
       }
-      in_run = s;
-      h = nxt(h ^ 1);
-    } while (h != start);
+      in_run = sw;
+    }
   }
 
   void contribution(int u, int thr, long long sign) {
@@ -294,23 +297,22 @@ class Sweep {
   void finish();
 };
 
-void Sweep::record(int v, int /*curve_root*/, long long ncut, long long excess, const Sum* s) {
+void Sweep::record(int t, int /*curve_root*/, long long ncut, long long excess, const Sum* s) {
+  const int v = order_[t];
   g_.contour_size[v] = ncut > 0 ? static_cast<int>(ncut - excess) : 1;
   const double perim = s ? s[0].value() : 0.0;
   g_.contour_perimeter[v] = perim;
   if (s && perim > 0)
     g_.contour_barycenter[v] = Vec3(s[1].value(), s[2].value(), s[3].value()) / (2.0 * perim);
   else
-    g_.contour_barycenter[v] = pts_[v];
+    g_.contour_barycenter[v] = pos_[t];
   for (std::size_t k = 0; k < fields_.size(); ++k) g_.contour_field_sum[k][v] = s ? s[4 + k].value() : 0.0;
 }
 
 void Sweep::run() {
   nv_ = static_cast<int>(mesh_.n_vertices());
   const int nh = static_cast<int>(mesh_.n_halfedges());
-  pts_ = mesh_.points();
-  for (auto* x : params_.fields) fields_.push_back(x->data());
-  stride_ = 4 + static_cast<int>(fields_.size());
+  stride_ = 4 + static_cast<int>(params_.fields.size());
 
   // Unswept neighbours of each vertex (its valence to start with).
   fill_huge(nupper_, nv_, 0);
@@ -360,7 +362,43 @@ void Sweep::run() {
   rank_.resize(nv_);
   for (int i = 0; i < nv_; ++i) rank_[order_[i]] = i;
 
-  fill_huge(label_, nh / 2, -1);
+  // Connectivity, positions and fields in sweep order: the sweep then reads
+  // memory in the order of the level sets instead of at random.
+  fill_huge(off_, nv_ + 1, 0);
+  for (int t = 0; t < nv_; ++t) off_[t + 1] = off_[t] + nupper_[order_[t]];
+  std::vector<int> deg_by_rank;
+  fill_huge(deg_by_rank, nv_, 0);
+  for (int t = 0; t < nv_; ++t) deg_by_rank[t] = nupper_[order_[t]];
+  nupper_.swap(deg_by_rank);
+  std::vector<int>().swap(deg_by_rank);
+  fill_huge(nbr_, nh, 0);
+  fill_huge(face_, nh, 0);
+  fill_huge(lab_, nh, -1);  // first the slot of each halfedge, then labels
+  for (int v = 0; v < nv_; ++v) {
+    int slot = off_[rank_[v]];
+    const int h0 = out(v);
+    int h = h0;
+    do {
+      nbr_[slot] = rank_[to(h)];
+      face_[slot] = mesh_.face_handle(HalfedgeHandle(h)).idx();
+      lab_[h] = slot++;
+      h = nxt(h ^ 1);
+    } while (h != h0);
+    if (slot != off_[rank_[v] + 1])
+      throw InvalidInputError("reebgraph: non-manifold vertex " + std::to_string(v));
+  }
+  fill_huge(opp_, nh, 0);
+  for (int h = 0; h < nh; ++h) opp_[lab_[h]] = lab_[h ^ 1];
+  std::fill(lab_.begin(), lab_.end(), -1);
+  fill_huge(pos_, nv_, Vec3(0, 0, 0));
+  for (int t = 0; t < nv_; ++t) pos_[t] = mesh_.point(VertexHandle(order_[t]));
+  fld_.resize(params_.fields.size());
+  for (std::size_t k = 0; k < fld_.size(); ++k) {
+    fill_huge(fld_[k], nv_, 0.0);
+    for (int t = 0; t < nv_; ++t) fld_[k][t] = (*params_.fields[k])[order_[t]];
+    fields_.push_back(fld_[k].data());
+  }
+
   fill_huge(nruns_, nv_, 0);
   // Stamps are touched only around saddles: zero pages from calloc, no memset.
   stamp_.reset(static_cast<int*>(std::calloc(nv_, sizeof(int))));
@@ -379,7 +417,7 @@ void Sweep::run() {
   const int report_every = std::max(1, nv_ / 100);
   for (t_ = 0; t_ < nv_; ++t_) {
     if (t_ % report_every == 0) report_progress(params_.progress, "reeb graph", double(t_) / nv_);
-    sweep_vertex(order_[t_]);
+    sweep_vertex(t_);
   }
   report_progress(params_.progress, "reeb graph", 1.0);
   finish();
@@ -391,14 +429,11 @@ void Sweep::sweep_vertex(int v) {
   ho_.clear();
   sw_.clear();
   {
-    const int h0 = out(v);
-    int h = h0;
-    do {
-      nb_.push_back(to(h));
-      ho_.push_back(h);
-      sw_.push_back(swept(to(h)));
-      h = nxt(h ^ 1);
-    } while (h != h0);
+    for (int slot = off_[v]; slot < off_[v + 1]; ++slot) {
+      nb_.push_back(nbr_[slot]);
+      ho_.push_back(slot);
+      sw_.push_back(swept(nbr_[slot]));
+    }
   }
   const int d = static_cast<int>(nb_.size());
   int nlow = 0, nruns = 0;
@@ -418,8 +453,8 @@ void Sweep::sweep_vertex(int v) {
   if (nlow == 0) {
     c = new_curve();
     const int node = static_cast<int>(g_.nodes.size());
-    g_.nodes.push_back(Node{node, v, NodeType::minimum, f_[v], -1, {}});
-    g_.vertex_node[v] = node;
+    g_.nodes.push_back(Node{node, order_[v], NodeType::minimum, f_[order_[v]], -1, {}});
+    g_.vertex_node[order_[v]] = node;
     const int a = static_cast<int>(g_.arcs.size());
     g_.arcs.push_back(Arc{a, node, -1, {}, ChartType::annulus});
     arc_[c] = a;
@@ -431,19 +466,19 @@ void Sweep::sweep_vertex(int v) {
         lower_h = ho_[i];
         break;
       }
-    c = find(label_[lower_h >> 1]);
+    c = find(lab_[opp_[lower_h]]);
     record(v, c, ncut_[c], excess_[c], sums(c));
     if (nlow == d) {  // maximum: the curve shrinks to v and ends
       const int node = static_cast<int>(g_.nodes.size());
-      g_.nodes.push_back(Node{node, v, NodeType::maximum, f_[v], -1, {}});
-      g_.vertex_node[v] = node;
+      g_.nodes.push_back(Node{node, order_[v], NodeType::maximum, f_[order_[v]], -1, {}});
+      g_.vertex_node[order_[v]] = node;
       g_.arcs[arc_[c]].to = node;
       assert(ncut_[c] == 0);
       return;
     }
     const int a = arc_[c];
-    g_.vertex_arc[v] = a;
-    g_.arcs[a].vertices.push_back(v);
+    g_.vertex_arc[order_[v]] = a;
+    g_.arcs[a].vertices.push_back(order_[v]);
   }
 
   // W: upper neighbours whose lower link is or becomes disconnected.
@@ -469,11 +504,11 @@ void Sweep::sweep_vertex(int v) {
       add_curve_edge(c, nb_[i], nb_[j], 1.0);
     } else if (cnt == 1) {
       add_curve_edge(c, v, sw_[i] ? nb_[j] : nb_[i], -1.0);
-      g_.face_chart[mesh_.face_handle(HalfedgeHandle(ho_[j])).idx()] = arc_[c];
+      g_.face_chart[face_[ho_[j]]] = arc_[c];
     }
     if (!sw_[i]) {
       const int u = nb_[i];
-      label_[ho_[i] >> 1] = c;
+      lab_[ho_[i]] = c;
       const bool p = sw_[(i + d - 1) % d], q = sw_[j];
       if (p && q)
         nruns_[u] -= (nupper_[u] == 1) ? 0 : 1;
@@ -511,7 +546,7 @@ void Sweep::sweep_saddle(int v, int d, int k) {
       const int i = (first + step) % d;
       if (sw_[i]) {
         if (!sw_[(i + d - 1) % d]) {
-          runs.push_back(Run{i, i, -1, ho_[i] ^ 1, -1});
+          runs.push_back(Run{i, i, -1, opp_[ho_[i]], -1});
           ++j;
         }
         runs[j].e = i;
@@ -521,8 +556,8 @@ void Sweep::sweep_saddle(int v, int d, int k) {
       }
     }
     for (auto& r : runs) {
-      r.root = find(label_[ho_[r.s] >> 1]);
-      r.exit_h = nxt(ho_[(r.e + 1) % d]) ^ 1;
+      r.root = find(lab_[opp_[ho_[r.s]]]);
+      r.exit_h = prev_slot(opp_[ho_[r.e]], nb_[r.e]);
     }
   }
   // Distinct old roots, in order of first run.
@@ -580,7 +615,8 @@ void Sweep::sweep_saddle(int v, int d, int k) {
   // Alternating walks for roots with >= 2 runs of v: find the segments.
   struct Walker {
     int run;
-    int h;
+    int h;      // slot of the current crossing edge
+    int owner;  // its swept end (the slot's vertex)
     bool done = false;
     std::vector<int> elems;
     std::vector<Sum> acc;
@@ -600,6 +636,7 @@ void Sweep::sweep_saddle(int v, int d, int k) {
       Walker w;
       w.run = j;
       w.h = runs[j].exit_h;
+      w.owner = nb_[runs[j].e];
       w.acc.assign(stride_, Sum());
       walkers.push_back(std::move(w));
     }
@@ -608,32 +645,35 @@ void Sweep::sweep_saddle(int v, int d, int k) {
       for (std::size_t q = base; q < walkers.size() && active > 1; ++q) {
         Walker& w = walkers[q];
         if (w.done) continue;
-        const int h = w.h;
-        const int y = to(h);
-        w.elems.push_back(h >> 1);
+        const int h = w.h, x = w.owner;
+        const int y = nbr_[h];
+        w.elems.push_back(h);
         if (nruns_[y] >= 2) add_w(y);
-        const int nh = nxt(h);
-        const int z = to(nh);
-        int hn;
+        const int pv = prev_slot(h, x);  // x -> z, z the third vertex of face(x -> y)
+        const int z = nbr_[pv];
+        int hn, own;
         if (swept(z)) {
-          hn = nh ^ 1;
+          hn = prev_slot(opp_[pv], z);  // z -> y
+          own = z;
         } else {
           if (z != v) {
             add_edge(w.acc.data(), y, z, 1.0);
             ++w.ncut;
           }
-          hn = nxt(nh) ^ 1;
+          hn = pv;
+          own = x;
         }
-        if (to(hn) == v) {
+        if (nbr_[hn] == v) {
           int entered = -1;
           for (int j : js)
             if (runs[j].entry_h == hn) entered = j;
-          if (entered < 0) throw ComputationError("reebgraph: level-set walk left its curve at vertex " + std::to_string(v));
+          if (entered < 0) throw ComputationError("reebgraph: level-set walk left its curve at vertex " + std::to_string(order_[v]));
           runs[w.run].sigma = entered;
           w.done = true;
           --active;
         } else {
           w.h = hn;
+          w.owner = own;
         }
       }
     }
@@ -667,7 +707,7 @@ void Sweep::sweep_saddle(int v, int d, int k) {
   }
   const int twice_g = 1 + k - c_in - c_out;
   if (twice_g < 0 || twice_g % 2)
-    throw InvalidInputError("reebgraph: inconsistent level sets at vertex " + std::to_string(v) +
+    throw InvalidInputError("reebgraph: inconsistent level sets at vertex " + std::to_string(order_[v]) +
                             " (non-orientable or non-manifold neighbourhood)");
   const int genus_loc = twice_g / 2;
 
@@ -702,7 +742,7 @@ void Sweep::sweep_saddle(int v, int d, int k) {
     if (sw_[i] + sw_[j] != 1) continue;
     const int r = runs[sw_[i] ? run_of[i] : run_of[j]].root;
     add_curve_edge(r, v, sw_[i] ? nb_[j] : nb_[i], -1.0);
-    g_.face_chart[mesh_.face_handle(HalfedgeHandle(ho_[j])).idx()] = arc_[r];
+    g_.face_chart[face_[ho_[j]]] = arc_[r];
   }
 
   // Nodes: (c_in - 1) merges, genus_loc split/merge bubbles, (c_out - 1) splits.
@@ -710,8 +750,8 @@ void Sweep::sweep_saddle(int v, int d, int k) {
   for (int r : roots) carry.push_back(arc_[r]);
   auto make_node = [&](NodeType type) {
     const int node = static_cast<int>(g_.nodes.size());
-    g_.nodes.push_back(Node{node, v, type, f_[v], -1, {}});
-    if (g_.vertex_node[v] < 0) g_.vertex_node[v] = node;
+    g_.nodes.push_back(Node{node, order_[v], type, f_[order_[v]], -1, {}});
+    if (g_.vertex_node[order_[v]] < 0) g_.vertex_node[order_[v]] = node;
     return node;
   };
   auto make_arc = [&](int from) {
@@ -777,7 +817,7 @@ void Sweep::sweep_saddle(int v, int d, int k) {
     Sum* s = sums(L);
     for (int q = 0; q < stride_; ++q) s[q].add(w.acc[q], 1.0);
     ncut_[L] += w.ncut;
-    for (int e : w.elems) label_[e] = L;
+    for (int e : w.elems) lab_[e] = L;
   }
   // U blocks: new crossing edges and new cut faces.
   for (int i = 0; i < d; ++i) {
@@ -793,12 +833,12 @@ void Sweep::sweep_saddle(int v, int d, int k) {
       // pinched at v as the level set is (a figure eight).
       const int up_w = blocks_in_cycle[cycle_of[block_of[i]]];
       if (sw_[j] && runs_on_root(runs[run_of[j]].root) >= up_w)
-        g_.face_chart[mesh_.face_handle(HalfedgeHandle(ho_[j])).idx()] = arc_[L];
+        g_.face_chart[face_[ho_[j]]] = arc_[L];
       const int pi = (i + d - 1) % d;
       if (sw_[pi] && runs_on_root(runs[run_of[pi]].root) >= up_w)
-        g_.face_chart[mesh_.face_handle(HalfedgeHandle(ho_[i])).idx()] = arc_[L];
+        g_.face_chart[face_[ho_[i]]] = arc_[L];
     }
-    label_[ho_[i] >> 1] = L;
+    lab_[ho_[i]] = L;
     nruns_[nb_[i]] = newruns[i];
     --nupper_[nb_[i]];
   }
