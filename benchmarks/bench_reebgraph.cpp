@@ -1,6 +1,6 @@
 // bench_reebgraph: Reeb graph + every vertex's contour summaries (one field)
 // from a given f, on generated tori of 10k to 2.5M triangles, single thread.
-// Reports the median time, triangles per second, the fitted growth exponent
+// Reports the median thread CPU time (and wall time), triangles per second, the fitted growth exponent
 // and the graph's own memory in bytes per vertex.
 //
 //   bench_reebgraph [--max-triangles N] [--repeats R] [--noise A]
@@ -8,12 +8,17 @@
 // f = height along a generic direction (+ noise of amplitude A times the
 // edge length, which adds critical points: A = 0 gives the 4 of a torus).
 
+// OpenMesh::PropertyT<Vec3d>::push_back value-initializes a VectorT that has
+// no constructor; GCC flags it once it is inlined here (add_vertex).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <random>
 #include <string>
 #include <vector>
@@ -64,6 +69,14 @@ double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// CPU time of this thread (user + system, page faults included): the machine
+// is shared, so wall time mostly measures the other jobs.
+double cpu_now() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -77,8 +90,8 @@ int main(int argc, char** argv) {
   }
   std::printf("# bench_reebgraph: tori, f = generic height%s, 1 field, charts on, single thread, median of %d\n",
               noise > 0 ? " + noise" : "", repeats);
-  std::printf("%10s %10s %6s %6s %10s %10s %12s %10s %10s\n", "triangles", "vertices", "nodes", "loops", "median_s",
-              "min_s", "Mtri_per_s", "B/vertex", "exponent");
+  std::printf("%10s %10s %6s %6s %10s %10s %10s %12s %10s %10s\n", "triangles", "vertices", "nodes", "loops",
+              "cpu_med_s", "cpu_min_s", "wall_med_s", "Mtri_per_s", "B/vertex", "exponent");
   double prev_t = 0, prev_n = 0;
   for (int nu = 100; 2.0 * nu * (nu * 0.5) <= double(max_tri) * 1.0001; nu *= 2) {
     const int nv = nu / 2;
@@ -95,23 +108,25 @@ int main(int argc, char** argv) {
     }
     ReebParams p;
     p.fields = {&field};
-    std::vector<double> times;
+    std::vector<double> times, walls;
     std::size_t bytes = 0;
     int nodes = 0, loops = 0;
     for (int r = 0; r < repeats; ++r) {
-      const double t0 = now();
+      const double t0 = now(), c0 = cpu_now();
       ReebGraph g = compute_reeb_graph(m, f, p);
-      times.push_back(now() - t0);
+      times.push_back(cpu_now() - c0);
+      walls.push_back(now() - t0);
       bytes = graph_bytes(g);
       nodes = int(g.nodes.size());
       loops = g.loops();
     }
     std::sort(times.begin(), times.end());
+    std::sort(walls.begin(), walls.end());
     const double med = times[times.size() / 2];
     char expo[32] = "-";
     if (prev_t > 0) std::snprintf(expo, sizeof expo, "%.3f", std::log(med / prev_t) / std::log(double(nt) / prev_n));
-    std::printf("%10zu %10zu %6d %6d %10.4f %10.4f %12.3f %10.1f %10s\n", nt, nvx, nodes, loops, med, times.front(),
-                nt / med / 1e6, double(bytes) / nvx, expo);
+    std::printf("%10zu %10zu %6d %6d %10.4f %10.4f %10.4f %12.3f %10.1f %10s\n", nt, nvx, nodes, loops, med,
+                times.front(), walls[walls.size() / 2], nt / med / 1e6, double(bytes) / nvx, expo);
     std::fflush(stdout);
     prev_t = med;
     prev_n = double(nt);

@@ -1,3 +1,7 @@
+// OpenMesh::PropertyT<Vec3d>::push_back value-initializes a VectorT that has no
+// constructor; GCC flags it once add_vertex is inlined here.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
 #include "reeb_test_util.h"
 
 #include <algorithm>

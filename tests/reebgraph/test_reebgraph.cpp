@@ -9,6 +9,7 @@
 #include "reeb/mesh/attributes.h"
 #include "reeb/mesh/errors.h"
 #include "reeb/mesh/io.h"
+#include "reeb/morse/morse.h"
 #include "reeb/reebgraph/reeb_graph.h"
 #include "reeb_test_util.h"
 #include "test_support.h"
@@ -357,4 +358,24 @@ TEST_CASE("reebgraph: oracle on ~5k vertices", "[reebgraph][slow]") {
   INFO(m.n_vertices());
   check_all(m, test::random_height(m, 77), true, 3);
   check_all(m, test::random_permutation(m, 77), true, 3);
+}
+
+TEST_CASE("reebgraph: Morse function of the morse module on the CGAL meshes", "[reebgraph][slow]") {
+  REEB_REQUIRE_SHARED_DATA(data);
+  int bad = 0, total = 0;
+  for (const char* name : {"hand", "eight", "elk", "knot1", "double-torus-example", "dino", "cactus", "homer", "spool"}) {
+    Mesh m = load_mesh(data + "/cgal/" + name + ".off");
+    INFO(name);
+    const auto morse = reeb::morse::compute_morse_function(m);
+    const auto g = compute_reeb_graph(m, morse.f);
+    const int chi = int(m.n_vertices()) - int(m.n_edges()) + int(m.n_faces());
+    CHECK(g.loops() == (2 * g.components - chi) / 2);
+    check_structure(m, morse.f, g);
+    auto [b, t] = chart_failures(m, g);
+    bad += b;
+    total += t;
+    WARN(name << ": " << g.nodes.size() << " nodes, " << g.arcs.size() << " arcs, loops " << g.loops()
+              << ", charts with the wrong Euler characteristic: " << b << " of " << t);
+  }
+  WARN("CGAL meshes, morse f: charts with the wrong Euler characteristic: " << bad << " of " << total);
 }
