@@ -123,6 +123,15 @@ REEBTOOL_COMMAND("segment", "Hierarchical semantic segmentation (thesis 8.2)", [
                          {"f_min", n.f_min},
                          {"f_max", n.f_max}});
       j["graph"] = nodes;
+      reebtool::json bounds = reebtool::json::array();
+      for (const auto& b : r.boundaries)
+        bounds.push_back({{"vertex", b.vertex},
+                          {"topological", b.topological},
+                          {"f_initial", b.f_initial},
+                          {"g", b.g},
+                          {"edges", b.edges.size()}});
+      j["boundary_list"] = bounds;
+      j["piece_labels"] = r.fine_face_node;
       j["seconds"] = r.timings.total;
       reebtool::write_json(j, opts->json_out);
     }

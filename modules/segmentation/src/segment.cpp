@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <numeric>
 #include <string>
@@ -92,7 +93,6 @@ SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params) {
   SegmentationResult res;
   const int nv = static_cast<int>(mesh.n_vertices());
   const int nf = static_cast<int>(mesh.n_faces());
-  const int ne = static_cast<int>(mesh.n_edges());
   if (nf == 0) throw InvalidInputError("segmentation: the mesh has no faces");
   if (!std::isfinite(params.g0) || !(params.delta >= 0) || !std::isfinite(params.delta))
     throw InvalidInputError("segmentation: g0 must be finite and delta finite and >= 0");
@@ -118,7 +118,7 @@ SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params) {
   // 3. Enhanced Reeb graph of f_δκ, keeping curvature-index contour sums.
   reebgraph::ReebParams rp;
   rp.fields = {&kappa};
-  rp.charts = false;
+  rp.charts = true;  // face_chart: the arc of each face
   rp.progress = params.progress;
   const reebgraph::ReebGraph rg = reebgraph::compute_reeb_graph(mesh, mr.f, rp);
   res.timings.reeb = clock.lap();
@@ -146,7 +146,7 @@ SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params) {
       ++res.constrictions;
     }
   }
-  std::vector<int> edge_boundary(ne, -1);
+  std::vector<int> boundary_of_vertex(nv, -1);
   for (const auto& [v, topological] : sources) {
     reebgraph::Contour c = reebgraph::extract_contour(mesh, mr.f, VertexHandle(v));
     Boundary b;
@@ -159,35 +159,81 @@ SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params) {
       const double l = (mesh.point(VertexHandle(e[0])) - mesh.point(VertexHandle(e[1]))).norm();
       num += (kappa[e[0]] + kappa[e[1]]) * l;
       len += l;
-      auto h = mesh.find_halfedge(VertexHandle(e[0]), VertexHandle(e[1]));
-      if (!h.is_valid()) throw ComputationError("segmentation: contour edge is not a mesh edge");
-      const int ei = mesh.edge_handle(h).idx();
-      if (edge_boundary[ei] < 0) edge_boundary[ei] = id;
     }
+    boundary_of_vertex[v] = id;
     b.g = len > 0 ? num / (2 * len) : kappa[v];
     b.edges = std::move(c.edges);
     res.boundaries.push_back(std::move(b));
   }
   res.timings.boundaries = clock.lap();
 
-  // 5. Connected pieces of faces cut along the boundary edges.
+  // 5. Pieces. Cutting the faces along the boundary polygons leaves slivers
+  // where a polygon touches itself (18 pieces instead of 9 on PSB model 1),
+  // so faces are assigned by rank instead, which is the same partition up to
+  // the triangles the polygons cross: a face (a, b, c), ranks a < b < c,
+  // belongs to the Reeb chart (arc) of the level-set curve that holds it just
+  // before b is swept (reebgraph's chart rule), and within that arc to the
+  // interval between consecutive constrictions that holds rank(b) (a face is
+  // above the constriction at vertex v when rank(b) >= rank(v), which puts the
+  // triangles cut by contour(v) above its polygon). Each (arc, interval) class
+  // is then split into edge-connected pieces.
   report_progress(params.progress, "segmentation: graph", 0);
+  if (static_cast<int>(rg.face_chart.size()) != nf) throw ComputationError("segmentation: Reeb graph has no charts");
+  const int na = static_cast<int>(rg.arcs.size());
+  std::vector<std::vector<std::pair<int, int>>> arc_cuts(na);  // (rank, boundary) of the constrictions of each arc
+  for (int b = 0; b < static_cast<int>(res.boundaries.size()); ++b) {
+    const Boundary& B = res.boundaries[b];
+    if (B.topological) continue;
+    const int a = rg.vertex_arc[B.vertex];
+    if (a >= 0) arc_cuts[a].push_back({mr.order[B.vertex], b});
+  }
+  std::vector<int> arc_offset(na + 1, 0);
+  for (int a = 0; a < na; ++a) {
+    std::sort(arc_cuts[a].begin(), arc_cuts[a].end());
+    arc_offset[a + 1] = arc_offset[a] + static_cast<int>(arc_cuts[a].size()) + 1;
+  }
+  std::vector<int> face_class(nf);
+  for (auto f : mesh.faces()) {
+    int r[3], k = 0;
+    for (auto v : mesh.fv_range(f))
+      if (k < 3) r[k++] = mr.order[v.idx()];
+    std::sort(r, r + 3);
+    const int a = rg.face_chart[f.idx()];
+    if (a < 0 || a >= na) throw ComputationError("segmentation: face without a Reeb chart");
+    const auto& cuts = arc_cuts[a];
+    const int below = static_cast<int>(
+        std::upper_bound(cuts.begin(), cuts.end(), std::make_pair(r[1], std::numeric_limits<int>::max())) -
+        cuts.begin());
+    face_class[f.idx()] = arc_offset[a] + below;
+  }
+  // Boundaries below and above each class: constrictions, or the contour of the arc's end node.
+  std::vector<int> class_lower(arc_offset[na], -1), class_upper(arc_offset[na], -1);
+  for (int a = 0; a < na; ++a) {
+    const int nc = static_cast<int>(arc_cuts[a].size());
+    for (int k = 0; k <= nc; ++k) {
+      class_lower[arc_offset[a] + k] =
+          k > 0 ? arc_cuts[a][k - 1].second : boundary_of_vertex[rg.nodes[rg.arcs[a].from].vertex];
+      class_upper[arc_offset[a] + k] = k < nc ? arc_cuts[a][k].second : boundary_of_vertex[rg.nodes[rg.arcs[a].to].vertex];
+    }
+  }
   std::vector<int>& piece = res.fine_face_node;
   piece.assign(nf, -1);
+  std::vector<int> piece_lower, piece_upper;
   int np = 0;
   {
     std::vector<int> stack;
     for (int s = 0; s < nf; ++s) {
       if (piece[s] >= 0) continue;
       piece[s] = np;
+      piece_lower.push_back(class_lower[face_class[s]]);
+      piece_upper.push_back(class_upper[face_class[s]]);
       stack.push_back(s);
       while (!stack.empty()) {
         const FaceHandle f(stack.back());
         stack.pop_back();
         for (auto h : mesh.fh_range(f)) {
-          if (edge_boundary[mesh.edge_handle(h).idx()] >= 0) continue;
           const FaceHandle g = mesh.opposite_face_handle(h);
-          if (g.is_valid() && piece[g.idx()] < 0) {
+          if (g.is_valid() && piece[g.idx()] < 0 && face_class[g.idx()] == face_class[f.idx()]) {
             piece[g.idx()] = np;
             stack.push_back(g.idx());
           }
@@ -198,28 +244,28 @@ SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params) {
   }
   res.fine_nodes = np;
 
-  // Piece adjacency, with the boundary that separates each adjacent pair.
+  // Piece adjacency across boundaries: a piece whose upper boundary is B is
+  // adjacent to every piece whose lower boundary is B (the arcs reaching and
+  // leaving a saddle, or the two sides of a constriction). Touching faces are
+  // not enough: the two arcs leaving a split saddle touch around the saddle
+  // vertex without sharing a boundary, and a thin piece may touch its
+  // neighbour only at vertices.
   Graph fine(np);
-  std::vector<std::pair<std::pair<int, int>, int>> separated;  // ((a, b), boundary), a != b
-  for (auto e : mesh.edges()) {
-    const int bid = edge_boundary[e.idx()];
-    if (bid < 0) continue;
-    const FaceHandle f0 = mesh.face_handle(mesh.halfedge_handle(e, 0));
-    const FaceHandle f1 = mesh.face_handle(mesh.halfedge_handle(e, 1));
-    if (!f0.is_valid() || !f1.is_valid()) continue;
-    const int a = piece[f0.idx()], b = piece[f1.idx()];
-    if (a == b) continue;
-    fine[a].push_back(b);
-    fine[b].push_back(a);
-    separated.push_back({{a, b}, bid});
-    separated.push_back({{b, a}, bid});
+  {
+    std::vector<std::vector<int>> upper_of(res.boundaries.size()), lower_of(res.boundaries.size());
+    for (int p = 0; p < np; ++p) {
+      if (piece_upper[p] >= 0) upper_of[piece_upper[p]].push_back(p);
+      if (piece_lower[p] >= 0) lower_of[piece_lower[p]].push_back(p);
+    }
+    for (std::size_t b = 0; b < res.boundaries.size(); ++b)
+      for (int p : upper_of[b])
+        for (int q : lower_of[b])
+          if (p != q) {
+            fine[p].push_back(q);
+            fine[q].push_back(p);
+          }
   }
   dedupe(fine);
-  std::sort(separated.begin(), separated.end());
-  auto separator = [&](int a, int b) {
-    auto it = std::lower_bound(separated.begin(), separated.end(), std::make_pair(std::make_pair(a, b), -1));
-    return (it != separated.end() && it->first == std::make_pair(a, b)) ? it->second : -1;
-  };
 
   // Per-piece extent of f_I, lowest sweep rank, size.
   std::vector<double> pf_min(np, 1e300), pf_max(np, -1e300);
@@ -234,7 +280,7 @@ SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params) {
     }
   }
 
-  // 6. Cores: the junction area holding each component's minimum (the minimum's piece when it is no junction).
+  // 6. Cores: the junction area holding each component's minimum.
   std::vector<char> in_core(np, 0);
   std::vector<int> core_id(np, -1);
   std::vector<int> core_seeds;
@@ -251,8 +297,9 @@ SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params) {
     std::vector<int> stack{p};
     in_core[p] = 1;
     core_id[p] = cid;
-    const bool grow = kind_of(fine[p].size()) == NodeKind::junction;
-    while (grow && !stack.empty()) {
+    // The junction area holding the minimum: the minimum's piece (a junction, or
+    // the small disk below the first saddle) and the junction pieces connected to it.
+    while (!stack.empty()) {
       int n = stack.back();
       stack.pop_back();
       for (int m : fine[n])
@@ -273,8 +320,8 @@ SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params) {
       for (int m : fine[p])
         if (in_core[m]) core_nb = m;
       if (core_nb < 0) continue;
-      const int b0 = separator(p, fine[p][0]), b1 = separator(p, fine[p][1]);
-      if (b0 < 0 || b1 < 0) continue;
+      const int b0 = piece_lower[p], b1 = piece_upper[p];
+      if (b0 < 0 || b1 < 0 || b0 == b1) continue;
       const Boundary* bi = &res.boundaries[b0];
       const Boundary* bo = &res.boundaries[b1];
       if (bo->f_initial < bi->f_initial) std::swap(bi, bo);  // inner = towards the centre (lower f)
@@ -340,15 +387,42 @@ SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params) {
     for (auto& c : components_within(g, rest, member)) segs.push_back(std::move(c));
   }
   std::vector<int> parents(segs.size(), -1);
-  auto emit = [&](const std::vector<std::vector<int>>& level, const std::vector<int>& par) {
+  // A level is emitted from its node sets; each set is then split into
+  // edge-connected groups of faces (two pieces can be adjacent across a
+  // boundary yet touch only at vertices), which keeps every segment connected
+  // and each level nested in the previous one. Parents come from the faces.
+  auto emit = [&](const std::vector<std::vector<int>>& level, const std::vector<int>& /*par*/) {
+    std::vector<int> by_node(nn, -1);
+    for (std::size_t s = 0; s < level.size(); ++s)
+      for (int n : level[s]) by_node[n] = static_cast<int>(s);
     SegmentationLevel L;
-    L.segments = static_cast<int>(level.size());
+    L.face_labels.assign(nf, -1);
+    std::vector<int> stack;
+    for (int s0 = 0; s0 < nf; ++s0) {
+      if (L.face_labels[s0] >= 0) continue;
+      const int id = L.segments++;
+      const int set = by_node[res.face_node[s0]];
+      L.face_labels[s0] = id;
+      stack.push_back(s0);
+      while (!stack.empty()) {
+        const FaceHandle f(stack.back());
+        stack.pop_back();
+        for (auto h : mesh.fh_range(f)) {
+          const FaceHandle g2 = mesh.opposite_face_handle(h);
+          if (g2.is_valid() && L.face_labels[g2.idx()] < 0 && by_node[res.face_node[g2.idx()]] == set) {
+            L.face_labels[g2.idx()] = id;
+            stack.push_back(g2.idx());
+          }
+        }
+      }
+    }
+    if (!res.levels.empty() && L.segments <= res.levels.back().segments) return;  // nothing new after splitting
     L.node_labels.assign(nn, -1);
-    for (int s = 0; s < L.segments; ++s)
-      for (int n : level[s]) L.node_labels[n] = s;
-    L.face_labels.resize(nf);
-    for (int f = 0; f < nf; ++f) L.face_labels[f] = L.node_labels[res.face_node[f]];
-    L.parents = par;
+    L.parents.assign(L.segments, -1);
+    for (int f = 0; f < nf; ++f) {
+      if (L.node_labels[res.face_node[f]] < 0) L.node_labels[res.face_node[f]] = L.face_labels[f];
+      if (!res.levels.empty()) L.parents[L.face_labels[f]] = res.levels.back().face_labels[f];
+    }
     res.levels.push_back(std::move(L));
   };
   emit(segs, parents);

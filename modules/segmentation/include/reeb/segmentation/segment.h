@@ -59,7 +59,7 @@ struct SegmentNode {
 struct SegmentationLevel {
   int segments = 0;                 ///< number of segments
   std::vector<int> face_labels;     ///< #F: segment of each face, 0..segments-1
-  std::vector<int> node_labels;     ///< per abstract-graph node: its segment
+  std::vector<int> node_labels;     ///< per abstract-graph node: the segment of its first face
   std::vector<int> parents;         ///< per segment: its segment in the level above (-1 for the coarsest level)
 };
 
