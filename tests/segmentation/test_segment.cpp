@@ -1,0 +1,162 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "reeb/mesh/attributes.h"
+#include "reeb/mesh/errors.h"
+#include "reeb/mesh/io.h"
+#include "reeb/segmentation/segment.h"
+#include "test_support.h"
+
+using namespace reeb;
+using namespace reeb::segmentation;
+
+namespace {
+
+/// A sphere with `arms` Gaussian protrusions (concave necks) along fixed directions.
+Mesh spiky(int levels, int arms) {
+  Mesh m = test::icosphere(levels);
+  const Vec3 dirs[6] = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
+  for (auto v : m.vertices()) {
+    Vec3 p = m.point(v).normalized();
+    double r = 1;
+    for (int i = 0; i < arms; ++i) r += 1.5 * std::exp(-(1 - (p | dirs[i])) / 0.03);
+    m.set_point(v, p * r);
+  }
+  return m;
+}
+
+/// Checks the hierarchy contract: every face labelled at every level, labels
+/// in range, each segment's faces edge-connected, each level refines the one
+/// above (consistently with `parents`), counts increase.
+void check_hierarchy(const Mesh& mesh, const SegmentationResult& r) {
+  REQUIRE(!r.levels.empty());
+  const int nf = static_cast<int>(mesh.n_faces());
+  for (std::size_t k = 0; k < r.levels.size(); ++k) {
+    const auto& L = r.levels[k];
+    INFO("level " << k);
+    REQUIRE(static_cast<int>(L.face_labels.size()) == nf);
+    std::vector<int> size(L.segments, 0);
+    for (int l : L.face_labels) {
+      REQUIRE(l >= 0);
+      REQUIRE(l < L.segments);
+      ++size[l];
+    }
+    for (int s = 0; s < L.segments; ++s) CHECK(size[s] > 0);
+    // Connectivity: flood each segment through edges inside it.
+    std::vector<char> seen(nf, 0);
+    std::vector<int> floods(L.segments, 0);
+    for (int s = 0; s < nf; ++s) {
+      if (seen[s]) continue;
+      const int l = L.face_labels[s];
+      ++floods[l];
+      std::vector<int> stack{s};
+      seen[s] = 1;
+      while (!stack.empty()) {
+        FaceHandle f(stack.back());
+        stack.pop_back();
+        for (auto g : mesh.ff_range(f))
+          if (!seen[g.idx()] && L.face_labels[g.idx()] == l) {
+            seen[g.idx()] = 1;
+            stack.push_back(g.idx());
+          }
+      }
+    }
+    for (int s = 0; s < L.segments; ++s) CHECK(floods[s] == 1);
+    REQUIRE(static_cast<int>(L.parents.size()) == L.segments);
+    if (k == 0) {
+      for (int p : L.parents) CHECK(p == -1);
+      continue;
+    }
+    const auto& U = r.levels[k - 1];
+    CHECK(L.segments > U.segments);
+    for (int f = 0; f < nf; ++f) REQUIRE(L.parents[L.face_labels[f]] == U.face_labels[f]);
+  }
+  CHECK(r.levels.back().segments >= static_cast<int>(r.nodes.size()));
+  // Node kinds follow the degrees.
+  for (const auto& n : r.nodes) {
+    const std::size_t d = n.neighbors.size();
+    CHECK(n.kind == (d <= 1 ? NodeKind::extremity : d == 2 ? NodeKind::tubular : NodeKind::junction));
+  }
+}
+
+}  // namespace
+
+TEST_CASE("segment: sphere with six protrusions", "[segmentation][segment]") {
+  Mesh m = spiky(3, 6);
+  const auto r = segment_mesh(m);
+  check_hierarchy(m, r);
+  INFO("features " << r.features << ", boundaries " << r.boundaries.size() << ", nodes " << r.nodes.size());
+  CHECK(r.features == 6);
+  // Coarsest: the six tips lie in six different segments, none of them the core's.
+  CHECK(r.levels.front().segments >= 7);
+  const Vec3 dirs[6] = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
+  std::set<int> tip_segments;
+  for (const auto& d : dirs) {
+    VertexHandle tip;
+    double best = -1e9;
+    for (auto v : m.vertices())
+      if ((m.point(v) | d) > best) {
+        best = m.point(v) | d;
+        tip = v;
+      }
+    FaceHandle f = *m.vf_range(tip).begin();
+    tip_segments.insert(r.levels.front().face_labels[f.idx()]);
+    CHECK(!r.nodes[r.face_node[f.idx()]].core);
+  }
+  CHECK(tip_segments.size() == 6);
+  REQUIRE(r.cores.size() == 1);
+  CHECK(r.nodes[r.cores[0]].core);
+  // Properties published.
+  auto coarse = require(m, attr::segment_coarsest);
+  auto finest = require(m, attr::segment_finest);
+  for (auto f : m.faces()) {
+    CHECK(coarse[f] == r.levels.front().face_labels[f.idx()]);
+    CHECK(finest[f] == r.levels.back().face_labels[f.idx()]);
+  }
+  CHECK(OpenMesh::hasProperty<FaceHandle, int>(m, level_attribute_name(0).c_str()));
+}
+
+TEST_CASE("segment: boundaries are closed polygons of mesh edges", "[segmentation][segment]") {
+  Mesh m = spiky(3, 3);
+  const auto r = segment_mesh(m);
+  REQUIRE(!r.boundaries.empty());
+  for (const auto& b : r.boundaries) {
+    REQUIRE(!b.edges.empty());
+    std::map<int, int> degree;
+    for (const auto& e : b.edges) {
+      CHECK(m.find_halfedge(VertexHandle(e[0]), VertexHandle(e[1])).is_valid());
+      ++degree[e[0]];
+      ++degree[e[1]];
+    }
+    for (const auto& [v, d] : degree) CHECK(d % 2 == 0);  // closed (possibly self-touching) curves
+    CHECK(b.g >= -1);
+    CHECK(b.g <= 1);
+  }
+}
+
+TEST_CASE("segment: a plain sphere and bad input", "[segmentation][segment]") {
+  Mesh s = test::icosphere(2);
+  const auto r = segment_mesh(s);
+  check_hierarchy(s, r);
+  Mesh open = test::grid(4, 4);
+  CHECK_THROWS_AS(segment_mesh(open), InvalidInputError);
+  Mesh empty;
+  CHECK_THROWS_AS(segment_mesh(empty), InvalidInputError);
+  SegmentParams bad;
+  bad.delta = -1;
+  Mesh t = test::icosphere(1);
+  CHECK_THROWS_AS(segment_mesh(t, bad), InvalidInputError);
+}
+
+TEST_CASE("segment: PSB human", "[segmentation][segment][psb]") {
+  REEB_REQUIRE_SHARED_DATA(data);
+  Mesh m = load_mesh(data + "/psb/off/1.off");
+  const auto r = segment_mesh(m);
+  check_hierarchy(m, r);
+  INFO("features " << r.features << " levels " << r.levels.size() << " coarsest " << r.levels.front().segments);
+  CHECK(r.features >= 5);
+  CHECK(r.levels.front().segments >= 5);
+}
