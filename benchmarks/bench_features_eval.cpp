@@ -1,0 +1,250 @@
+// bench_features_eval: feature vertices against ground-truth tips (issue 4,
+// item 3). For every shape family, 10 random poses with +-0.5 % noise (of the
+// bounding-box diagonal): the fraction of cases whose feature count equals
+// the number of true tips, and the fraction whose features all lie within 5 %
+// of the diagonal of a true tip (with the right count). Swept over the
+// persistence threshold tau and the witness fraction.
+//   bench_features_eval [--quick] [--dijkstra]
+// Families: spheres and ellipsoids (2 features expected), "bump stars" built
+// here (icosphere with k radial protrusions, tips known), and, when the shapes
+// module exists, its stars k = 2..12, hands, humanoids and quadrupeds.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "reeb/morse/morse.h"
+#if __has_include("reeb/shapes/shapes.h")
+#include "reeb/shapes/shapes.h"
+#define REEB_HAVE_SHAPES 1
+#endif
+
+using namespace reeb;
+
+namespace {
+
+struct Case {
+  std::string family;
+  Mesh mesh;
+  std::vector<Vec3> tips;
+};
+
+Mesh icosphere(int levels) {
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  std::vector<Vec3> pts = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<std::array<int, 3>> tris = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11},
+                                          {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                          {3, 9, 4},  {3, 4, 2},  {3, 2, 6},  {3, 6, 8},  {3, 8, 9},
+                                          {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},  {9, 8, 1}};
+  for (auto& p : pts) p.normalize();
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      pts.push_back((pts[a] + pts[b]).normalized());
+      return mid[key] = static_cast<int>(pts.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> next;
+    for (auto& f : tris) {
+      int a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
+      next.push_back({f[0], a, c});
+      next.push_back({f[1], b, a});
+      next.push_back({f[2], c, b});
+      next.push_back({a, b, c});
+    }
+    tris.swap(next);
+  }
+  Mesh m;
+  std::vector<VertexHandle> vh;
+  for (auto& p : pts) vh.push_back(m.add_vertex(p));
+  for (auto& f : tris) m.add_face(vh[f[0]], vh[f[1]], vh[f[2]]);
+  return m;
+}
+
+double diagonal(const Mesh& m) {
+  Vec3 lo(1e300, 1e300, 1e300), hi(-1e300, -1e300, -1e300);
+  for (auto v : m.vertices()) {
+    lo.minimize(m.point(v));
+    hi.maximize(m.point(v));
+  }
+  return (hi - lo).norm();
+}
+
+void add_noise(Mesh& m, double fraction, std::mt19937_64& rng) {
+  const double a = fraction * diagonal(m);
+  std::uniform_real_distribution<double> u(-a, a);
+  for (auto v : m.vertices()) m.set_point(v, m.point(v) + Vec3(u(rng), u(rng), u(rng)));
+}
+
+// Unit sphere pushed out along k random, well-separated directions: a bump
+// of length L in [1, 2] and angular radius ~ 20 degrees. Tips = bump apexes.
+Case bump_star(int k, std::mt19937_64& rng) {
+  Case c;
+  c.family = "bump star k=" + std::to_string(k);
+  c.mesh = icosphere(5);
+  std::normal_distribution<double> g(0, 1);
+  std::uniform_real_distribution<double> u(1.0, 2.0);
+  std::vector<Vec3> dirs;
+  std::vector<double> len;
+  const double min_angle = k <= 6 ? 0.9 : 0.6;  // radians
+  while (static_cast<int>(dirs.size()) < k) {
+    Vec3 d(g(rng), g(rng), g(rng));
+    d.normalize();
+    bool ok = true;
+    for (auto& e : dirs) ok = ok && std::acos(std::clamp(d | e, -1.0, 1.0)) > min_angle;
+    if (!ok) continue;
+    dirs.push_back(d);
+    len.push_back(u(rng));
+  }
+  for (auto v : c.mesh.vertices()) {
+    const Vec3 p = c.mesh.point(v);
+    double s = 1;
+    for (int i = 0; i < k; ++i) s += len[i] * std::pow(std::max(0.0, p | dirs[i]), 40);
+    c.mesh.set_point(v, p * s);
+  }
+  for (int i = 0; i < k; ++i) c.tips.push_back(dirs[i] * (1 + len[i]));
+  return c;
+}
+
+// Sphere or ellipsoid: the 2 ends of the longest axis are the "tips" (2 features expected).
+Case ellipsoid(double a, double b, double cc, std::mt19937_64& rng) {
+  Case c;
+  c.family = a == b && b == cc ? "sphere" : "ellipsoid";
+  c.mesh = icosphere(5);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);  // a slightly different shape each pose
+  const double sa = a * (1 + u(rng)), sb = b * (1 + u(rng)), sc = cc * (1 + u(rng));
+  for (auto v : c.mesh.vertices()) {
+    const Vec3 p = c.mesh.point(v);
+    c.mesh.set_point(v, Vec3(sa * p[0], sb * p[1], sc * p[2]));
+  }
+  c.tips = {};  // count-only family: any 2 antipodal points are right on a sphere
+  return c;
+}
+
+struct Score {
+  int cases = 0, count_ok = 0, position_ok = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  geodesics::Method method = geodesics::Method::fast_marching;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--quick")) quick = true;
+    if (!std::strcmp(argv[i], "--dijkstra")) method = geodesics::Method::dijkstra;
+  }
+  const int poses = quick ? 3 : 10;
+  std::mt19937_64 rng(2026);
+  std::vector<Case> cases;
+  for (int p = 0; p < poses; ++p) {
+    cases.push_back(ellipsoid(1, 1, 1, rng));
+    cases.push_back(ellipsoid(2, 1, 0.7, rng));
+    for (int k = 2; k <= 12; ++k) cases.push_back(bump_star(k, rng));
+  }
+#ifdef REEB_HAVE_SHAPES
+  {
+    using shapes::Kind;
+    std::vector<std::pair<Kind, int>> kinds;
+    for (int k = 2; k <= 12; ++k) kinds.push_back({Kind::star, k});
+    kinds.push_back({Kind::hand, 5});
+    kinds.push_back({Kind::humanoid, 5});
+    kinds.push_back({Kind::quadruped, 5});
+    const char* names[] = {"sphere", "ellipsoid", "torus", "genus", "star", "hand", "humanoid", "quadruped"};
+    for (auto [kind, arms] : kinds)
+      for (int p = 0; p < poses; ++p) {
+        shapes::ShapeParams sp;
+        sp.kind = kind;
+        sp.arms = arms;
+        sp.random_pose = static_cast<std::uint64_t>(p + 1);
+        sp.noise = 0.005;
+        sp.seed = static_cast<std::uint64_t>(100 + p);
+        shapes::Shape s = shapes::generate_shape(sp);
+        Case c;
+        c.family = std::string("shapes ") + names[static_cast<int>(kind)] +
+                   (kind == Kind::star ? " k=" + std::to_string(arms) : "");
+        c.mesh = std::move(s.mesh);
+        c.tips = s.truth.tips;
+        cases.push_back(std::move(c));
+      }
+  }
+#else
+  std::printf("note: the shapes module (reeb/shapes/shapes.h) is absent: only the families built here are evaluated\n");
+#endif
+  // Noise on every case except the shapes module's (it adds its own).
+  for (auto& c : cases)
+    if (c.family.rfind("shapes", 0) != 0) add_noise(c.mesh, 0.005, rng);
+
+  struct Setting {
+    double tau, witness;
+  };
+  std::vector<Setting> settings = {{0, 1}, {0.02, 1}, {0.05, 1}, {0.1, 1}, {0.02, 0.25}, {0.05, 0.25}, {0.1, 0.25}};
+  if (quick) settings = {{0, 1}, {0.05, 1}, {0.05, 0.25}};
+  std::printf("method %s, %d poses per family, noise +-0.5%% of the bbox diagonal\n",
+              method == geodesics::Method::dijkstra ? "dijkstra" : "fast marching", poses);
+  std::printf("cell = exact-count %% / count-and-positions-within-5%% %% (mean #features)\n");
+  std::printf("%-26s", "family");
+  for (auto s : settings) std::printf("  tau=%.2f w=%.2f    ", s.tau, s.witness);
+  std::printf("\n");
+  std::map<std::string, std::vector<Score>> table;
+  std::map<std::string, std::vector<double>> mean_features;
+  std::vector<std::string> order;
+  std::vector<Score> total(settings.size());
+  for (auto& c : cases) {
+    if (!table.count(c.family)) {
+      order.push_back(c.family);
+      table[c.family].resize(settings.size());
+      mean_features[c.family].assign(settings.size(), 0.0);
+    }
+    const double diag = diagonal(c.mesh);
+    const std::size_t expected = c.tips.empty() ? 2 : c.tips.size();
+    for (std::size_t s = 0; s < settings.size(); ++s) {
+      morse::MorseParams p;
+      p.method = method;
+      p.persistence = settings[s].tau;
+      p.witness = settings[s].witness;
+      const morse::MorseResult r = morse::compute_morse_function(c.mesh, p);
+      Score& sc = table[c.family][s];
+      ++sc.cases;
+      ++total[s].cases;
+      mean_features[c.family][s] += static_cast<double>(r.features.size());
+      const bool count_ok = r.features.size() == expected;
+      bool pos_ok = count_ok;
+      if (count_ok && !c.tips.empty())
+        for (auto f : r.features) {
+          double best = 1e300;
+          for (auto& t : c.tips) best = std::min(best, (c.mesh.point(f) - t).norm());
+          pos_ok = pos_ok && best <= 0.05 * diag;
+        }
+      sc.count_ok += count_ok;
+      sc.position_ok += pos_ok;
+      total[s].count_ok += count_ok;
+      total[s].position_ok += pos_ok;
+    }
+  }
+  for (auto& fam : order) {
+    std::printf("%-26s", fam.c_str());
+    for (std::size_t s = 0; s < settings.size(); ++s) {
+      const Score& sc = table[fam][s];
+      std::printf("  %4.0f / %4.0f (%4.1f)", 100.0 * sc.count_ok / sc.cases, 100.0 * sc.position_ok / sc.cases,
+                  mean_features[fam][s] / sc.cases);
+    }
+    std::printf("\n");
+  }
+  std::printf("%-26s", "ALL");
+  for (std::size_t s = 0; s < settings.size(); ++s)
+    std::printf("  %4.1f / %4.1f       ", 100.0 * total[s].count_ok / total[s].cases,
+                100.0 * total[s].position_ok / total[s].cases);
+  std::printf("\n");
+  return 0;
+}
