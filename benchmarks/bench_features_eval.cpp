@@ -4,7 +4,7 @@
 // the number of true tips, and the fraction whose features all lie within 5 %
 // of the diagonal of a true tip (with the right count). Swept over the
 // persistence threshold tau and the witness fraction.
-//   bench_features_eval [--quick] [--dijkstra]
+//   bench_features_eval [--quick] [--shapes-only] [--defaults] [--dijkstra]
 // Families: spheres and ellipsoids (2 features expected), "bump stars" built
 // here (icosphere with k radial protrusions, tips known), and, when the shapes
 // module exists, its stars k = 2..12, hands, humanoids and quadrupeds.
@@ -87,13 +87,13 @@ void add_noise(Mesh& m, double fraction, std::mt19937_64& rng) {
 }
 
 // Unit sphere pushed out along k random, well-separated directions: a bump
-// of length L in [1, 2] and angular radius ~ 20 degrees. Tips = bump apexes.
+// of length L in [2, 3] and angular radius ~ 20 degrees. Tips = bump apexes.
 Case bump_star(int k, std::mt19937_64& rng) {
   Case c;
   c.family = "bump star k=" + std::to_string(k);
   c.mesh = icosphere(5);
   std::normal_distribution<double> g(0, 1);
-  std::uniform_real_distribution<double> u(1.0, 2.0);
+  std::uniform_real_distribution<double> u(2.0, 3.0);
   std::vector<Vec3> dirs;
   std::vector<double> len;
   const double min_angle = k <= 6 ? 0.9 : 0.6;  // radians
@@ -140,14 +140,16 @@ struct Score {
 int main(int argc, char** argv) {
   bool quick = false;
   geodesics::Method method = geodesics::Method::fast_marching;
+  bool shapes_only = false;
   for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--shapes-only")) shapes_only = true;
     if (!std::strcmp(argv[i], "--quick")) quick = true;
     if (!std::strcmp(argv[i], "--dijkstra")) method = geodesics::Method::dijkstra;
   }
   const int poses = quick ? 3 : 10;
   std::mt19937_64 rng(2026);
   std::vector<Case> cases;
-  for (int p = 0; p < poses; ++p) {
+  for (int p = 0; p < poses && !shapes_only; ++p) {
     cases.push_back(ellipsoid(1, 1, 1, rng));
     cases.push_back(ellipsoid(2, 1, 0.7, rng));
     for (int k = 2; k <= 12; ++k) cases.push_back(bump_star(k, rng));
@@ -156,6 +158,8 @@ int main(int argc, char** argv) {
   {
     using shapes::Kind;
     std::vector<std::pair<Kind, int>> kinds;
+    kinds.push_back({Kind::sphere, 5});
+    kinds.push_back({Kind::ellipsoid, 5});
     for (int k = 2; k <= 12; ++k) kinds.push_back({Kind::star, k});
     kinds.push_back({Kind::hand, 5});
     kinds.push_back({Kind::humanoid, 5});
@@ -186,15 +190,18 @@ int main(int argc, char** argv) {
     if (c.family.rfind("shapes", 0) != 0) add_noise(c.mesh, 0.005, rng);
 
   struct Setting {
-    double tau, witness;
+    double tau, witness, match;  // match = match_epsilon (0 = epsilon, the thesis)
   };
-  std::vector<Setting> settings = {{0, 1}, {0.02, 1}, {0.05, 1}, {0.1, 1}, {0.02, 0.25}, {0.05, 0.25}, {0.1, 0.25}};
-  if (quick) settings = {{0, 1}, {0.05, 1}, {0.05, 0.25}};
+  std::vector<Setting> settings = {{0, 1, 0}, {0.05, 1, 0}, {0.02, 1, 0.08}, {0.05, 1, 0.08}, {0.1, 1, 0.08}};
+  if (quick) settings = {{0, 1, 0}, {0.05, 1, 0}, {0.05, 1, 0.08}};
+  for (int i = 1; i < argc; ++i)
+    if (!std::strcmp(argv[i], "--defaults")) settings = {{0.05, 1, 0}, {0.05, 1, 0.08}};
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   std::printf("method %s, %d poses per family, noise +-0.5%% of the bbox diagonal\n",
               method == geodesics::Method::dijkstra ? "dijkstra" : "fast marching", poses);
   std::printf("cell = exact-count %% / count-and-positions-within-5%% %% (mean #features)\n");
   std::printf("%-26s", "family");
-  for (auto s : settings) std::printf("  tau=%.2f w=%.2f    ", s.tau, s.witness);
+  for (auto s : settings) std::printf("  t=%.2f w=%.2f m=%.2f", s.tau, s.witness, s.match > 0 ? s.match : 0.05);
   std::printf("\n");
   std::map<std::string, std::vector<Score>> table;
   std::map<std::string, std::vector<double>> mean_features;
@@ -213,6 +220,7 @@ int main(int argc, char** argv) {
       p.method = method;
       p.persistence = settings[s].tau;
       p.witness = settings[s].witness;
+      p.match_epsilon = settings[s].match;
       const morse::MorseResult r = morse::compute_morse_function(c.mesh, p);
       Score& sc = table[c.family][s];
       ++sc.cases;

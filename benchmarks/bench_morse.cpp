@@ -5,7 +5,7 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -85,6 +85,12 @@ Mesh torus(double R, double r, int nu, int nv) {
   return m;
 }
 
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -96,9 +102,9 @@ void run(const std::string& name, Mesh& mesh, int repeats, geodesics::Method met
   std::vector<std::vector<double>> t(8);
   morse::MorseResult r;
   for (int i = 0; i < repeats; ++i) {
-    const auto start = std::chrono::steady_clock::now();
+    const double start = cpu_seconds();
     r = morse::compute_morse_function(mesh, p);
-    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double total = cpu_seconds() - start;  // includes publishing the properties
     const auto& s = r.timings;
     const double steps[8] = {s.setup, s.diameter, s.extrema, s.intersection, s.initial, s.flood, s.classify, total};
     for (int k = 0; k < 8; ++k) t[k].push_back(1e3 * steps[k]);
@@ -126,7 +132,7 @@ int main(int argc, char** argv) {
     else
       files.push_back(argv[i]);
   }
-  std::printf("method %s, median of %d runs, milliseconds, single thread\n",
+  std::printf("method %s, median of %d runs, CPU milliseconds of the thread, single thread\n",
               method == geodesics::Method::dijkstra ? "dijkstra" : "fast marching", repeats);
   std::printf("%-28s %9s %9s %4s | %7s %8s %7s %7s %7s %7s %7s | %8s\n", "mesh", "vertices", "faces", "feat",
               "setup", "diameter", "extrema", "inters", "f_I", "flood", "classif", "total");

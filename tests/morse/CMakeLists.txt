@@ -1,2 +1,6 @@
 file(GLOB morse_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
-reeb_add_test(morse SOURCES ${morse_tests} LIBS reeb::morse nlohmann_json::nlohmann_json)
+set(morse_test_libs reeb::morse nlohmann_json::nlohmann_json)
+if(TARGET reeb_shapes)
+  list(APPEND morse_test_libs reeb::shapes)
+endif()
+reeb_add_test(morse SOURCES ${morse_tests} LIBS ${morse_test_libs})

@@ -120,6 +120,9 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
   if (!(params.persistence >= 0 && params.persistence <= 1))
     throw InvalidInputError("compute_morse_function: persistence must be in [0, 1] (got " +
                             std::to_string(params.persistence) + ")");
+  if (!(params.match_epsilon >= 0 && params.match_epsilon <= 1))
+    throw InvalidInputError("compute_morse_function: match_epsilon must be in [0, 1] (got " +
+                            std::to_string(params.match_epsilon) + ")");
   if (!(params.witness >= 0 && params.witness <= 1))
     throw InvalidInputError("compute_morse_function: witness must be in [0, 1] (got " +
                             std::to_string(params.witness) + ")");
@@ -181,11 +184,12 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
 
     // F1 ∩ε F2 (eq. 5.5) with three kinds of bounded-radius searches.
     const double r = params.epsilon * diam;
+    const double rm = (params.match_epsilon > 0 ? params.match_epsilon : params.epsilon) * diam;
     std::vector<char>* near[2] = {&near1, &near2};
     for (int i = 0; i < 2; ++i) {
-      solver.solve(W[i], r);
+      solver.solve(W[i], rm);
       for (int v : solver.reached())
-        if (solver.distances()[v] < r || diam == 0) (*near[i])[v] = 1;
+        if (solver.distances()[v] < rm || diam == 0) (*near[i])[v] = 1;
     }
     std::vector<int> candidates;
     for (int i = 0; i < 2; ++i)

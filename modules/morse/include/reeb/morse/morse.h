@@ -64,8 +64,12 @@ std::vector<Extremum> extrema_persistence(const geodesics::GeodesicSolver& adjac
 
 /// Parameters of compute_morse_function().
 struct MorseParams {
-  /// ε of eq. 5.5: normalized geodesic radius of the F1 ∩ε F2 intersection (thesis: 0.05).
+  /// ε of eq. 5.5 (thesis: 0.05): features are farther than ε apart (third condition), normalized by the diameter.
   double epsilon = 0.05;
+  /// Normalized radius of the first two conditions of eq. 5.5 (an F1 and an F2 extremum within it);
+  /// 0 = ε, the thesis' literal method. 0.08 measured best on generated shapes: on blunt tips the
+  /// maxima of f1 and f2 sit on different sides of the cap, up to ~0.06 · diameter apart (docs/morse.md).
+  double match_epsilon = 0.08;
   /// τ: an extremum of f1 / f2 takes part in the intersection only when its persistence exceeds
   /// τ · diameter (SPEC.md §3 "robustness"); 0 = the thesis' literal method. Default from measurements (docs/morse.md).
   double persistence = 0.05;
