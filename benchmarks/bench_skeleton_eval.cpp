@@ -1,0 +1,219 @@
+// bench_skeleton_eval: the control skeleton against the ground truth of the
+// generated characters (issue 6, items 1-3).
+//
+//   bench_skeleton_eval [--poses N] [--noise X] [--resolution R] [--json out.json]
+//
+// For each kind (hand, humanoid, quadruped) and N random poses (seeds 1..N)
+// with +-X (fraction of the bbox diagonal) vertex noise: recall (a true joint
+// is found when a skeleton joint lies within 5 % of the bbox diagonal) and
+// precision (a skeleton joint is correct within 5 % of a true joint or of a
+// protrusion tip), which true joints are found as constrictions, the effect of
+// f_tau and Delta on the number of constrictions (thesis Tables 6.1-6.2),
+// the winding-number inside test, and pose invariance of the joint counts.
+#if __has_include("reeb/shapes/shapes.h")
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "reeb/mesh/attributes.h"
+#include "reeb/mesh/curvature.h"
+#include "reeb/morse/morse.h"
+#include "reeb/reebgraph/reeb_graph.h"
+#include "reeb/shapes/shapes.h"
+#include "reeb/skeleton/evaluate.h"
+#include "reeb/skeleton/skeleton.h"
+
+using namespace reeb;
+using namespace reeb::skeleton;
+using json = nlohmann::json;
+
+namespace {
+
+struct Analysed {
+  shapes::Shape shape;
+  reebgraph::ReebGraph graph;
+  double diag = 0;
+};
+
+Analysed analyse(shapes::Kind kind, std::uint64_t pose, double noise, int resolution) {
+  shapes::ShapeParams p;
+  p.kind = kind;
+  p.random_pose = pose;
+  p.noise = noise;
+  p.seed = pose;
+  if (resolution > 0) p.resolution = resolution;
+  Analysed a{shapes::generate_shape(p), {}, 0};
+  Mesh& m = a.shape.mesh;
+  compute_curvature(m);
+  morse::compute_morse_function(m);
+  auto ci_prop = require(m, attr::curvature_index);
+  static std::vector<double> ci;
+  ci.assign(m.n_vertices(), 0);
+  for (auto v : m.vertices()) ci[v.idx()] = ci_prop[v];
+  reebgraph::ReebParams rp;
+  rp.fields = {&ci};
+  rp.charts = false;
+  a.graph = reebgraph::compute_reeb_graph(m, rp);
+  a.diag = bbox_diagonal(m);
+  return a;
+}
+
+std::vector<Vec3> joint_positions(const shapes::GroundTruth& t) {
+  std::vector<Vec3> out;
+  for (const auto& j : t.joints) out.push_back(j.position);
+  return out;
+}
+
+std::string counts_key(const ControlSkeleton& s) {
+  return std::to_string(s.count(JointType::root)) + "/" + std::to_string(s.count(JointType::branch)) + "/" +
+         std::to_string(s.count(JointType::extremity)) + "/" + std::to_string(s.count(JointType::constriction));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int poses = 10, resolution = 0;
+  double noise = 0.005;
+  std::string json_out;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
+    if (a == "--poses") poses = std::stoi(next());
+    else if (a == "--noise") noise = std::stod(next());
+    else if (a == "--resolution") resolution = std::stoi(next());
+    else if (a == "--json") json_out = next();
+    else {
+      std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--noise X] [--resolution R] [--json out.json]\n");
+      return 2;
+    }
+  }
+  const std::vector<double> cutoffs = {1, 5, 8, 10, 20};
+  const std::vector<double> deltas = {0, 0.05, 0.1, 0.2};
+  json report;
+  report["poses"] = poses;
+  report["noise"] = noise;
+  std::printf("# control skeleton vs ground truth: %d random poses per kind, noise +-%.2f %% of the bbox diagonal\n\n",
+              poses, 100 * noise);
+  std::printf("| kind | triangles | true joints | recall | precision | joints (mean) | constrictions (mean) | joints inside | polyline points inside | pose-invariant counts | time per shape s |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::map<std::string, std::vector<std::string>> table61, table62;
+  std::string names_section;
+  for (auto kind : {shapes::Kind::hand, shapes::Kind::humanoid, shapes::Kind::quadruped}) {
+    const char* kname = kind == shapes::Kind::hand ? "hand" : kind == shapes::Kind::humanoid ? "humanoid" : "quadruped";
+    int truth = 0, found = 0, joints = 0, correct = 0, constr = 0, j_in = 0, j_all = 0, p_in = 0, p_all = 0;
+    std::size_t tris = 0;
+    std::map<std::string, int> key_count;
+    std::map<std::string, std::array<int, 3>> by_name;  // name -> {found, found as constriction, total}
+    std::vector<double> c_cut(cutoffs.size(), 0), c_del(deltas.size(), 0);
+    double seconds = 0;
+    for (int s = 1; s <= poses; ++s) {
+      auto t0 = std::chrono::steady_clock::now();
+      Analysed a = analyse(kind, static_cast<std::uint64_t>(s), noise, resolution);
+      ControlSkeleton sk = compute_skeleton(a.shape.mesh, a.graph);
+      seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      tris = a.shape.mesh.n_faces();
+      const double radius = 0.05 * a.diag;
+      JointMatch jm = match_joints(sk, joint_positions(a.shape.truth), radius, a.shape.truth.tips);
+      truth += jm.truth, found += jm.found, joints += jm.joints, correct += jm.correct;
+      constr += sk.count(JointType::constriction);
+      for (std::size_t t = 0; t < a.shape.truth.joints.size(); ++t) {
+        auto& e = by_name[a.shape.truth.joints[t].name];
+        ++e[2];
+        if (jm.nearest[t] >= 0) {
+          ++e[0];
+          if (sk.joints[jm.nearest[t]].type == JointType::constriction) ++e[1];
+        }
+      }
+      InsideCheck ic = inside_check(a.shape.mesh, sk);
+      j_in += ic.joints_inside, j_all += ic.joints, p_in += ic.points_inside, p_all += ic.points;
+      ++key_count[counts_key(sk)];
+      for (std::size_t c = 0; c < cutoffs.size(); ++c) {
+        SkeletonParams sp;
+        sp.cutoff = cutoffs[c];
+        c_cut[c] += compute_skeleton(a.shape.mesh, a.graph, sp).count(JointType::constriction);
+      }
+      for (std::size_t d = 0; d < deltas.size(); ++d) {
+        SkeletonParams sp;
+        sp.delta = deltas[d];
+        c_del[d] += compute_skeleton(a.shape.mesh, a.graph, sp).count(JointType::constriction);
+      }
+    }
+    int mode = 0;
+    std::string mode_key;
+    for (auto& [k, n] : key_count)
+      if (n > mode) mode = n, mode_key = k;
+    std::printf("| %s | %zu | %.1f | %.1f %% | %.1f %% | %.1f | %.1f | %d/%d | %.2f %% | %d/%d (%s) | %.2f |\n", kname, tris,
+                double(truth) / poses, 100.0 * found / std::max(1, truth), 100.0 * correct / std::max(1, joints),
+                double(joints) / poses, double(constr) / poses, j_in, j_all, 100.0 * p_in / std::max(1, p_all), mode,
+                poses, mode_key.c_str(), seconds / poses);
+    std::vector<std::string> row61, row62;
+    for (double c : c_cut) row61.push_back(std::to_string(c / poses).substr(0, 4));
+    for (double d : c_del) row62.push_back(std::to_string(d / poses).substr(0, 4));
+    table61[kname] = row61;
+    table62[kname] = row62;
+    char buf[256];
+    names_section += std::string("\n**") + kname + "**: ";
+    json names = json::object();
+    for (auto& [name, e] : by_name) {
+      std::snprintf(buf, sizeof buf, "%s %d/%d (%d as constriction); ", name.c_str(), e[0], e[2], e[1]);
+      names_section += buf;
+      names[name] = {{"found", e[0]}, {"as_constriction", e[1]}, {"total", e[2]}};
+    }
+    report["kinds"][kname] = {{"triangles", tris},
+                              {"recall", double(found) / std::max(1, truth)},
+                              {"precision", double(correct) / std::max(1, joints)},
+                              {"joints_inside", j_in},
+                              {"joints", j_all},
+                              {"points_inside_fraction", double(p_in) / std::max(1, p_all)},
+                              {"pose_invariant", mode},
+                              {"counts_mode", mode_key},
+                              {"names", names},
+                              {"constrictions_by_cutoff", c_cut},
+                              {"constrictions_by_delta", c_del}};
+  }
+  std::printf("\ncounts are root/branch/extremity/constriction; pose-invariant = poses whose counts equal the most common ones\n");
+  std::printf("\n## true joints found (within 5 %% of the diagonal), and how many of them as constrictions\n%s\n",
+              names_section.c_str());
+  std::printf("\n## mean number of constrictions vs f_tau (Delta = 0.1), like thesis Table 6.1\n\n| kind |");
+  for (double c : cutoffs) std::printf(" f_tau = %g |", c);
+  std::printf("\n|---|");
+  for (std::size_t i = 0; i < cutoffs.size(); ++i) std::printf("---|");
+  std::printf("\n");
+  for (auto& [k, row] : table61) {
+    std::printf("| %s |", k.c_str());
+    for (auto& x : row) std::printf(" %s |", x.c_str());
+    std::printf("\n");
+  }
+  std::printf("\n## mean number of constrictions vs Delta (f_tau = 8), like thesis Table 6.2\n\n| kind |");
+  for (double d : deltas) std::printf(" Delta = %g |", d);
+  std::printf("\n|---|");
+  for (std::size_t i = 0; i < deltas.size(); ++i) std::printf("---|");
+  std::printf("\n");
+  for (auto& [k, row] : table62) {
+    std::printf("| %s |", k.c_str());
+    for (auto& x : row) std::printf(" %s |", x.c_str());
+    std::printf("\n");
+  }
+  if (!json_out.empty()) {
+    FILE* f = std::fopen(json_out.c_str(), "w");
+    if (f) {
+      std::fputs(report.dump(2).c_str(), f);
+      std::fclose(f);
+    }
+  }
+  return 0;
+}
+#else
+#include <cstdio>
+int main() {
+  std::puts("bench_skeleton_eval: this build has no reeb::shapes module (generated characters unavailable)");
+  return 0;
+}
+#endif

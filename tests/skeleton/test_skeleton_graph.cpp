@@ -1,0 +1,164 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "reeb/mesh/attributes.h"
+#include "reeb/mesh/curvature.h"
+#include "reeb/mesh/errors.h"
+#include "reeb/reebgraph/reeb_graph.h"
+#include "reeb/skeleton/skeleton.h"
+#include "reeb/skeleton/winding_number.h"
+#include "test_support.h"
+
+using namespace reeb;
+using namespace reeb::skeleton;
+
+namespace {
+
+/// Closed surface of revolution about z over [0, 1] with radius r(z), poles at
+/// both ends, outward oriented.
+template <class R>
+Mesh revolution(R radius, int around, int rings) {
+  Mesh m;
+  std::vector<VertexHandle> v;
+  auto bottom = m.add_vertex(Vec3(0, 0, 0));
+  for (int i = 1; i < rings; ++i) {
+    double z = static_cast<double>(i) / rings, r = radius(z);
+    for (int j = 0; j < around; ++j) {
+      double a = 2 * M_PI * j / around;
+      v.push_back(m.add_vertex(Vec3(r * std::cos(a), r * std::sin(a), z)));
+    }
+  }
+  auto top = m.add_vertex(Vec3(0, 0, 1));
+  auto at = [&](int ring, int j) { return v[(ring - 1) * around + j % around]; };
+  for (int j = 0; j < around; ++j) m.add_face(bottom, at(1, j + 1), at(1, j));
+  for (int i = 1; i + 1 < rings; ++i)
+    for (int j = 0; j < around; ++j) {
+      m.add_face(at(i, j), at(i, j + 1), at(i + 1, j + 1));
+      m.add_face(at(i, j), at(i + 1, j + 1), at(i + 1, j));
+    }
+  for (int j = 0; j < around; ++j) m.add_face(top, at(rings - 1, j), at(rings - 1, j + 1));
+  return m;
+}
+
+/// A capsule-like body of revolution with a waist of relative depth `depth` at z = 0.5.
+Mesh peanut(double depth) {
+  return revolution(
+      [depth](double z) {
+        double body = 0.5 * std::sqrt(std::max(0.0, z * (1 - z)));
+        return body * (1 - depth * std::exp(-std::pow((z - 0.5) / 0.07, 2)));
+      },
+      48, 120);
+}
+
+/// Height z as f and f_I (with a tiny tilt so that f is injective on each ring),
+/// curvature index as contour field 0, and the Reeb graph.
+reebgraph::ReebGraph height_graph(Mesh& m) {
+  std::vector<double> f(m.n_vertices());
+  auto fi = publish(m, attr::morse_f_initial);
+  for (auto v : m.vertices()) {
+    Vec3 p = m.point(v);
+    f[v.idx()] = p[2] + 1e-7 * p[0] + 1e-9 * p[1];
+    fi[v] = p[2];
+  }
+  compute_curvature(m);
+  auto ci_prop = require(m, attr::curvature_index);
+  static std::vector<double> ci;
+  ci.assign(m.n_vertices(), 0.0);
+  for (auto v : m.vertices()) ci[v.idx()] = ci_prop[v];
+  reebgraph::ReebParams rp;
+  rp.fields = {&ci};
+  return reebgraph::compute_reeb_graph(m, f, rp);
+}
+
+double signed_volume(const Mesh& m) {
+  double vol = 0;
+  for (auto f : m.faces()) {
+    std::vector<Vec3> p;
+    for (auto v : m.fv_range(f)) p.push_back(m.point(v));
+    vol += OpenMesh::dot(p[0], OpenMesh::cross(p[1], p[2])) / 6.0;
+  }
+  return vol;
+}
+
+}  // namespace
+
+TEST_CASE("skeleton: a waist on a body of revolution is one constriction", "[skeleton][graph]") {
+  Mesh m = peanut(0.5);
+  REQUIRE(signed_volume(m) > 0);
+  auto graph = height_graph(m);
+  REQUIRE(graph.nodes.size() == 2);
+  ControlSkeleton sk = compute_skeleton(m, graph);
+  CHECK(sk.count(JointType::root) == 1);
+  CHECK(sk.count(JointType::extremity) == 1);
+  CHECK(sk.count(JointType::branch) == 0);
+  REQUIRE(sk.count(JointType::constriction) == 1);
+  const Joint* c = nullptr;
+  for (const auto& j : sk.joints)
+    if (j.type == JointType::constriction) c = &j;
+  CHECK(c->f_initial == Approx(0.5).margin(0.03));
+  CHECK(c->position[2] == Approx(0.5).margin(0.03));
+  CHECK(std::hypot(c->position[0], c->position[1]) < 0.01);  // on the axis
+  CHECK(c->g_hat < 0);
+  // Two bones: root -> constriction -> extremity, a tree.
+  REQUIRE(sk.bones.size() == 2);
+  for (const auto& b : sk.bones) CHECK(b.tree);
+  CHECK(sk.joints[c->parent].type == JointType::root);
+  // Every vertex is on one bone, split at the waist.
+  auto prop = require(m, attr::skeleton_bone);
+  for (auto v : m.vertices()) {
+    int b = sk.vertex_bone[v.idx()];
+    REQUIRE(b >= 0);
+    CHECK(prop[v] == b);
+    double z = m.point(v)[2];
+    if (z < 0.45) CHECK(sk.bones[b].from == sk.joints[c->parent].id);
+    if (z > 0.55) CHECK(sk.bones[b].from == c->id);
+  }
+  // Joints and polylines inside the shape.
+  TriangleSoup soup = triangle_soup(m);
+  for (const auto& j : sk.joints) CHECK(winding_number(soup, j.position) > 0.5);
+  for (const auto& b : sk.bones)
+    for (const auto& p : b.polyline) CHECK(winding_number(soup, p) > 0.5);
+}
+
+TEST_CASE("skeleton: no waist, no constriction; cut-off 0 removes it", "[skeleton][graph]") {
+  Mesh plain = peanut(0.0);
+  auto g0 = height_graph(plain);
+  CHECK(compute_skeleton(plain, g0).count(JointType::constriction) == 0);
+  Mesh m = peanut(0.5);
+  auto g = height_graph(m);
+  SkeletonParams p;
+  p.cutoff = 0;
+  CHECK(compute_skeleton(m, g, p).count(JointType::constriction) == 0);
+  p = {};
+  p.end_margin = 0.6;  // the waist is 0.5 from both ends
+  CHECK(compute_skeleton(m, g, p).count(JointType::constriction) == 0);
+}
+
+TEST_CASE("skeleton: signals are kept per arc", "[skeleton][graph]") {
+  Mesh m = peanut(0.5);
+  auto g = height_graph(m);
+  ControlSkeleton sk = compute_skeleton(m, g);
+  REQUIRE(sk.signals.size() == g.arcs.size());
+  const ArcSignal& s = sk.signals[0];
+  CHECK(s.g.values.size() == s.g_hat.values.size());
+  CHECK(s.g.values.size() > 50);
+  CHECK(s.minima.size() == 1);
+  for (double x : s.g_hat.values) CHECK(std::isfinite(x));
+}
+
+TEST_CASE("skeleton: bad input throws", "[skeleton][graph]") {
+  Mesh m = peanut(0.5);
+  auto g = height_graph(m);
+  Mesh other = test::icosphere(1);
+  CHECK_THROWS_AS(compute_skeleton(other, g), InvalidInputError);
+  auto g2 = g;
+  g2.contour_field_sum.clear();
+  CHECK_THROWS_AS(compute_skeleton(m, g2), InvalidInputError);
+  SkeletonParams p;
+  p.delta = -1;
+  CHECK_THROWS_AS(compute_skeleton(m, g, p), InvalidInputError);
+  Mesh bare = peanut(0.5);
+  auto gb = g;
+  CHECK_THROWS_AS(compute_skeleton(bare, gb), MissingAttributeError);
+}
