@@ -1,5 +1,5 @@
 file(GLOB skeleton_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
-set(skeleton_test_libs reeb::skeleton)
+set(skeleton_test_libs reeb::skeleton nlohmann_json::nlohmann_json)
 if(TARGET reeb_shapes)
   list(APPEND skeleton_test_libs reeb::shapes)
 endif()

@@ -1,0 +1,49 @@
+// The pipeline on real meshes of ../shared/data (skipped when absent).
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include "reeb/mesh/io.h"
+#include "reeb/skeleton/evaluate.h"
+#include "reeb/skeleton/skeleton.h"
+#include "test_support.h"
+
+using namespace reeb;
+using namespace reeb::skeleton;
+
+TEST_CASE("skeleton data: CGAL hand has a root, five or more extremities, joints inside", "[skeleton][data]") {
+  REEB_REQUIRE_SHARED_DATA(data);
+  Mesh m = load_mesh(data + "/cgal/hand.off");
+  ControlSkeleton sk = extract_skeleton(m);
+  CHECK(sk.count(JointType::root) == 1);
+  CHECK(sk.count(JointType::extremity) >= 5);
+  CHECK(sk.vertex_bone.size() == m.n_vertices());
+  for (int b : sk.vertex_bone) CHECK(b >= 0);
+  InsideCheck ic = inside_check(m, sk, 300);
+  CHECK(ic.joint_fraction() == 1.0);
+  CHECK(ic.point_fraction() >= 0.99);
+}
+
+TEST_CASE("skeleton data: the open horse is capped and reported on its own vertices", "[skeleton][data]") {
+  REEB_REQUIRE_SHARED_DATA(data);
+  Mesh m = load_mesh(data + "/anim/horse-gallop/0001.obj");
+  const auto nv = m.n_vertices(), nf = m.n_faces();
+  ControlSkeleton sk = extract_skeleton(m);
+  CHECK(m.n_vertices() == nv);  // the input mesh is not modified
+  CHECK(m.n_faces() == nf);
+  REQUIRE(sk.vertex_bone.size() == nv);
+  for (int b : sk.vertex_bone) CHECK((b >= 0 && b < static_cast<int>(sk.bones.size())));
+  CHECK(sk.count(JointType::extremity) >= 4);
+}
+
+TEST_CASE("skeleton data: reebtool skeleton fails cleanly on bad input", "[skeleton][cli]") {
+  std::string dir = test::scratch_dir("skeleton_bad");
+  test::write_text(dir + "/empty.off", "");
+  auto r = test::run_reebtool("skeleton '" + dir + "/empty.off' -o '" + dir + "/x.json'");
+  CHECK(r.exit_code == 1);
+  CHECK(r.err.find("empty.off") != std::string::npos);
+  r = test::run_reebtool("skeleton '" + dir + "/missing.off'");
+  CHECK(r.exit_code == 1);
+  r = test::run_reebtool("skeleton");
+  CHECK(r.exit_code == 2);
+}

@@ -1,0 +1,192 @@
+// Control skeletons of the generated characters (reeb::shapes): the pipeline,
+// pose editing of one bone (issue 6 item 5), the CLI, and small versions of
+// the ground-truth evaluation (items 1-3; the full sweep is [slow] and in
+// benchmarks/bench_skeleton_eval).
+#if __has_include("reeb/shapes/shapes.h")
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "reeb/mesh/attributes.h"
+#include "reeb/mesh/io.h"
+#include "reeb/shapes/shapes.h"
+#include "reeb/skeleton/evaluate.h"
+#include "reeb/skeleton/pose.h"
+#include "reeb/skeleton/skeleton.h"
+#include "test_support.h"
+
+using namespace reeb;
+using namespace reeb::skeleton;
+
+namespace {
+
+shapes::Shape make(shapes::Kind kind, std::uint64_t pose, double noise = 0.0) {
+  shapes::ShapeParams p;
+  p.kind = kind;
+  p.random_pose = pose;
+  p.noise = noise;
+  p.seed = pose;
+  return shapes::generate_shape(p);
+}
+
+std::vector<Vec3> truth_positions(const shapes::GroundTruth& t) {
+  std::vector<Vec3> out;
+  for (const auto& j : t.joints) out.push_back(j.position);
+  return out;
+}
+
+/// Bones that move when `joint` is rotated: those leaving it or any descendant.
+std::set<int> moving_bones(const ControlSkeleton& sk, int joint) {
+  auto d = descendants(sk, joint);
+  std::set<int> js(d.begin(), d.end());
+  js.insert(joint);
+  std::set<int> out;
+  for (const auto& b : sk.bones)
+    if (js.count(b.from)) out.insert(b.id);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("skeleton shapes: humanoid skeleton is a tree with every vertex on a bone", "[skeleton][shapes]") {
+  auto s = make(shapes::Kind::humanoid, 1);
+  ControlSkeleton sk = extract_skeleton(s.mesh);
+  CHECK(sk.count(JointType::root) == 1);
+  CHECK(sk.count(JointType::extremity) >= 5);
+  CHECK(sk.count(JointType::branch) >= 3);
+  for (const auto& j : sk.joints) {
+    if (j.type == JointType::root) CHECK(j.parent == -1);
+    else CHECK(j.parent >= 0);
+  }
+  for (const auto& b : sk.bones) {
+    CHECK(b.tree);
+    CHECK(sk.joints[b.to].parent == b.from);
+  }
+  REQUIRE(sk.vertex_bone.size() == s.mesh.n_vertices());
+  for (int b : sk.vertex_bone) CHECK((b >= 0 && b < static_cast<int>(sk.bones.size())));
+}
+
+TEST_CASE("skeleton shapes: rotating one bone moves exactly its subtree (item 5)", "[skeleton][shapes][pose]") {
+  auto s = make(shapes::Kind::humanoid, 2);
+  ControlSkeleton sk = extract_skeleton(s.mesh);
+  // A joint with a non-trivial subtree that is not the whole body: the constriction
+  // or branch whose moving part is the smallest above 2 % of the vertices.
+  int pick = -1;
+  std::size_t pick_count = 0;
+  for (const auto& j : sk.joints) {
+    if (j.type == JointType::root || j.type == JointType::extremity) continue;
+    auto mb = moving_bones(sk, j.id);
+    std::size_t n = std::count_if(sk.vertex_bone.begin(), sk.vertex_bone.end(), [&](int b) { return mb.count(b) > 0; });
+    if (n > s.mesh.n_vertices() / 50 && n < s.mesh.n_vertices() / 2 && (pick < 0 || n < pick_count)) pick = j.id, pick_count = n;
+  }
+  REQUIRE(pick >= 0);
+  auto mb = moving_bones(sk, pick);
+  Mesh posed = pose_mesh(s.mesh, sk, {{pick, Vec3(0.3, 0.2, 1.0), 35.0}});
+  REQUIRE(posed.n_vertices() == s.mesh.n_vertices());
+  REQUIRE(posed.n_faces() == s.mesh.n_faces());
+  for (auto f : s.mesh.faces()) {
+    auto a = s.mesh.fv_range(f).to_vector([](VertexHandle v) { return v.idx(); });
+    auto b = posed.fv_range(posed.face_handle(f.idx())).to_vector([](VertexHandle v) { return v.idx(); });
+    REQUIRE(a == b);
+  }
+  std::size_t moved = 0, still_violations = 0, subtree = 0;
+  const Vec3 pivot = sk.joints[pick].position;
+  for (auto v : s.mesh.vertices()) {
+    double d = (posed.point(v) - s.mesh.point(v)).norm();
+    if (mb.count(sk.vertex_bone[v.idx()])) {
+      ++subtree;
+      if (d > 1e-9) ++moved;
+      // A rigid rotation about the pivot keeps the distance to it.
+      CHECK((posed.point(v) - pivot).norm() == Approx((s.mesh.point(v) - pivot).norm()).epsilon(1e-9));
+    } else if (d > 1e-12) {
+      ++still_violations;
+    }
+  }
+  CHECK(still_violations == 0);
+  CHECK(moved == subtree);  // only vertices on the rotation axis could stay; a generic axis has none
+  CHECK(subtree == pick_count);
+}
+
+TEST_CASE("skeleton shapes: reebtool skeleton + pose round trip", "[skeleton][shapes][cli]") {
+  auto s = make(shapes::Kind::hand, 3);
+  std::string dir = test::scratch_dir("skeleton_cli");
+  save_mesh(s.mesh, dir + "/hand.off");
+  auto r = test::run_reebtool("skeleton '" + dir + "/hand.off' -o '" + dir + "/sk.json' --obj '" + dir +
+                              "/sk.obj' --ply '" + dir + "/bones.ply' --png '" + dir + "/view.png'");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  std::ifstream in(dir + "/sk.json");
+  nlohmann::json j;
+  in >> j;
+  REQUIRE(j["vertex_bone"].size() == s.mesh.n_vertices());
+  REQUIRE(j["joints"].size() >= 2);
+  int roots = 0, child = -1;
+  for (const auto& jt : j["joints"]) {
+    if (jt["parent"] == -1) ++roots;
+    else if (child < 0 && jt["type"] != "extremity") child = jt["id"];
+  }
+  CHECK(roots == 1);
+  REQUIRE(child >= 0);
+  for (const auto& b : j["bones"]) CHECK(j["joints"][b["to"].get<int>()]["parent"] == b["from"]);
+  r = test::run_reebtool("pose '" + dir + "/hand.off' --skeleton '" + dir + "/sk.json' --rotate " +
+                         std::to_string(child) + ":0,0,1:20 -o '" + dir + "/posed.obj'");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  Mesh posed = load_mesh(dir + "/posed.obj");
+  CHECK(posed.n_vertices() == s.mesh.n_vertices());
+  CHECK(posed.n_faces() == s.mesh.n_faces());
+  // Bad rotation spec and missing skeleton: clear errors, exit 1.
+  r = test::run_reebtool("pose '" + dir + "/hand.off' --skeleton '" + dir + "/sk.json' --rotate x:1,2:3 -o '" + dir +
+                         "/p.obj'");
+  CHECK(r.exit_code == 1);
+  CHECK(r.err.find("--rotate") != std::string::npos);
+  r = test::run_reebtool("pose '" + dir + "/hand.off' --skeleton '" + dir + "/nope.json' --rotate 1:0,0,1:3 -o '" + dir +
+                         "/p.obj'");
+  CHECK(r.exit_code == 1);
+  CHECK(r.err.find("nope.json") != std::string::npos);
+}
+
+TEST_CASE("skeleton shapes: small ground-truth evaluation, one pose per kind", "[skeleton][shapes][eval]") {
+  for (auto kind : {shapes::Kind::hand, shapes::Kind::humanoid, shapes::Kind::quadruped}) {
+    auto s = make(kind, 4, 0.005);
+    ControlSkeleton sk = extract_skeleton(s.mesh);
+    double radius = 0.05 * bbox_diagonal(s.mesh);
+    JointMatch m = match_joints(sk, truth_positions(s.truth), radius, s.truth.tips);
+    InsideCheck ic = inside_check(s.mesh, sk, 200);
+    INFO("kind " << static_cast<int>(kind) << ": recall " << m.recall() << " precision " << m.precision());
+    CHECK(m.recall() >= 0.75);
+    CHECK(m.precision() >= 0.6);
+    CHECK(ic.joints_inside == ic.joints);
+    CHECK(ic.point_fraction() >= 0.99);
+  }
+}
+
+TEST_CASE("skeleton shapes: full ground-truth sweep, 10 poses per kind (items 1-3)", "[skeleton][shapes][eval][slow]") {
+  for (auto kind : {shapes::Kind::hand, shapes::Kind::humanoid, shapes::Kind::quadruped}) {
+    int truth = 0, found = 0, joints = 0, correct = 0;
+    std::map<std::array<int, 4>, int> counts;
+    for (std::uint64_t pose = 1; pose <= 10; ++pose) {
+      auto s = make(kind, pose, 0.005);
+      ControlSkeleton sk = extract_skeleton(s.mesh);
+      JointMatch m = match_joints(sk, truth_positions(s.truth), 0.05 * bbox_diagonal(s.mesh), s.truth.tips);
+      truth += m.truth, found += m.found, joints += m.joints, correct += m.correct;
+      InsideCheck ic = inside_check(s.mesh, sk, 200);
+      CHECK(ic.joints_inside == ic.joints);
+      CHECK(ic.point_fraction() >= 0.99);
+      ++counts[{sk.count(JointType::root), sk.count(JointType::branch), sk.count(JointType::extremity),
+                sk.count(JointType::constriction)}];
+    }
+    int mode = 0;
+    for (auto& [k, n] : counts) mode = std::max(mode, n);
+    INFO("kind " << static_cast<int>(kind));
+    CHECK(double(found) / truth >= 0.9);
+    CHECK(double(correct) / joints >= 0.8);
+    CHECK(mode >= 9);
+  }
+}
+#endif
