@@ -1,6 +1,7 @@
 // The pipeline on real meshes of ../shared/data (skipped when absent).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "reeb/mesh/io.h"
@@ -46,4 +47,26 @@ TEST_CASE("skeleton data: reebtool skeleton fails cleanly on bad input", "[skele
   CHECK(r.exit_code == 1);
   r = test::run_reebtool("skeleton");
   CHECK(r.exit_code == 2);
+}
+
+TEST_CASE("skeleton data: every real mesh of ../shared/data (item 4)", "[skeleton][data][slow]") {
+  REEB_REQUIRE_SHARED_DATA(data);
+  namespace fs = std::filesystem;
+  std::vector<std::string> files;
+  for (const char* dir : {"/cgal", "/psb/off"})
+    for (const auto& e : fs::directory_iterator(data + dir))
+      if (e.path().extension() == ".off") files.push_back(e.path().string());
+  files.push_back(data + "/anim/horse-gallop/0001.obj");
+  files.push_back(data + "/anim/cylinder-all/cylinder.obj");
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    INFO(f);
+    Mesh m = load_mesh(f);
+    ControlSkeleton sk;
+    REQUIRE_NOTHROW(sk = extract_skeleton(m));
+    CHECK(sk.vertex_bone.size() == m.n_vertices());
+    CHECK(sk.count(JointType::root) >= 1);
+    InsideCheck ic = inside_check(m, sk, 100);
+    CHECK(ic.joint_fraction() >= 0.9);
+  }
 }
