@@ -61,7 +61,8 @@ void run(const std::string& path, const std::string& label) {
   double load = std::chrono::duration<double>(Clock::now() - t0).count();
   reeb::skeleton::StageTimes t;
   auto t1 = Clock::now();
-  auto sk = reeb::skeleton::extract_skeleton(mesh, {}, &t);
+  reeb::skeleton::PipelineParams pp;
+  auto sk = reeb::skeleton::extract_skeleton(mesh, pp, &t);
   double total = std::chrono::duration<double>(Clock::now() - t1).count() + load;
   std::printf("| %s | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %zu | %d |\n", label.c_str(),
               mesh.n_faces(), load, t.cap, t.curvature, t.morse, t.reeb, t.skeleton, total, sk.joints.size(),

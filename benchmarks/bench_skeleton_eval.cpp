@@ -96,6 +96,8 @@ int main(int argc, char** argv) {
   }
   const std::vector<double> cutoffs = {1, 5, 8, 10, 20};
   const std::vector<double> deltas = {0, 0.05, 0.1, 0.2};
+  const std::vector<double> margins = {0, 0.03, 0.06, 0.1};
+  std::map<std::string, std::vector<std::string>> table_margin;
   json report;
   report["poses"] = poses;
   report["noise"] = noise;
@@ -112,6 +114,16 @@ int main(int argc, char** argv) {
     std::map<std::string, int> key_count;
     std::map<std::string, std::array<int, 3>> by_name;  // name -> {found, found as constriction, total}
     std::vector<double> c_cut(cutoffs.size(), 0), c_del(deltas.size(), 0);
+    // Per variant: constrictions, found, truth, correct, joints (recall / precision of each setting).
+    std::vector<std::array<double, 5>> v_cut(cutoffs.size()), v_del(deltas.size()), v_mar(margins.size());
+    for (auto* v : {&v_cut, &v_del, &v_mar})
+      for (auto& a : *v) a.fill(0);
+    auto score = [&](Analysed& a, const SkeletonParams& sp, std::array<double, 5>& acc) {
+      ControlSkeleton k = compute_skeleton(a.shape.mesh, a.graph, sp);
+      JointMatch m = match_joints(k, joint_positions(a.shape.truth), 0.05 * a.diag, a.shape.truth.tips);
+      acc[0] += k.count(JointType::constriction), acc[1] += m.found, acc[2] += m.truth, acc[3] += m.correct,
+          acc[4] += m.joints;
+    };
     double seconds = 0;
     for (int s = 1; s <= poses; ++s) {
       auto t0 = std::chrono::steady_clock::now();
@@ -137,12 +149,19 @@ int main(int argc, char** argv) {
       for (std::size_t c = 0; c < cutoffs.size(); ++c) {
         SkeletonParams sp;
         sp.cutoff = cutoffs[c];
-        c_cut[c] += compute_skeleton(a.shape.mesh, a.graph, sp).count(JointType::constriction);
+        score(a, sp, v_cut[c]);
+        c_cut[c] = v_cut[c][0];
       }
       for (std::size_t d = 0; d < deltas.size(); ++d) {
         SkeletonParams sp;
         sp.delta = deltas[d];
-        c_del[d] += compute_skeleton(a.shape.mesh, a.graph, sp).count(JointType::constriction);
+        score(a, sp, v_del[d]);
+        c_del[d] = v_del[d][0];
+      }
+      for (std::size_t e = 0; e < margins.size(); ++e) {
+        SkeletonParams sp;
+        sp.end_margin = margins[e];
+        score(a, sp, v_mar[e]);
       }
     }
     int mode = 0;
@@ -154,8 +173,17 @@ int main(int argc, char** argv) {
                 double(joints) / poses, double(constr) / poses, j_in, j_all, 100.0 * p_in / std::max(1, p_all), mode,
                 poses, mode_key.c_str(), seconds / poses);
     std::vector<std::string> row61, row62;
-    for (double c : c_cut) row61.push_back(std::to_string(c / poses).substr(0, 4));
-    for (double d : c_del) row62.push_back(std::to_string(d / poses).substr(0, 4));
+    auto cell = [&](const std::array<double, 5>& a) {
+      char b[96];
+      std::snprintf(b, sizeof b, "%.1f (R %.0f %%, P %.0f %%)", a[0] / poses, 100 * a[1] / std::max(1.0, a[2]),
+                    100 * a[3] / std::max(1.0, a[4]));
+      return std::string(b);
+    };
+    for (auto& a : v_cut) row61.push_back(cell(a));
+    for (auto& a : v_del) row62.push_back(cell(a));
+    std::vector<std::string> rowm;
+    for (auto& a : v_mar) rowm.push_back(cell(a));
+    table_margin[kname] = rowm;
     table61[kname] = row61;
     table62[kname] = row62;
     char buf[256];
@@ -201,6 +229,17 @@ int main(int argc, char** argv) {
     for (auto& x : row) std::printf(" %s |", x.c_str());
     std::printf("\n");
   }
+  std::printf("\n## end margin (beyond the thesis): constrictions closer than this (f_I) to an arc end are dropped\n\n| kind |");
+  for (double e : margins) std::printf(" end_margin = %g |", e);
+  std::printf("\n|---|");
+  for (std::size_t i = 0; i < margins.size(); ++i) std::printf("---|");
+  std::printf("\n");
+  for (auto& [k, row] : table_margin) {
+    std::printf("| %s |", k.c_str());
+    for (auto& x : row) std::printf(" %s |", x.c_str());
+    std::printf("\n");
+  }
+  std::printf("\ncells: mean constrictions per shape (recall, precision of the whole skeleton with that setting)\n");
   if (!json_out.empty()) {
     FILE* f = std::fopen(json_out.c_str(), "w");
     if (f) {

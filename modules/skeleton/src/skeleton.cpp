@@ -57,7 +57,7 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
   const std::size_t nv = mesh.n_vertices();
   auto fail = [](const std::string& what) { throw InvalidInputError("compute_skeleton: " + what); };
   if (graph.vertex_arc.size() != nv || graph.vertex_node.size() != nv || graph.contour_barycenter.size() != nv ||
-      graph.contour_perimeter.size() != nv)
+      graph.contour_perimeter.size() != nv || graph.contour_size.size() != nv)
     fail("the Reeb graph was computed for another mesh (" + std::to_string(graph.vertex_arc.size()) +
          " vertices, mesh has " + std::to_string(nv) + ")");
   if (graph.contour_field_sum.empty() || graph.contour_field_sum[0].size() != nv)
@@ -169,6 +169,10 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
       double lo = *std::min_element(pos.begin(), pos.end()), hi = *std::max_element(pos.begin(), pos.end());
       auto samples = static_cast<std::size_t>(std::lround((hi - lo) * params.samples_per_unit));
       samples = std::clamp<std::size_t>(samples, 1, m);
+      // Round up to a power of two: few distinct FFTW plans (planning dominates on small arcs).
+      std::size_t pow2 = 1;
+      while (pow2 < samples) pow2 <<= 1;
+      samples = samples >= 3 ? pow2 : samples;
       sig.g = resample_uniform(pos, val, samples);
       sig.g_hat = filter.apply(sig.g, params.cutoff);
       if (static_cast<int>(m) >= params.min_arc_vertices && !sig.g_hat.values.empty()) {
@@ -221,12 +225,23 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
         if ((j.type != JointType::extremity && j.type != JointType::root) || degree[jid] != 1) continue;
         const auto& verts = arcs[s.arc].vertices;
         if (s.hi <= s.lo) continue;
-        // Walk from the joint's end into the segment, at most half of it.
+        // Walk from the joint's end into the segment (at most half of it) to the
+        // first contour that is at least tip_offset away in f_I and whose
+        // perimeter reaches half the segment's median perimeter: a full
+        // cross-section, whose barycenter lies on the protrusion's axis rather
+        // than just under the surface (noise would push it outside).
         std::size_t n = s.hi - s.lo, best = end == 0 ? s.lo : s.hi - 1;
+        std::vector<double> per;
+        per.reserve(n);
+        for (std::size_t i = s.lo; i < s.hi; ++i) per.push_back(graph.contour_perimeter[verts[i]]);
+        std::nth_element(per.begin(), per.begin() + per.size() / 2, per.end());
+        const double girth = 0.5 * per[per.size() / 2];
         for (std::size_t k = 0; k < (n + 1) / 2; ++k) {
           std::size_t idx = end == 0 ? s.lo + k : s.hi - 1 - k;
           best = idx;
-          if (std::abs(fi[verts[idx]] - j.f_initial) >= params.tip_offset) break;
+          if (std::abs(fi[verts[idx]] - j.f_initial) >= params.tip_offset &&
+              graph.contour_perimeter[verts[idx]] >= girth)
+            break;
         }
         j.position = graph.contour_barycenter[verts[best]];
       }
@@ -287,6 +302,23 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
       b.polyline.push_back(graph.contour_barycenter[verts[i]]);
     }
     b.polyline.push_back(sk.joints[seg.b].position);
+    // Moving average of the interior points: consecutive contour barycenters
+    // zigzag with a period of about one contour (the sweep advances one vertex
+    // at a time around it), so the half-window is half the contour's vertex
+    // count (at least polyline_smoothing, at most 64), by prefix sums: O(n).
+    if (params.polyline_smoothing > 0 && b.polyline.size() > 2) {
+      const std::vector<Vec3> raw = b.polyline;
+      const long n = static_cast<long>(raw.size());
+      std::vector<Vec3> prefix(n + 1, Vec3(0, 0, 0));
+      for (long i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + raw[i];
+      for (long i = 1; i + 1 < n; ++i) {
+        std::size_t vi = seg.lo + static_cast<std::size_t>(i) - (seg.lo > 0 ? 0 : 1);
+        long cs = vi < seg.hi ? graph.contour_size[verts[vi]] : 0;
+        long h = std::clamp(cs / 2, static_cast<long>(params.polyline_smoothing), 64L);
+        long w = std::min({h, i, n - 1 - i});  // symmetric window, shrinking at the ends
+        b.polyline[i] = (prefix[i + w + 1] - prefix[i - w]) / static_cast<double>(2 * w + 1);
+      }
+    }
     if (!forward) std::reverse(b.polyline.begin(), b.polyline.end());
     seg_bone[s] = b.id;
     sk.bones.push_back(std::move(b));

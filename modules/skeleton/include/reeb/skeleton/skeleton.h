@@ -67,7 +67,9 @@ struct SkeletonParams {
   double end_margin = 0.0;      ///< constrictions closer than this (f_I) to an arc end node are dropped (0 = thesis)
   int min_arc_vertices = 8;     ///< arcs with fewer regular vertices get no constriction (too short to filter)
   double samples_per_unit = 512; ///< resampling density of g on the f_I grid (samples per unit of f_I, at most #arc vertices)
-  double tip_offset = 0.02;     ///< extremity / root joints sit at the contour this far (f_I) inside their arc, so that they lie inside the shape
+  double tip_offset = 0.02;     ///< extremity / root joints sit at least this far (f_I) inside their arc, at the first contour
+                                ///< whose perimeter reaches half the median of their bone (so that they lie inside the shape)
+  int polyline_smoothing = 4;   ///< half-window (points) of the moving average applied to bone polylines (0 = raw barycenters)
   ProgressCallback progress;    ///< optional progress report
 };
 
