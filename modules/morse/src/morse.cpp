@@ -1,9 +1,10 @@
 #include "reeb/morse/morse.h"
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <string>
 
@@ -15,17 +16,25 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// CPU time of the calling thread: the computation is single-threaded, and
+// unlike wall-clock time this does not count time lost to other processes.
+double thread_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 class Stopwatch {
  public:
   double lap() {
-    const auto now = std::chrono::steady_clock::now();
-    const double s = std::chrono::duration<double>(now - last_).count();
+    const double now = thread_seconds();
+    const double s = now - last_;
     last_ = now;
     return s;
   }
 
  private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  double last_ = thread_seconds();
 };
 
 int find(std::vector<int>& parent, int x) {
@@ -38,8 +47,10 @@ int find(std::vector<int>& parent, int x) {
 
 // 0-dimensional persistence of the super-level sets of `f` (when `maxima`)
 // or of its sub-level sets, over `vertices` (sorted by index).
+// `local` (#V) maps the vertices of `vertices` to their position and every
+// other vertex to -1.
 void sweep(const geodesics::GeodesicSolver& adj, const std::vector<double>& f, const std::vector<int>& vertices,
-           bool maxima, std::vector<Extremum>& out) {
+           const std::vector<int>& local, bool maxima, std::vector<Extremum>& out) {
   const int n = static_cast<int>(vertices.size());
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -50,15 +61,11 @@ void sweep(const geodesics::GeodesicSolver& adj, const std::vector<double>& f, c
   std::sort(order.begin(), order.end(), earlier);
   std::vector<int> parent(n, -1), birth(n, -1);
   std::vector<int> slot(n, -1);  // index in `out` of the extremum born at local vertex i
-  auto local = [&](int v) {
-    auto it = std::lower_bound(vertices.begin(), vertices.end(), v);
-    return it != vertices.end() && *it == v ? static_cast<int>(it - vertices.begin()) : -1;
-  };
   for (int i : order) {
     const int v = vertices[i];
     int root = -1;
     for (int k = adj.begin(v); k < adj.end(v); ++k) {
-      const int j = local(adj.neighbor(k));
+      const int j = local[adj.neighbor(k)];
       if (j < 0 || parent[j] < 0) continue;
       int r = find(parent, j);
       if (root < 0) {
@@ -94,9 +101,15 @@ std::vector<Extremum> extrema_persistence(const geodesics::GeodesicSolver& adj, 
   std::vector<int> sorted = vertices;
   std::sort(sorted.begin(), sorted.end());
   sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  std::vector<int> local(adj.num_vertices(), -1);
+  for (std::size_t i = 0; i < sorted.size(); ++i) {
+    if (sorted[i] < 0 || sorted[i] >= adj.num_vertices())
+      throw InvalidInputError("extrema_persistence: " + std::to_string(sorted[i]) + " is not a vertex");
+    local[sorted[i]] = static_cast<int>(i);
+  }
   std::vector<Extremum> out;
-  sweep(adj, f, sorted, true, out);
-  sweep(adj, f, sorted, false, out);
+  sweep(adj, f, sorted, local, true, out);
+  sweep(adj, f, sorted, local, false, out);
   return out;
 }
 
@@ -107,6 +120,9 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
   if (!(params.persistence >= 0 && params.persistence <= 1))
     throw InvalidInputError("compute_morse_function: persistence must be in [0, 1] (got " +
                             std::to_string(params.persistence) + ")");
+  if (!(params.witness >= 0 && params.witness <= 1))
+    throw InvalidInputError("compute_morse_function: witness must be in [0, 1] (got " +
+                            std::to_string(params.witness) + ")");
   if (mesh.n_faces() == 0) throw InvalidInputError("compute_morse_function: the mesh has no faces");
 
   MorseResult res;
@@ -116,6 +132,13 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
   geodesics::GeodesicParams gp;
   gp.method = params.method;
   geodesics::GeodesicSolver solver(mesh, gp);
+  std::unique_ptr<geodesics::GeodesicSolver> initial_solver;  // custom f_I metric (segmentation, eq. 8.1)
+  if (params.initial_edge_length) {
+    geodesics::GeodesicParams ip;
+    ip.edge_length = params.initial_edge_length;
+    initial_solver = std::make_unique<geodesics::GeodesicSolver>(mesh, ip);
+  }
+  geodesics::GeodesicSolver& fi_solver = initial_solver ? *initial_solver : solver;
   res.timings.setup = clock.lap();
 
   report_progress(params.progress, "morse: diameter", 0);
@@ -124,6 +147,7 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
 
   res.f_initial.assign(nv, 0.0);
   std::vector<char> near1(nv, 0), near2(nv, 0), blocked(nv, 0);
+  std::vector<int> local(nv, -1);
   const std::size_t nc = dr.components.size();
   for (std::size_t c = 0; c < nc; ++c) {
     report_progress(params.progress, "morse: features", static_cast<double>(c) / nc);
@@ -134,14 +158,20 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
 
     // F1, F2: extrema of f1, f2, persistence-filtered.
     Stopwatch step;
-    std::vector<int> F[2];
+    for (std::size_t i = 0; i < verts.size(); ++i) local[verts[i]] = static_cast<int>(i);
+    std::vector<int> F[2], W[2];  // candidates (persistent extrema) and witnesses
     int found[2] = {0, 0};
     const std::vector<double>* fields[2] = {&dr.f1, &dr.f2};
     for (int i = 0; i < 2; ++i) {
-      const auto ext = extrema_persistence(solver, *fields[i], verts);
+      std::vector<Extremum> ext;
+      sweep(solver, *fields[i], verts, local, true, ext);
+      sweep(solver, *fields[i], verts, local, false, ext);
       found[i] = static_cast<int>(ext.size());
-      for (const auto& e : ext)
+      for (const auto& e : ext) {
         if (params.persistence == 0 || e.persistence > params.persistence * diam) F[i].push_back(e.vertex);
+        if (params.persistence == 0 || e.persistence > params.witness * params.persistence * diam)
+          W[i].push_back(e.vertex);
+      }
     }
     cm.f1_extrema = found[0];
     cm.f2_extrema = found[1];
@@ -153,7 +183,7 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
     const double r = params.epsilon * diam;
     std::vector<char>* near[2] = {&near1, &near2};
     for (int i = 0; i < 2; ++i) {
-      solver.solve(F[i], r);
+      solver.solve(W[i], r);
       for (int v : solver.reached())
         if (solver.distances()[v] < r || diam == 0) (*near[i])[v] = 1;
     }
@@ -179,10 +209,10 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
     res.timings.intersection += step.lap();
 
     // f_I = 1 - δ_n(·, nearest feature) (eq. 5.6-5.7), normalized by the component's maximum.
-    solver.solve(cm.features, kInf);
+    fi_solver.solve(cm.features, kInf);
     double dmax = 0;
-    for (int v : verts) dmax = std::max(dmax, solver.distances()[v]);
-    for (int v : verts) res.f_initial[v] = dmax > 0 ? 1.0 - solver.distances()[v] / dmax : 1.0;
+    for (int v : verts) dmax = std::max(dmax, fi_solver.distances()[v]);
+    for (int v : verts) res.f_initial[v] = dmax > 0 ? 1.0 - fi_solver.distances()[v] / dmax : 1.0;
     res.timings.initial += step.lap();
 
     for (int v : cm.features) res.features.push_back(VertexHandle(v));
