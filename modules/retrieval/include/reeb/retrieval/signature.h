@@ -74,7 +74,8 @@ ShapeSignature signature_from_graph(Mesh& mesh, const reebgraph::ReebGraph& grap
 /// publish. Throws InvalidInputError for meshes they refuse.
 ShapeSignature compute_signature(Mesh& mesh, const SignatureParams& params = {});
 
-/// load_mesh(path) then compute_signature(); errors name the file.
+/// load_mesh(path), cap_boundaries() (holes closed by fans), then
+/// compute_signature(); errors name the file.
 ShapeSignature compute_signature_file(const std::string& path, const SignatureParams& params = {});
 
 /// Reeb patterns of a dual graph (Def. 89) and their structural signatures:
@@ -91,7 +92,9 @@ struct PatternCheck {
   int root = -1;
   int n_disk = 0, n_annulus = 0;
   int surface_genus = 0;   ///< from V - E + F of the pattern's faces and their boundary loops
-  int boundary_loops = 0;  ///< boundary loops of the pattern's faces (1 expected)
+  int boundary_loops = 0;  ///< boundary loops of the pattern's faces (1 expected), pinches cut
+  std::vector<int> loop_edges;  ///< edges of each boundary loop
+  int pinched_vertices = 0;  ///< extra copies of boundary vertices where the boundary touches itself
   bool holds = false;      ///< n_D == n_A + 1 - 3 g and boundary_loops == 1
 };
 
