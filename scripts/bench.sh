@@ -19,7 +19,7 @@ echo "== generated humanoids ($sizes triangles)"
   --json "$out/pipeline_generated.json"
 real=()
 if [ -d ../shared/data ]; then
-  real=(../shared/data/cgal/*.off ../shared/data/psb/off/*.off ../shared/data/anim/horse-gallop/horse-gallop-01.obj)
+  real=(../shared/data/cgal/*.off ../shared/data/psb/off/*.off ../shared/data/anim/horse-gallop/0001.obj)
   echo "== real meshes (${#real[@]})"
   "$build/benchmarks/bench_pipeline" "${real[@]}" --json "$out/pipeline_real.json"
 else
