@@ -21,3 +21,10 @@ target_compile_definitions(reeb_openmesh INTERFACE _USE_MATH_DEFINES)
 install(TARGETS reeb_openmesh EXPORT reebTargets)
 
 set(REEB_WARNINGS -Wall -Wextra -Wpedantic)
+# GCC 12 reports a false -Wmaybe-uninitialized inside OpenMesh's
+# PropertyT<Vec3d>::push_back (inlined from add_vertex) in every file that
+# adds vertices; it is not in our code, so it is silenced once here instead of
+# with pragmas file by file.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND REEB_WARNINGS -Wno-maybe-uninitialized)
+endif()
