@@ -268,8 +268,11 @@ TEST_CASE("SIGKILL during indexing leaves a valid index that a rerun completes",
   fs::create_directories(dir + "/meshes");
   auto files = make_files(dir + "/meshes", 80, 9);
   std::string db = dir + "/index.sqlite";
+  // One worker and 20 ms per file: a full run takes at least 1.6 s, far longer than
+  // the five kill delays together (175 ms), so the kills interrupt the run however
+  // fast the machine is (3 ms with two workers finished in time on a fast CI host).
   auto slow_signature = [](const std::string& p) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(3));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
     return fake_signature(p);
   };
   { ShapeIndex create(db); }  // the CLI creates it the same way before any work starts
@@ -284,6 +287,7 @@ TEST_CASE("SIGKILL during indexing leaves a valid index that a rerun completes",
         ShapeIndex index(db);
         IndexParams params;
         params.signature = slow_signature;
+        params.jobs = 1;
         index_files(index, files, params);
       } catch (...) {
         _exit(3);
