@@ -1,7 +1,9 @@
 // bench_reebgraph: Reeb graph + every vertex's contour summaries (one field)
 // from a given f, on generated tori of 10k to 2.5M triangles, single thread.
 // Reports the median thread CPU time (and wall time), triangles per second, the fitted growth exponent
-// and the graph's own memory in bytes per vertex.
+// and the graph's own memory in bytes per vertex; then, as a separate stage,
+// the exact Reeb charts (compute_reeb_charts): CPU time, bytes per vertex,
+// critical contour points.
 //
 //   bench_reebgraph [--max-triangles N] [--repeats R] [--noise A]
 //
@@ -24,6 +26,7 @@
 #include <vector>
 
 #include "reeb/mesh/mesh.h"
+#include "reeb/reebgraph/reeb_charts.h"
 #include "reeb/reebgraph/reeb_graph.h"
 
 using namespace reeb;
@@ -62,6 +65,7 @@ std::size_t graph_bytes(const ReebGraph& g) {
   b += g.contour_barycenter.capacity() * sizeof(Vec3) + g.contour_perimeter.capacity() * sizeof(double);
   for (auto& f : g.contour_field_sum) b += f.capacity() * sizeof(double);
   for (auto& a : g.chart_adjacency) b += a.capacity() * sizeof(int) + sizeof(a);
+  b += (g.saddle_vertices.capacity() + g.wedge_offset.capacity() + g.wedge_arc.capacity()) * sizeof(int);
   return b;
 }
 
@@ -90,8 +94,9 @@ int main(int argc, char** argv) {
   }
   std::printf("# bench_reebgraph: tori, f = generic height%s, 1 field, charts on, single thread, median of %d\n",
               noise > 0 ? " + noise" : "", repeats);
-  std::printf("%10s %10s %6s %6s %10s %10s %10s %12s %10s %10s\n", "triangles", "vertices", "nodes", "loops",
-              "cpu_med_s", "cpu_min_s", "wall_med_s", "Mtri_per_s", "B/vertex", "exponent");
+  std::printf("%10s %10s %6s %6s %10s %10s %10s %12s %10s %10s | %10s %10s %10s %10s\n", "triangles", "vertices",
+              "nodes", "loops", "cpu_med_s", "cpu_min_s", "wall_med_s", "Mtri_per_s", "B/vertex", "exponent",
+              "chart_cpu_s", "chart_Mtri_s", "chart_B/v", "cut_points");
   double prev_t = 0, prev_n = 0;
   for (int nu = 100; 2.0 * nu * (nu * 0.5) <= double(max_tri) * 1.0001; nu *= 2) {
     const int nv = nu / 2;
@@ -108,8 +113,9 @@ int main(int argc, char** argv) {
     }
     ReebParams p;
     p.fields = {&field};
-    std::vector<double> times, walls;
-    std::size_t bytes = 0;
+    std::vector<double> times, walls, ctimes;
+    std::size_t bytes = 0, cbytes = 0;
+    long long cuts = 0;
     int nodes = 0, loops = 0;
     for (int r = 0; r < repeats; ++r) {
       const double t0 = now(), c0 = cpu_now();
@@ -119,14 +125,22 @@ int main(int argc, char** argv) {
       bytes = graph_bytes(g);
       nodes = int(g.nodes.size());
       loops = g.loops();
+      const double c1 = cpu_now();
+      const ReebCharts ch = compute_reeb_charts(m, f, g);
+      ctimes.push_back(cpu_now() - c1);
+      cbytes = ch.bytes();
+      cuts = ch.contour_points;
     }
+    std::sort(ctimes.begin(), ctimes.end());
+    const double cmed = ctimes[ctimes.size() / 2];
     std::sort(times.begin(), times.end());
     std::sort(walls.begin(), walls.end());
     const double med = times[times.size() / 2];
     char expo[32] = "-";
     if (prev_t > 0) std::snprintf(expo, sizeof expo, "%.3f", std::log(med / prev_t) / std::log(double(nt) / prev_n));
-    std::printf("%10zu %10zu %6d %6d %10.4f %10.4f %10.4f %12.3f %10.1f %10s\n", nt, nvx, nodes, loops, med,
-                times.front(), walls[walls.size() / 2], nt / med / 1e6, double(bytes) / nvx, expo);
+    std::printf("%10zu %10zu %6d %6d %10.4f %10.4f %10.4f %12.3f %10.1f %10s | %10.4f %10.3f %10.1f %10lld\n", nt,
+                nvx, nodes, loops, med, times.front(), walls[walls.size() / 2], nt / med / 1e6, double(bytes) / nvx,
+                expo, cmed, nt / cmed / 1e6, double(cbytes) / nvx, cuts);
     std::fflush(stdout);
     prev_t = med;
     prev_n = double(nt);

@@ -95,22 +95,16 @@ TEST_CASE("stretching signature of a sphere matches eq. 7.1 analytically", "[ret
   }
   REQUIRE(south >= 0);
   REQUIRE(north >= 0);
-  reebgraph::ReebGraph g;
-  g.components = 1;
-  g.nodes.resize(2);
-  g.nodes[0] = {0, south, reebgraph::NodeType::minimum, 0.0, 0, {0}};
-  g.nodes[1] = {1, north, reebgraph::NodeType::maximum, 1.0, 0, {0}};
-  reebgraph::Arc arc;
-  arc.id = 0;
-  arc.from = 0;
-  arc.to = 1;
-  arc.chart = ChartType::disk;
-  g.arcs = {arc};
-  g.vertex_arc.assign(m.n_vertices(), 0);
-  g.vertex_node.assign(m.n_vertices(), -1);
-  g.contour_perimeter.assign(m.n_vertices(), 1.0);
-  g.face_chart.assign(m.n_faces(), 0);
-  g.chart_adjacency = {{}};
+  // The Reeb graph of f_I (ties broken by a generic linear term): one chart from pole to pole.
+  std::vector<double> fvals(m.n_vertices());
+  const Vec3 generic = Vec3(0.31, 0.52, 0.79).normalized();
+  for (auto v : m.vertices()) fvals[static_cast<std::size_t>(v.idx())] = fI[v] + 1e-9 * (m.point(v) | generic);
+  auto g = reebgraph::compute_reeb_graph(m, fvals);
+  REQUIRE(g.arcs.size() == 1);
+  REQUIRE(g.nodes[static_cast<std::size_t>(g.arcs[0].from)].vertex == south);
+  REQUIRE(g.nodes[static_cast<std::size_t>(g.arcs[0].to)].vertex == north);
+  auto mf = publish(m, attr::morse_f);
+  for (auto v : m.vertices()) mf[v] = fvals[static_cast<std::size_t>(v.idx())];
   SignatureParams params;
   params.samples = 16;
   params.d2 = false;
@@ -125,6 +119,10 @@ TEST_CASE("stretching signature of a sphere matches eq. 7.1 analytically", "[ret
     CHECK(st[static_cast<std::size_t>(k)] == Approx(expected).epsilon(0.03));
   }
   CHECK(sig.charts[0].area == Approx(4 * M_PI).epsilon(0.01));
+  // The same through explicitly computed exact charts.
+  const auto charts = reebgraph::compute_reeb_charts(m, fvals, g);
+  auto sig2 = signature_from_graph(m, g, charts, params);
+  for (int k = 0; k < 16; ++k) CHECK(sig2.charts[0].stretch[static_cast<std::size_t>(k)] == st[static_cast<std::size_t>(k)]);
 
   // Scale invariance: the same sphere scaled by 3 has the same signature.
   for (auto v : m.vertices()) m.point(v) *= 3.0;
@@ -268,11 +266,11 @@ std::pair<int, int> check_eq73_on(const std::string& path) {
                                     << checks[i].surface_genus << ", boundary loops " << checks[i].boundary_loops);
     CHECK(p.graph_genus >= 0);
     CHECK(p.n_disk == p.n_annulus + 1 - 3 * p.graph_genus);
-    if (checks[i].boundary_loops == 1) {
-      ++single;
-      CHECK(checks[i].holds);
-      CHECK(checks[i].surface_genus == p.graph_genus);
-    }
+    // On the exact charts every pattern is a surface with one boundary loop.
+    CHECK(checks[i].boundary_loops == 1);
+    if (checks[i].boundary_loops == 1) ++single;
+    CHECK(checks[i].holds);
+    CHECK(checks[i].surface_genus == p.graph_genus);
   }
   return {static_cast<int>(checks.size()), single};
 }
@@ -288,8 +286,7 @@ TEST_CASE("eq. 7.3 holds on every Reeb pattern of the small CGAL meshes", "[retr
     single += s;
   }
   CHECK(patterns > 0);
-  // Known limitation of the chart faces (docs/retrieval.md): a few face sets have extra boundary loops.
-  CHECK(single >= patterns - 1);
+  CHECK(single == patterns);
 }
 
 TEST_CASE("eq. 7.3 holds on every Reeb pattern of every mesh in ../shared/data", "[retrieval][signature][data][slow]") {
@@ -302,6 +299,6 @@ TEST_CASE("eq. 7.3 holds on every Reeb pattern of every mesh in ../shared/data",
     patterns += p;
     single += s;
   }
-  WARN(single << " of " << patterns << " pattern face sets have a single boundary loop");
-  CHECK(single >= 0.85 * patterns);
+  WARN(single << " of " << patterns << " patterns (exact charts) have a single boundary loop");
+  CHECK(single == patterns);
 }

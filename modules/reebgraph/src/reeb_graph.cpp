@@ -19,6 +19,7 @@
 
 #include "reeb/mesh/attributes.h"
 #include "reeb/mesh/errors.h"
+#include "sweep_util.h"
 
 // Design and invariants: docs/reebgraph.md. In short:
 // - Halfedges are OpenMesh's (opposite = h ^ 1, edge = h >> 1). A crossing
@@ -46,6 +47,10 @@ const char* to_string(ChartType type) { return type == ChartType::disk ? "disk" 
 
 namespace {
 
+using detail::fill_huge;
+using detail::reserve_huge;
+using detail::sweep_order;
+
 /// Compensated (Knuth two-sum) accumulator: contour sums are long chains of
 /// additions and subtractions, plain doubles would drift.
 struct Sum {
@@ -62,25 +67,6 @@ struct Sum {
   }
   double value() const { return s + c; }
 };
-
-// Large arrays are written once, page by page; on Linux, ask for transparent
-// huge pages (a 4 KiB page fault costs ~50 us on virtual machines).
-template <class T>
-void reserve_huge(std::vector<T>& v, std::size_t n) {
-  std::vector<T>().swap(v);
-  v.reserve(n);
-#ifdef __linux__
-  const std::uintptr_t page = std::uintptr_t(1) << 21;
-  const auto p = reinterpret_cast<std::uintptr_t>(v.data());
-  const std::uintptr_t b = (p + page - 1) & ~(page - 1), e = (p + n * sizeof(T)) & ~(page - 1);
-  if (e > b) madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
-#endif
-}
-template <class T>
-void fill_huge(std::vector<T>& v, std::size_t n, const T& x) {
-  reserve_huge(v, n);
-  v.assign(n, x);
-}
 
 void check_input(const Mesh& mesh, const std::vector<double>& f, const ReebParams& params) {
   const std::size_t nv = mesh.n_vertices();
@@ -318,46 +304,7 @@ void Sweep::run() {
   fill_huge(nupper_, nv_, 0);
   for (int h = 0; h < nh; ++h) ++nupper_[to(h ^ 1)];
 
-  // Sweep order: LSD radix sort (16-bit digits, stable) of the order-preserving
-  // integer image of f, starting from index order: ties stay by index.
-  {
-    std::vector<std::uint64_t> key, key2;
-    std::vector<int> idx2;
-    reserve_huge(key, nv_);
-    fill_huge(key2, nv_, std::uint64_t(0));
-    fill_huge(idx2, nv_, 0);
-    fill_huge(order_, nv_, 0);
-    for (int v = 0; v < nv_; ++v) {
-      double x = f_[v] == 0.0 ? 0.0 : f_[v];  // -0 == +0
-      std::uint64_t b;
-      std::memcpy(&b, &x, sizeof b);
-      key.push_back((b >> 63) ? ~b : (b | (std::uint64_t(1) << 63)));
-      order_[v] = v;
-    }
-    std::vector<int> count(1 << 16);
-    for (int pass = 0; pass < 4; ++pass) {
-      const int shift = 16 * pass;
-      std::fill(count.begin(), count.end(), 0);
-      for (int i = 0; i < nv_; ++i) ++count[(key[i] >> shift) & 0xffff];
-      bool trivial = false;
-      for (int c : count)
-        if (c == nv_) trivial = true;
-      if (trivial) continue;
-      int sum = 0;
-      for (auto& c : count) {
-        const int n = c;
-        c = sum;
-        sum += n;
-      }
-      for (int i = 0; i < nv_; ++i) {
-        const int pos = count[(key[i] >> shift) & 0xffff]++;
-        key2[pos] = key[i];
-        idx2[pos] = order_[i];
-      }
-      key.swap(key2);
-      order_.swap(idx2);
-    }
-  }
+  sweep_order(f_, order_);
   reserve_huge(rank_, nv_);
   rank_.resize(nv_);
   for (int i = 0; i < nv_; ++i) rank_[order_[i]] = i;
@@ -413,6 +360,9 @@ void Sweep::run() {
   g_.contour_field_sum.resize(fields_.size());
   for (auto& x : g_.contour_field_sum) fill_huge(x, nv_, 0.0);
   fill_huge(g_.face_chart, mesh_.n_faces(), -1);
+  g_.saddle_vertices.clear();
+  g_.wedge_arc.clear();
+  g_.wedge_offset.assign(1, 0);
 
   const int report_every = std::max(1, nv_ / 100);
   for (t_ = 0; t_ < nv_; ++t_) {
@@ -745,6 +695,10 @@ void Sweep::sweep_saddle(int v, int d, int k) {
     g_.face_chart[face_[ho_[j]]] = arc_[r];
   }
 
+  // Arcs of the lower runs (recorded for the exact charts before any union).
+  std::vector<int> run_arc(k);
+  for (int j = 0; j < k; ++j) run_arc[j] = arc_[runs[j].root];
+
   // Nodes: (c_in - 1) merges, genus_loc split/merge bubbles, (c_out - 1) splits.
   std::deque<int> carry;
   for (int r : roots) carry.push_back(arc_[r]);
@@ -811,6 +765,11 @@ void Sweep::sweep_saddle(int v, int d, int k) {
     arc_[new_label[cy]] = carry.front();
     carry.pop_front();
   }
+  // Wedges of v (compute_reeb_charts): the arc of every lower run and upper block, per rotation slot.
+  g_.saddle_vertices.push_back(order_[v]);
+  for (int i = 0; i < d; ++i)
+    g_.wedge_arc.push_back(sw_[i] ? run_arc[run_of[i]] : arc_[new_label[cycle_of[block_of[i]]]]);
+  g_.wedge_offset.push_back(static_cast<int>(g_.wedge_arc.size()));
   for (auto& w : walkers) {
     if (!w.done) continue;
     const int L = new_label[cycle_of[w.run]];

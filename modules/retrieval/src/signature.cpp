@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <queue>
 #include <unordered_map>
@@ -14,6 +15,7 @@
 #include "reeb/mesh/io.h"
 #include "reeb/morse/morse.h"
 #include "reeb/retrieval/d2.h"
+#include "reeb/reebgraph/reeb_charts.h"
 
 namespace reeb::retrieval {
 
@@ -107,12 +109,43 @@ std::vector<ReebPattern> find_patterns(const std::vector<ChartSignature>& charts
   return out;
 }
 
+namespace {
+
+std::vector<double> morse_f_of(const Mesh& mesh) {
+  auto fp = require(const_cast<Mesh&>(mesh), attr::morse_f);  // read only
+  std::vector<double> f(mesh.n_vertices());
+  for (auto v : mesh.vertices()) f[static_cast<std::size_t>(v.idx())] = fp[v];
+  return f;
+}
+
+// Twice the area of a polygon given by barycentric weights, in the (w1, w2) plane.
+template <class P>
+double bary_twice_area(const P& poly, int n) {
+  double w = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto& a = poly[static_cast<std::size_t>(i)];
+    const auto& b = poly[static_cast<std::size_t>((i + 1) % n)];
+    w += a[1] * b[2] - b[1] * a[2];
+  }
+  return std::abs(w);
+}
+
+}  // namespace
+
 ShapeSignature signature_from_graph(Mesh& mesh, const reebgraph::ReebGraph& graph, const SignatureParams& params) {
+  require(mesh, attr::morse_f_initial);
+  const auto f = morse_f_of(mesh);
+  const auto charts = reebgraph::compute_reeb_charts(mesh, f, graph);
+  return signature_from_graph(mesh, graph, charts, params);
+}
+
+ShapeSignature signature_from_graph(Mesh& mesh, const reebgraph::ReebGraph& graph, const reebgraph::ReebCharts& rc,
+                                    const SignatureParams& params) {
   if (params.samples < 1) throw InvalidInputError("signature: samples must be >= 1");
   auto fI_prop = require(mesh, attr::morse_f_initial);
   const std::size_t nv = mesh.n_vertices(), nf = mesh.n_faces();
-  if (graph.face_chart.size() != nf || graph.vertex_arc.size() != nv)
-    throw InvalidInputError("signature: the Reeb graph was not computed on this mesh (or without charts)");
+  if (graph.vertex_arc.size() != nv || rc.face_offset.size() != nf + 1 || rc.charts.size() != graph.arcs.size())
+    throw InvalidInputError("signature: the Reeb graph / charts were not computed on this mesh");
   std::vector<double> fI(nv);
   std::vector<Vec3> pos(nv);
   for (auto v : mesh.vertices()) {
@@ -139,9 +172,8 @@ ShapeSignature signature_from_graph(Mesh& mesh, const reebgraph::ReebGraph& grap
   // Per component: L = 1 / area-weighted mean |grad f_I| (f_I is a normalised geodesic distance).
   const int ncomp = std::max(1, graph.components);
   std::vector<double> area_sum(static_cast<std::size_t>(ncomp), 0), grad_sum(static_cast<std::size_t>(ncomp), 0);
-  std::vector<double> face_area(nf, 0);
   auto face_component = [&](std::size_t f) {
-    int c = graph.face_chart[f];
+    int c = rc.piece_chart[static_cast<std::size_t>(rc.face_offset[f])];
     if (c < 0) return -1;
     return graph.nodes[static_cast<std::size_t>(graph.arcs[static_cast<std::size_t>(c)].from)].component;
   };
@@ -153,15 +185,15 @@ ShapeSignature signature_from_graph(Mesh& mesh, const reebgraph::ReebGraph& grap
     Vec3 n = (pb - pa) % (pc - pa);
     double twice = n.norm();
     if (!(twice > 0) || !std::isfinite(twice)) continue;
-    face_area[f] = 0.5 * twice;
+    const double area = 0.5 * twice;
     Vec3 N = n / twice;
     Vec3 g = (fI[static_cast<std::size_t>(a)] * (N % (pc - pb)) + fI[static_cast<std::size_t>(b)] * (N % (pa - pc)) +
               fI[static_cast<std::size_t>(c)] * (N % (pb - pa))) /
              twice;
     int comp = face_component(f);
     if (comp < 0 || comp >= ncomp) continue;
-    area_sum[static_cast<std::size_t>(comp)] += face_area[f];
-    grad_sum[static_cast<std::size_t>(comp)] += face_area[f] * g.norm();
+    area_sum[static_cast<std::size_t>(comp)] += area;
+    grad_sum[static_cast<std::size_t>(comp)] += area * g.norm();
   }
   std::vector<double> L(static_cast<std::size_t>(ncomp));
   for (int c = 0; c < ncomp; ++c) {
@@ -194,21 +226,80 @@ ShapeSignature signature_from_graph(Mesh& mesh, const reebgraph::ReebGraph& grap
     f_ref[i] = fI[static_cast<std::size_t>(graph.nodes[static_cast<std::size_t>(ref)].vertex)];
     delta[i] = std::abs(fI[static_cast<std::size_t>(graph.nodes[static_cast<std::size_t>(other)].vertex)] - f_ref[i]);
   }
-  // Area histograms over ρ, one pass over the faces.
-  std::vector<double> hist(na * static_cast<std::size_t>(K), 0.0);
+  // A(ρ_k) exactly on the refined charts: the area of every piece where
+  // |f_I - f_ref| <= ρ_k Δf_I (f_I linear on each piece; ρ clamped to 1).
+  // cum[C*K + k] accumulates pieces partly inside; full[] the first k from
+  // which a piece is wholly inside (prefix-summed below).
+  std::vector<double> hist(na * static_cast<std::size_t>(K), 0.0), full(na * static_cast<std::size_t>(K) + 1, 0.0);
+  const std::vector<double> f_morse = morse_f_of(mesh);
   for (std::size_t f = 0; f < nf; ++f) {
-    int ci = graph.face_chart[f];
-    if (ci < 0 || face_area[f] <= 0) continue;
-    auto C = static_cast<std::size_t>(ci);
-    auto& chart = sig.charts[C];
-    chart.area += face_area[f];
-    chart.faces += 1;
-    if (!(delta[C] > 0)) continue;
-    double rho = 0;
-    for (int v : tri[f]) rho += std::min(1.0, std::abs(fI[static_cast<std::size_t>(v)] - f_ref[C]) / delta[C]);
-    rho /= 3;
-    int bin = std::clamp(static_cast<int>(std::ceil(rho * K)), 1, K) - 1;
-    hist[C * static_cast<std::size_t>(K) + static_cast<std::size_t>(bin)] += face_area[f];
+    const int np = rc.pieces(static_cast<int>(f));
+    for (int j = 0; j < np; ++j) {
+      const std::size_t piece = static_cast<std::size_t>(rc.face_offset[f] + j);
+      const int ci = rc.piece_chart[piece];
+      const double area = rc.piece_area[piece];
+      if (ci < 0 || !(area > 0)) continue;
+      auto C = static_cast<std::size_t>(ci);
+      auto& chart = sig.charts[C];
+      chart.area += area;
+      chart.faces += 1;
+      if (!(delta[C] > 0)) continue;
+      const auto poly = reebgraph::piece_polygon(mesh, f_morse, rc, static_cast<int>(f), j);
+      double g[5];
+      double dmin = std::numeric_limits<double>::infinity(), dmax = 0;
+      for (int i = 0; i < poly.size; ++i) {
+        g[i] = 0;
+        for (int k = 0; k < 3; ++k) g[i] += poly.weight[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)] *
+                                            fI[static_cast<std::size_t>(poly.vertex[static_cast<std::size_t>(k)])];
+        dmax = std::max(dmax, std::abs(g[i] - f_ref[C]));
+      }
+      double gmin = *std::min_element(g, g + poly.size), gmax = *std::max_element(g, g + poly.size);
+      dmin = (gmin <= f_ref[C] && f_ref[C] <= gmax) ? 0.0 : std::min(std::abs(gmin - f_ref[C]), std::abs(gmax - f_ref[C]));
+      // First k (0-based, ρ = (k+1)/K) with the piece wholly inside; the last sample takes everything.
+      int kfull = std::clamp(static_cast<int>(std::ceil(dmax / delta[C] * K)) - 1, 0, K - 1);
+      while (kfull > 0 && (kfull) * delta[C] / K >= dmax) --kfull;
+      full[C * static_cast<std::size_t>(K) + static_cast<std::size_t>(kfull)] += area;
+      const double twice = bary_twice_area(poly.weight, poly.size);
+      for (int k = 0; k < kfull; ++k) {
+        const double r = (k + 1) * delta[C] / K;
+        if (r <= dmin) continue;
+        // Clip the polygon to f_ref - r <= f_I <= f_ref + r.
+        std::array<std::array<double, 3>, 7> P, Q;
+        double gp[7], gq[7];
+        int n = poly.size;
+        for (int i = 0; i < n; ++i) {
+          P[static_cast<std::size_t>(i)] = poly.weight[static_cast<std::size_t>(i)];
+          gp[i] = g[i];
+        }
+        for (int side = 0; side < 2 && n > 0; ++side) {
+          const double level = side == 0 ? f_ref[C] - r : f_ref[C] + r, sign = side == 0 ? 1.0 : -1.0;
+          int m = 0;
+          for (int i = 0; i < n; ++i) {
+            const int i2 = (i + 1) % n;
+            const double di = sign * (gp[i] - level), dj = sign * (gp[i2] - level);
+            if (di >= 0) {
+              Q[static_cast<std::size_t>(m)] = P[static_cast<std::size_t>(i)];
+              gq[m++] = gp[i];
+            }
+            if ((di >= 0) != (dj >= 0) && m < 7) {
+              const double u = di / (di - dj);
+              for (int c = 0; c < 3; ++c)
+                Q[static_cast<std::size_t>(m)][static_cast<std::size_t>(c)] =
+                    P[static_cast<std::size_t>(i)][static_cast<std::size_t>(c)] +
+                    u * (P[static_cast<std::size_t>(i2)][static_cast<std::size_t>(c)] -
+                         P[static_cast<std::size_t>(i)][static_cast<std::size_t>(c)]);
+              gq[m++] = gp[i] + u * (gp[i2] - gp[i]);
+            }
+          }
+          n = m;
+          P = Q;
+          std::copy(gq, gq + m, gp);
+        }
+        if (n >= 3 && twice > 0)
+          hist[C * static_cast<std::size_t>(K) + static_cast<std::size_t>(k)] +=
+              area * std::min(1.0, bary_twice_area(P, n) / twice);
+      }
+    }
   }
   for (std::size_t i = 0; i < na; ++i) {
     auto& c = sig.charts[i];
@@ -216,9 +307,10 @@ ShapeSignature signature_from_graph(Mesh& mesh, const reebgraph::ReebGraph& grap
     int comp = graph.nodes[static_cast<std::size_t>(graph.arcs[i].from)].component;
     double len = L[static_cast<std::size_t>(std::clamp(comp, 0, ncomp - 1))] * delta[i];
     if (!(len > 0)) continue;
-    double cum = 0;
+    double whole = 0;  // pieces wholly inside from sample k on
     for (int k = 0; k < K; ++k) {
-      cum += hist[i * static_cast<std::size_t>(K) + static_cast<std::size_t>(k)];
+      whole += full[i * static_cast<std::size_t>(K) + static_cast<std::size_t>(k)];
+      const double cum = whole + hist[i * static_cast<std::size_t>(K) + static_cast<std::size_t>(k)];
       double rho = static_cast<double>(k + 1) / K;
       double canonical = c.type == ChartType::disk ? M_PI * rho * rho : M_PI * ((rho + 1) * (rho + 1) - 1);
       c.stretch[static_cast<std::size_t>(k)] = static_cast<float>(cum / (len * len) / canonical);
@@ -245,10 +337,13 @@ ShapeSignature compute_signature(Mesh& mesh, const SignatureParams& params) {
   mp.progress = params.progress;
   auto morse_result = morse::compute_morse_function(mesh, mp);
   reebgraph::ReebParams rp;
-  rp.charts = true;
+  rp.charts = false;  // the signature uses the exact charts, not the whole-face labels
   rp.progress = params.progress;
   auto graph = reebgraph::compute_reeb_graph(mesh, rp);
-  auto sig = signature_from_graph(mesh, graph, params);
+  reebgraph::ChartParams cp;
+  cp.progress = params.progress;
+  const auto charts = reebgraph::compute_reeb_charts(mesh, morse_f_of(mesh), graph, cp);
+  auto sig = signature_from_graph(mesh, graph, charts, params);
   sig.features = static_cast<int>(morse_result.features.size());
   if (params.d2) sig.d2 = compute_d2(mesh);
   return sig;
@@ -270,77 +365,31 @@ ShapeSignature compute_signature_file(const std::string& path, const SignaturePa
 
 std::vector<PatternCheck> check_structural_signatures(const Mesh& mesh, const reebgraph::ReebGraph& graph,
                                                       const ShapeSignature& sig) {
-  const std::size_t nf = mesh.n_faces();
-  if (graph.face_chart.size() != nf) throw InvalidInputError("check_structural_signatures: graph has no charts");
-  std::vector<std::vector<int>> chart_faces(graph.arcs.size());
-  for (std::size_t f = 0; f < nf; ++f)
-    if (graph.face_chart[f] >= 0) chart_faces[static_cast<std::size_t>(graph.face_chart[f])].push_back(static_cast<int>(f));
+  const auto charts = reebgraph::compute_reeb_charts(mesh, morse_f_of(mesh), graph);
+  return check_structural_signatures(mesh, graph, charts, sig);
+}
+
+std::vector<PatternCheck> check_structural_signatures(const Mesh& mesh, const reebgraph::ReebGraph& graph,
+                                                      const reebgraph::ReebCharts& charts, const ShapeSignature& sig) {
+  if (charts.charts.size() != graph.arcs.size())
+    throw InvalidInputError("check_structural_signatures: charts and graph do not match");
   std::vector<PatternCheck> out;
-  std::vector<int> vmark(mesh.n_vertices(), -1);
-  std::vector<int> fmark(nf, -1);
-  int stamp = 0;
+  std::vector<int> group(graph.arcs.size(), -1);
   for (auto& p : sig.patterns) {
-    ++stamp;
     PatternCheck chk;
     chk.root = p.root;
     chk.n_disk = p.n_disk;
     chk.n_annulus = p.n_annulus;
-    for (int c : p.charts)
-      for (int f : chart_faces[static_cast<std::size_t>(c)]) fmark[static_cast<std::size_t>(f)] = stamp;
-    long V = 0, E = 0, F = 0;
-    std::vector<HalfedgeHandle> boundary;  // half-edges whose face is in the set and whose opposite is not
-    std::unordered_map<int, int> outgoing;  // boundary vertex -> boundary half-edges leaving it
-    auto in_set = [&](HalfedgeHandle h) {
-      auto f = mesh.face_handle(h);
-      return f.is_valid() && fmark[static_cast<std::size_t>(f.idx())] == stamp;
-    };
-    for (int c : p.charts)
-      for (int fi : chart_faces[static_cast<std::size_t>(c)]) {
-        FaceHandle f(fi);
-        ++F;
-        for (auto h : mesh.fh_range(f)) {
-          int a = mesh.from_vertex_handle(h).idx(), b = mesh.to_vertex_handle(h).idx();
-          if (vmark[static_cast<std::size_t>(a)] != stamp) {
-            vmark[static_cast<std::size_t>(a)] = stamp;
-            ++V;
-          }
-          if (!in_set(mesh.opposite_halfedge_handle(h))) {
-            ++E;  // boundary edge, counted once
-            boundary.push_back(h);
-            ++outgoing[a];
-          } else if (a < b) {
-            ++E;  // interior edge, counted from one side
-          }
-        }
-      }
-    // Boundary loops by walking the boundary half-edges around their end vertex inside the set,
-    // so that a vertex where the boundary touches itself (a pinch) is split, as on the manifold
-    // obtained by cutting the pinch.
-    int loops = 0, pinches = 0;
-    for (auto& [v, n] : outgoing) {
-      (void)v;
-      if (n > 1) pinches += n - 1;
+    for (int c : p.charts) {
+      if (c < 0 || c >= static_cast<int>(group.size()))
+        throw InvalidInputError("check_structural_signatures: pattern chart out of range");
+      group[static_cast<std::size_t>(c)] = 0;
     }
-    std::unordered_map<int, bool> seen;
-    for (auto h0 : boundary) {
-      if (seen[h0.idx()]) continue;
-      ++loops;
-      chk.loop_edges.push_back(0);
-      auto h = h0;
-      for (std::size_t guard = 0; !seen[h.idx()] && guard <= boundary.size(); ++guard) {
-        seen[h.idx()] = true;
-        ++chk.loop_edges.back();
-        auto n = mesh.next_halfedge_handle(h);
-        while (in_set(mesh.opposite_halfedge_handle(n))) n = mesh.next_halfedge_handle(mesh.opposite_halfedge_handle(n));
-        h = n;
-      }
-    }
-    long chi = (V + pinches) - E + F;
-    chk.boundary_loops = loops;
-    chk.pinched_vertices = pinches;
-    long twice_g = 2 - chi - loops;
-    chk.surface_genus = static_cast<int>(twice_g / 2);
-    chk.holds = loops == 1 && twice_g % 2 == 0 && p.n_disk == p.n_annulus + 1 - 3 * chk.surface_genus;
+    const auto topo = reebgraph::chart_group_topology(mesh, graph, charts, group, 1).front();
+    for (int c : p.charts) group[static_cast<std::size_t>(c)] = -1;
+    chk.boundary_loops = topo.boundary_loops;
+    chk.surface_genus = topo.genus;
+    chk.holds = topo.boundary_loops == 1 && topo.genus >= 0 && p.n_disk == p.n_annulus + 1 - 3 * topo.genus;
     out.push_back(chk);
   }
   return out;

@@ -81,6 +81,17 @@ struct ReebGraph {
   /// shared graph node (sorted, without duplicates).
   std::vector<std::vector<int>> chart_adjacency;
 
+  // Wedges around saddle vertices (what compute_reeb_charts needs from the
+  // sweep): for the k-th saddle vertex saddle_vertices[k] (in sweep order),
+  // wedge_arc[wedge_offset[k] + i] is the arc of the wedge of the level set
+  // at f(v) that contains the i-th edge around v (OpenMesh's rotation from
+  // halfedge_handle(v), h -> next(opposite(h))): for a lower neighbour the
+  // arc arriving from below through that lower-link run, for an upper
+  // neighbour the arc leaving upwards through that upper block.
+  std::vector<int> saddle_vertices;
+  std::vector<int> wedge_offset;  ///< saddle_vertices.size() + 1 entries
+  std::vector<int> wedge_arc;
+
   /// Independent loops: arcs - nodes + components (= genus on closed orientable meshes).
   int loops() const { return static_cast<int>(arcs.size()) - static_cast<int>(nodes.size()) + components; }
 };

@@ -13,12 +13,13 @@
 
 #include "reeb/mesh/mesh.h"
 #include "reeb/mesh/progress.h"
+#include "reeb/reebgraph/reeb_charts.h"
 #include "reeb/reebgraph/reeb_graph.h"
 
 namespace reeb::retrieval {
 
 /// Version of the serialised signature (the index's format_version).
-inline constexpr int kSignatureFormatVersion = 1;
+inline constexpr int kSignatureFormatVersion = 2;  // 2: exact Reeb charts (areas, A(ρ))
 
 /// One node of the dual Reeb graph: a Reeb chart (= one Reeb graph arc).
 struct ChartSignature {
@@ -65,9 +66,17 @@ struct SignatureParams {
 /// normalised f_I difference to the chart's extremum / shortest boundary;
 /// lengths are normalised by the geodesic length of the chart, L · Δf_I, L
 /// being estimated per component as 1 / mean |∇f_I|, area-weighted).
-/// A chart's faces are graph.face_chart; a face counts in the sub-level set of
-/// ρ by the mean ρ of its vertices. O(V + F + charts · samples + sum of pattern sizes).
+/// Charts are the exact Reeb charts (reebgraph::compute_reeb_charts, computed
+/// here from attr::morse_f): chart areas are exact, and A(ρ) is the exact area
+/// of the chart where ρ <= ρ_k (f_I linear on every piece; each piece clipped
+/// to the ρ slab); ChartSignature::faces counts the chart's pieces.
+/// O(V + F + K + pieces · samples + sum of pattern sizes), K = contour size of the refinement.
 ShapeSignature signature_from_graph(Mesh& mesh, const reebgraph::ReebGraph& graph, const SignatureParams& params = {});
+
+/// Same, with the exact charts already computed (from attr::morse_f, which
+/// must still be on the mesh: the pieces are clipped with it).
+ShapeSignature signature_from_graph(Mesh& mesh, const reebgraph::ReebGraph& graph, const reebgraph::ReebCharts& charts,
+                                    const SignatureParams& params = {});
 
 /// Full pipeline on a closed mesh: morse function (default MorseParams),
 /// Reeb graph with charts, signature_from_graph(), D2. Publishes what those
@@ -86,22 +95,26 @@ ShapeSignature compute_signature_file(const std::string& path, const SignaturePa
 std::vector<ReebPattern> find_patterns(const std::vector<ChartSignature>& charts, const std::vector<double>& node_f);
 
 /// Check of eq. 7.3 for one pattern against the surface itself: the genus g
-/// of the pattern's faces (Euler characteristic of the face set, one boundary
-/// loop) must satisfy n_D = n_A + 1 - 3g.
+/// of the pattern's surface (the union of its exact Reeb charts: Euler
+/// characteristic and boundary loops of the refinement, one boundary loop
+/// expected) must satisfy n_D = n_A + 1 - 3g.
 struct PatternCheck {
   int root = -1;
   int n_disk = 0, n_annulus = 0;
-  int surface_genus = 0;   ///< from V - E + F of the pattern's faces and their boundary loops
-  int boundary_loops = 0;  ///< boundary loops of the pattern's faces (1 expected), pinches cut
-  std::vector<int> loop_edges;  ///< edges of each boundary loop
-  int pinched_vertices = 0;  ///< extra copies of boundary vertices where the boundary touches itself
+  int surface_genus = 0;   ///< from V - E + F of the pattern's exact charts and their boundary loops (-1: not an integer)
+  int boundary_loops = 0;  ///< boundary loops of the pattern's surface (1 expected), pinches cut
+  std::vector<int> loop_edges;  ///< unused since the exact charts (was: edges of each face-set boundary loop)
+  int pinched_vertices = 0;  ///< unused since the exact charts (always 0)
   bool holds = false;      ///< n_D == n_A + 1 - 3 g and boundary_loops == 1
 };
 
-/// Checks eq. 7.3 on every pattern of `sig` using the faces of `graph`
-/// (face_chart). O(sum of pattern face counts).
+/// Checks eq. 7.3 on every pattern of `sig` on the exact Reeb charts of
+/// `graph` (computed here from attr::morse_f). O(patterns · (N + K)).
 std::vector<PatternCheck> check_structural_signatures(const Mesh& mesh, const reebgraph::ReebGraph& graph,
                                                       const ShapeSignature& sig);
+/// Same with the exact charts already computed.
+std::vector<PatternCheck> check_structural_signatures(const Mesh& mesh, const reebgraph::ReebGraph& graph,
+                                                      const reebgraph::ReebCharts& charts, const ShapeSignature& sig);
 
 /// Normalised L1 distance L_N1 between two stretching signatures of the same
 /// length: sum |a - b| / sum (|a| + |b|), in [0, 1] (0 when both are zero).
