@@ -1,10 +1,17 @@
 # Benchmark programs (Release). Each bench_<name>.cpp is one program; they
 # report time and peak memory per stage on meshes of growing size.
+# support/: timers, medians and peak memory shared by every program (mesh
+# fixtures come from reeb::shapes, reeb/shapes/primitives.h).
+add_library(reeb_bench_support STATIC support/bench_support.cpp support/bench_support.h)
+target_include_directories(reeb_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_options(reeb_bench_support PRIVATE ${REEB_WARNINGS})
+
 file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp")
 foreach(src IN LISTS bench_sources)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE ${REEB_WARNINGS})
+  target_link_libraries(${name} PRIVATE reeb_bench_support)
   foreach(m mesh shapes geodesics morse reebgraph skeleton render segmentation retrieval dynamic)
     if(TARGET reeb_${m})
       target_link_libraries(${name} PRIVATE reeb::${m})

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "reeb/morse/morse.h"
+#include "reeb/shapes/primitives.h"
 #if __has_include("reeb/shapes/shapes.h")
 #include "reeb/shapes/shapes.h"
 #define REEB_HAVE_SHAPES 1
@@ -35,41 +36,6 @@ struct Case {
   Mesh mesh;
   std::vector<Vec3> tips;
 };
-
-Mesh icosphere(int levels) {
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Vec3> pts = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  std::vector<std::array<int, 3>> tris = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11},
-                                          {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                          {3, 9, 4},  {3, 4, 2},  {3, 2, 6},  {3, 6, 8},  {3, 8, 9},
-                                          {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},  {9, 8, 1}};
-  for (auto& p : pts) p.normalize();
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      auto key = std::minmax(a, b);
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      pts.push_back((pts[a] + pts[b]).normalized());
-      return mid[key] = static_cast<int>(pts.size()) - 1;
-    };
-    std::vector<std::array<int, 3>> next;
-    for (auto& f : tris) {
-      int a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
-      next.push_back({f[0], a, c});
-      next.push_back({f[1], b, a});
-      next.push_back({f[2], c, b});
-      next.push_back({a, b, c});
-    }
-    tris.swap(next);
-  }
-  Mesh m;
-  std::vector<VertexHandle> vh;
-  for (auto& p : pts) vh.push_back(m.add_vertex(p));
-  for (auto& f : tris) m.add_face(vh[f[0]], vh[f[1]], vh[f[2]]);
-  return m;
-}
 
 double diagonal(const Mesh& m) {
   Vec3 lo(1e300, 1e300, 1e300), hi(-1e300, -1e300, -1e300);
@@ -91,7 +57,7 @@ void add_noise(Mesh& m, double fraction, std::mt19937_64& rng) {
 Case bump_star(int k, std::mt19937_64& rng) {
   Case c;
   c.family = "bump star k=" + std::to_string(k);
-  c.mesh = icosphere(5);
+  c.mesh = shapes::icosphere(5);
   std::normal_distribution<double> g(0, 1);
   std::uniform_real_distribution<double> u(2.0, 3.0);
   std::vector<Vec3> dirs;
@@ -120,7 +86,7 @@ Case bump_star(int k, std::mt19937_64& rng) {
 Case ellipsoid(double a, double b, double cc, std::mt19937_64& rng) {
   Case c;
   c.family = a == b && b == cc ? "sphere" : "ellipsoid";
-  c.mesh = icosphere(5);
+  c.mesh = shapes::icosphere(5);
   std::uniform_real_distribution<double> u(-0.05, 0.05);  // a slightly different shape each pose
   const double sa = a * (1 + u(rng)), sb = b * (1 + u(rng)), sc = cc * (1 + u(rng));
   for (auto v : c.mesh.vertices()) {

@@ -18,24 +18,13 @@
 #include <vector>
 
 #include "reeb/mesh/io.h"
+#include "bench_support.h"
 #include "reeb/mesh/validate.h"
 
 using namespace reeb;
 namespace fs = std::filesystem;
 
 namespace {
-
-double cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-long peak_rss_mb() {
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  return ru.ru_maxrss / 1024;
-}
 
 /// n x n torus written straight to an OFF file (2 n^2 triangles).
 void write_torus_off(const std::string& path, int n) {
@@ -71,28 +60,28 @@ int main(int argc, char** argv) {
                       om = (dir / "torus.om").string();
     write_torus_off(off, n);
     const double off_mb = static_cast<double>(fs::file_size(off)) / 1e6;
-    double t = cpu_seconds();
+    double t = reeb::bench::process_cpu_seconds();
     Mesh m = load_mesh(off);
-    const double t_load = cpu_seconds() - t;
-    t = cpu_seconds();
+    const double t_load = reeb::bench::process_cpu_seconds() - t;
+    t = reeb::bench::process_cpu_seconds();
     const ValidationReport v = validate_mesh(m);
-    const double t_validate = cpu_seconds() - t;
-    t = cpu_seconds();
+    const double t_validate = reeb::bench::process_cpu_seconds() - t;
+    t = reeb::bench::process_cpu_seconds();
     save_mesh(m, ply);
-    const double t_save_ply = cpu_seconds() - t;
-    t = cpu_seconds();
+    const double t_save_ply = reeb::bench::process_cpu_seconds() - t;
+    t = reeb::bench::process_cpu_seconds();
     Mesh p = load_mesh(ply);
-    const double t_load_ply = cpu_seconds() - t;
-    t = cpu_seconds();
+    const double t_load_ply = reeb::bench::process_cpu_seconds() - t;
+    t = reeb::bench::process_cpu_seconds();
     save_mesh(m, om);
-    const double t_save_om = cpu_seconds() - t;
-    t = cpu_seconds();
+    const double t_save_om = reeb::bench::process_cpu_seconds() - t;
+    t = reeb::bench::process_cpu_seconds();
     Mesh o = load_mesh(om);
-    const double t_load_om = cpu_seconds() - t;
+    const double t_load_om = reeb::bench::process_cpu_seconds() - t;
     if (v.genus != 1 || p.n_faces() != m.n_faces() || o.n_faces() != m.n_faces())
       std::fprintf(stderr, "bench_mesh_io: unexpected result at n = %d\n", n);
-    std::printf("%10zu %10zu %9.1f %10.2f %10.2f %10.2f %10.2f %10.2f %10.2f %8ld\n", m.n_faces(), m.n_vertices(),
-                off_mb, t_load, t_validate, t_save_ply, t_load_ply, t_save_om, t_load_om, peak_rss_mb());
+    std::printf("%10zu %10zu %9.1f %10.2f %10.2f %10.2f %10.2f %10.2f %10.2f %8.0f\n", m.n_faces(), m.n_vertices(),
+                off_mb, t_load, t_validate, t_save_ply, t_load_ply, t_save_om, t_load_om, reeb::bench::peak_rss_mb());
     std::fflush(stdout);
   }
   fs::remove_all(dir);

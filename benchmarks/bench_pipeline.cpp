@@ -37,30 +37,13 @@
 #include "reeb/shapes/shapes.h"
 #include "reeb/skeleton/skeleton.h"
 
+#include "bench_support.h"
+
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-void reset_peak_rss() {
-  std::ofstream clear("/proc/self/clear_refs");
-  clear << "5";
-}
-
-double peak_rss_mb() {
-  std::ifstream status("/proc/self/status");
-  std::string line;
-  while (std::getline(status, line))
-    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  return 0;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 struct StageStats {
   std::vector<double> seconds;
@@ -71,11 +54,11 @@ struct StageStats {
 void run_once(const std::string& path, std::map<std::string, StageStats>& stats,
               std::map<std::string, std::vector<double>>& morse_steps, std::size_t& faces) {
   auto stage = [&](const std::string& name, const std::function<void()>& fn) {
-    reset_peak_rss();
+    reeb::bench::reset_peak_rss();
     auto t0 = Clock::now();
     fn();
     stats[name].seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
-    stats[name].peak_mb = std::max(stats[name].peak_mb, peak_rss_mb());
+    stats[name].peak_mb = std::max(stats[name].peak_mb, reeb::bench::peak_rss_mb());
   };
   reeb::Mesh mesh;
   reeb::morse::MorseResult morse;
@@ -190,15 +173,15 @@ int main(int argc, char** argv) {
     row["triangles"] = faces;
     double peak = 0;
     for (auto& [name, s] : stats) {
-      row["stages"][name] = {{"median_s", median(s.seconds)}, {"runs", s.seconds.size()}, {"peak_rss_mb", s.peak_mb}};
+      row["stages"][name] = {{"median_s", reeb::bench::median(s.seconds)}, {"runs", s.seconds.size()}, {"peak_rss_mb", s.peak_mb}};
       peak = std::max(peak, s.peak_mb);
     }
-    for (auto& [name, s] : morse_steps) row["morse_steps"][name] = median(s);
+    for (auto& [name, s] : morse_steps) row["morse_steps"][name] = reeb::bench::median(s);
     row["peak_rss_mb"] = peak;
-    const double e2e = median(stats["end_to_end"].seconds);
+    const double e2e = reeb::bench::median(stats["end_to_end"].seconds);
     row["triangles_per_second"] = faces / e2e;
     results.push_back(row);
-    auto ms = [&](const char* s) { return 1000.0 * median(stats[s].seconds); };
+    auto ms = [&](const char* s) { return 1000.0 * reeb::bench::median(stats[s].seconds); };
     std::printf("| %s | %zu | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.2f | %.0f |\n",
                 fs::path(path).filename().c_str(), faces, ms("load"), ms("cap"), ms("curvature"), ms("morse"),
                 ms("reeb"), ms("skeleton"), ms("end_to_end"), faces / e2e / 1e6, peak);

@@ -25,30 +25,13 @@
 
 #include "reeb/mesh/mesh.h"
 #include "reeb/reebgraph/reeb_graph.h"
+#include "bench_support.h"
+#include "reeb/shapes/primitives.h"
 
 using namespace reeb;
 using namespace reeb::reebgraph;
 
 namespace {
-
-Mesh torus(int nu, int nv, double R = 2.0, double r = 0.7) {
-  Mesh m;
-  m.reserve(std::size_t(nu) * nv, 3 * std::size_t(nu) * nv, 2 * std::size_t(nu) * nv);
-  std::vector<VertexHandle> vh(std::size_t(nu) * nv);
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      const double u = 2 * M_PI * i / nu, v = 2 * M_PI * j / nv;
-      vh[std::size_t(i) * nv + j] =
-          m.add_vertex(Vec3((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v)));
-    }
-  auto at = [&](int i, int j) { return vh[std::size_t((i + nu) % nu) * nv + (j + nv) % nv]; };
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      m.add_face(at(i, j), at(i + 1, j), at(i + 1, j + 1));
-      m.add_face(at(i, j), at(i + 1, j + 1), at(i, j + 1));
-    }
-  return m;
-}
 
 std::size_t graph_bytes(const ReebGraph& g) {
   std::size_t b = sizeof(ReebGraph);
@@ -63,18 +46,6 @@ std::size_t graph_bytes(const ReebGraph& g) {
   for (auto& f : g.contour_field_sum) b += f.capacity() * sizeof(double);
   for (auto& a : g.chart_adjacency) b += a.capacity() * sizeof(int) + sizeof(a);
   return b;
-}
-
-double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-// CPU time of this thread (user + system, page faults included): the machine
-// is shared, so wall time mostly measures the other jobs.
-double cpu_now() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
 }  // namespace
@@ -95,7 +66,7 @@ int main(int argc, char** argv) {
   double prev_t = 0, prev_n = 0;
   for (int nu = 100; 2.0 * nu * (nu * 0.5) <= double(max_tri) * 1.0001; nu *= 2) {
     const int nv = nu / 2;
-    Mesh m = torus(nu, nv);
+    Mesh m = shapes::uv_torus(2.0, 0.7, nu, nv);
     const std::size_t nt = m.n_faces(), nvx = m.n_vertices();
     const Vec3 dir = Vec3(0.31, 0.52, 0.79).normalized();
     std::mt19937 rng(7);
@@ -112,10 +83,10 @@ int main(int argc, char** argv) {
     std::size_t bytes = 0;
     int nodes = 0, loops = 0;
     for (int r = 0; r < repeats; ++r) {
-      const double t0 = now(), c0 = cpu_now();
+      const double t0 = bench::wall_seconds(), c0 = bench::thread_cpu_seconds();
       ReebGraph g = compute_reeb_graph(m, f, p);
-      times.push_back(cpu_now() - c0);
-      walls.push_back(now() - t0);
+      times.push_back(bench::thread_cpu_seconds() - c0);
+      walls.push_back(bench::wall_seconds() - t0);
       bytes = graph_bytes(g);
       nodes = int(g.nodes.size());
       loops = g.loops();

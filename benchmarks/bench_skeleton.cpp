@@ -19,6 +19,8 @@
 #include "reeb/mesh/io.h"
 #include "reeb/skeleton/skeleton.h"
 
+#include "bench_support.h"
+
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
@@ -47,12 +49,6 @@ reeb::Mesh subdivide(const reeb::Mesh& m) {
     out.add_face(V(e[0]), V(e[1]), V(e[2]));
   }
   return out;
-}
-
-long peak_rss_mb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024;
 }
 
 void run(const std::string& path, const std::string& label) {
@@ -111,6 +107,6 @@ int main(int argc, char** argv) {
     }
     fs::remove_all(tmp);
   }
-  std::printf("peak RSS: %ld MB\n", peak_rss_mb());
+  std::printf("peak RSS: %.0f MB\n", reeb::bench::peak_rss_mb());
   return 0;
 }

@@ -12,7 +12,7 @@ target_link_libraries(reeb_catch_main PUBLIC Catch2::Catch2)
 
 add_library(reeb_test_support STATIC support/test_support.cpp support/test_support.h)
 target_include_directories(reeb_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(reeb_test_support PUBLIC reeb::mesh Catch2::Catch2)
+target_link_libraries(reeb_test_support PUBLIC reeb::mesh reeb::shapes Catch2::Catch2)
 target_compile_definitions(reeb_test_support PUBLIC
   REEB_SHARED_DATA="${REEB_SHARED_DATA}"
   REEB_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
