@@ -106,7 +106,8 @@ int target_resolution(reeb::shapes::Kind kind, double triangles) {
 
 int main(int argc, char** argv) {
   int repeats = 0;
-  std::string json_out, gen_spec, dir = "bench-meshes";
+  std::string json_out, dir = "bench-meshes";
+  std::vector<std::string> gen_specs;
   std::vector<std::string> meshes;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -119,37 +120,51 @@ int main(int argc, char** argv) {
     };
     if (a == "--repeats") repeats = std::stoi(next());
     else if (a == "--json") json_out = next();
-    else if (a == "--generate") gen_spec = next();
+    else if (a == "--generate") gen_specs.push_back(next());
     else if (a == "--dir") dir = next();
     else if (a == "--help" || a == "-h") {
-      std::cout << "usage: bench_pipeline [--repeats R] [--json OUT] [--generate KIND:N1,N2,... --dir DIR] MESH...\n";
+      std::cout << "usage: bench_pipeline [--repeats R] [--json OUT] [--generate KIND:N1,N2,... (repeatable) --dir DIR] MESH...\n"
+                   "  sizes below the kind's smallest resolution are generated at that resolution\n";
       return 0;
     } else meshes.push_back(a);
   }
 
   json results = json::array();
   std::vector<std::string> generated;
-  if (!gen_spec.empty()) {
+  std::map<std::string, std::string> family;  // generated path -> kind
+  for (const auto& gen_spec : gen_specs) {
     const auto colon = gen_spec.find(':');
-    const auto kind = reeb::shapes::parse_kind(gen_spec.substr(0, colon));
-    fs::create_directories(dir);
-    std::stringstream ss(gen_spec.substr(colon + 1));
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-      const double target = std::stod(item);
-      reeb::shapes::ShapeParams p;
-      p.kind = kind;
-      p.resolution = target_resolution(kind, target);
-      auto t0 = Clock::now();
-      auto shape = reeb::shapes::generate_shape(p);
-      const double gen_s = std::chrono::duration<double>(Clock::now() - t0).count();
-      const std::string path = (fs::path(dir) / (gen_spec.substr(0, colon) + "_" + item + ".off")).string();
-      reeb::save_mesh(shape.mesh, path);
-      std::cerr << "generated " << path << ": " << shape.mesh.n_faces() << " triangles in " << gen_s << " s\n";
-      generated.push_back(path);
+    if (colon == std::string::npos) {
+      std::cerr << "bench_pipeline: --generate wants KIND:N1,N2,..., got '" << gen_spec << "'\n";
+      return 2;
     }
-    meshes.insert(meshes.begin(), generated.begin(), generated.end());
+    const std::string kind_name = gen_spec.substr(0, colon);
+    try {
+      const auto kind = reeb::shapes::parse_kind(kind_name);
+      fs::create_directories(dir);
+      std::stringstream ss(gen_spec.substr(colon + 1));
+      std::string item;
+      while (std::getline(ss, item, ',')) {
+        const double target = std::stod(item);
+        reeb::shapes::ShapeParams p;
+        p.kind = kind;
+        p.resolution = std::max(target_resolution(kind, target), reeb::shapes::min_resolution(p));
+        auto t0 = Clock::now();
+        auto shape = reeb::shapes::generate_shape(p);
+        const double gen_s = std::chrono::duration<double>(Clock::now() - t0).count();
+        const std::string path = (fs::path(dir) / (kind_name + "_" + item + ".off")).string();
+        reeb::save_mesh(shape.mesh, path);
+        std::cerr << "generated " << path << ": " << shape.mesh.n_faces() << " triangles (resolution "
+                  << p.resolution << ") in " << gen_s << " s\n";
+        generated.push_back(path);
+        family[path] = kind_name;
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "bench_pipeline: --generate " << gen_spec << ": " << e.what() << '\n';
+      return 1;
+    }
   }
+  meshes.insert(meshes.begin(), generated.begin(), generated.end());
 
   std::printf("| mesh | triangles | load | cap | curvature | morse | reeb | skeleton | end to end | Mtri/s (e2e) | peak MB |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
@@ -169,7 +184,8 @@ int main(int argc, char** argv) {
     }
     json row;
     row["mesh"] = path;
-    row["generated"] = std::find(generated.begin(), generated.end(), path) != generated.end();
+    row["generated"] = family.count(path) > 0;
+    if (family.count(path)) row["family"] = family[path];
     row["triangles"] = faces;
     double peak = 0;
     for (auto& [name, s] : stats) {

@@ -12,11 +12,14 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DREEB_BUILD_PEERS=ON >/dev/nu
 cmake --build "$build" -j "$(nproc)" --target reebtool bench_pipeline $(grep -q cgal_peer "$build/Makefile" 2>/dev/null && echo cgal_peer || true)
 out=benchmarks/results
 mkdir -p "$out" "$build/bench-meshes"
+# A generated humanoid cannot go below ~41k triangles (its smallest resolution
+# still separating the limbs), so the 10k point of the size series comes from
+# the torus series, which covers 10k to 4M alone.
 sizes=${REEB_BENCH_SIZES:-10000,50000,100000,1000000,4000000}
 [ "${REEB_BENCH_QUICK:-0}" = 1 ] && sizes=10000,50000,100000
-echo "== generated humanoids ($sizes triangles)"
-"$build/benchmarks/bench_pipeline" --generate "humanoid:$sizes" --dir "$build/bench-meshes" \
-  --json "$out/pipeline_generated.json"
+echo "== generated humanoids and tori ($sizes triangles)"
+"$build/benchmarks/bench_pipeline" --generate "humanoid:${sizes#10000,}" --generate "torus:$sizes" \
+  --dir "$build/bench-meshes" --json "$out/pipeline_generated.json"
 real=()
 if [ -d ../shared/data ]; then
   real=(../shared/data/cgal/*.off ../shared/data/psb/off/*.off ../shared/data/anim/horse-gallop/0001.obj)

@@ -42,7 +42,8 @@ data = "../shared/data"
 candidates = [os.path.join(data, "cgal", "hand.off"), os.path.join(data, "cgal", "homer.off"),
               os.path.join(data, "psb", "off", "1.off"), os.path.join(data, "cgal", "dino.off")]
 candidates = [c for c in candidates if os.path.exists(c)]
-candidates += [r["mesh"] for r in gen if 40000 <= r["triangles"] <= 60000 or 800000 <= r["triangles"] <= 1500000]
+candidates += [r["mesh"] for r in gen if r.get("family", "humanoid") == "humanoid"
+               and (40000 <= r["triangles"] <= 60000 or 800000 <= r["triangles"] <= 1500000)]
 have_peer = os.path.exists(peer)
 for mesh in candidates:
     row = {"mesh": mesh}
@@ -67,7 +68,9 @@ for mesh in candidates:
     compare.append(row)
     print("compared", mesh, {k: v for k, v in row.items() if k.endswith("_s") or k == "speedup"}, file=sys.stderr)
 
-exps = {s: fit(gen, s) for s in stages}
+families = sorted({r.get("family", "generated") for r in gen})
+by_family = {f: [r for r in gen if r.get("family", "generated") == f] for f in families}
+exps = {f: {s: fit(rows, s) for s in stages} for f, rows in by_family.items()}
 cpu = ""
 try:
     for line in open("/proc/cpuinfo"):
@@ -80,16 +83,17 @@ machine = f"{cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release
 def ms(r, s):
     return f"{1000 * r['stages'][s]['median_s']:.1f}"
 
-lines = ["# Benchmark results", "", f"Machine: {machine}.", f"Generated: {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} by `make bench` (scripts/bench.sh).", "",
-         "## Per stage, generated humanoids (median ms)", "",
-         "| triangles | load | cap | curvature | morse | reeb | skeleton | end to end | Mtri/s | peak MB |",
-         "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
-for r in gen:
-    lines.append(f"| {r['triangles']} | " + " | ".join(ms(r, s) for s in stages) +
-                 f" | {r['triangles'] / r['stages']['end_to_end']['median_s'] / 1e6:.2f} | {r['peak_rss_mb']:.0f} |")
-lines += ["", "Growth exponent (least-squares slope of log time on log triangles over the series above):", "",
-          "| " + " | ".join(stages) + " |", "|" + "---:|" * len(stages),
-          "| " + " | ".join(f"{exps[s]:.2f}" if exps[s] is not None else "n/a" for s in stages) + " |", ""]
+lines = ["# Benchmark results", "", f"Machine: {machine}.", f"Generated: {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} by `make bench` (scripts/bench.sh).", ""]
+for f in families:
+    lines += [f"## Per stage, generated {f} series (median ms)", "",
+              "| triangles | load | cap | curvature | morse | reeb | skeleton | end to end | Mtri/s | peak MB |",
+              "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in by_family[f]:
+        lines.append(f"| {r['triangles']} | " + " | ".join(ms(r, s) for s in stages) +
+                     f" | {r['triangles'] / r['stages']['end_to_end']['median_s'] / 1e6:.2f} | {r['peak_rss_mb']:.0f} |")
+    lines += ["", f"Growth exponent of the {f} series (least-squares slope of log time on log triangles):", "",
+              "| " + " | ".join(stages) + " |", "|" + "---:|" * len(stages),
+              "| " + " | ".join(f"{exps[f][s]:.2f}" if exps[f][s] is not None else "n/a" for s in stages) + " |", ""]
 if real:
     lines += ["## Per stage, real meshes (median ms)", "",
               "| mesh | triangles | load | cap | curvature | morse | reeb | skeleton | end to end | peak MB |",
