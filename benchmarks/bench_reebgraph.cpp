@@ -5,7 +5,7 @@
 // the exact Reeb charts (compute_reeb_charts): CPU time, bytes per vertex,
 // critical contour points.
 //
-//   bench_reebgraph [--max-triangles N] [--repeats R] [--noise A]
+//   bench_reebgraph [--max-triangles N] [--repeats R] [--noise A] [--exact-charts 0|1]
 //
 // f = height along a generic direction (+ noise of amplitude A times the
 // edge length, which adds critical points: A = 0 gives the 4 of a torus).
@@ -58,10 +58,12 @@ int main(int argc, char** argv) {
   std::size_t max_tri = 2600000;
   int repeats = 5;
   double noise = 0;
+  bool exact = true;  // also time compute_reeb_charts (a separate stage)
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--max-triangles")) max_tri = std::strtoull(argv[i + 1], nullptr, 10);
     if (!std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--noise")) noise = std::atof(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--exact-charts")) exact = std::atoi(argv[i + 1]) != 0;
   }
   std::printf("# bench_reebgraph: tori, f = generic height%s, 1 field, charts on, single thread, median of %d\n",
               noise > 0 ? " + noise" : "", repeats);
@@ -96,9 +98,13 @@ int main(int argc, char** argv) {
       bytes = graph_bytes(g);
       nodes = int(g.nodes.size());
       loops = g.loops();
-      const double c1 = cpu_now();
+      if (!exact) {
+        ctimes.push_back(0.0);
+        continue;
+      }
+      const double c1 = bench::thread_cpu_seconds();
       const ReebCharts ch = compute_reeb_charts(m, f, g);
-      ctimes.push_back(cpu_now() - c1);
+      ctimes.push_back(bench::thread_cpu_seconds() - c1);
       cbytes = ch.bytes();
       cuts = ch.contour_points;
     }
@@ -111,7 +117,7 @@ int main(int argc, char** argv) {
     if (prev_t > 0) std::snprintf(expo, sizeof expo, "%.3f", std::log(med / prev_t) / std::log(double(nt) / prev_n));
     std::printf("%10zu %10zu %6d %6d %10.4f %10.4f %10.4f %12.3f %10.1f %10s | %10.4f %10.3f %10.1f %10lld\n", nt,
                 nvx, nodes, loops, med, times.front(), walls[walls.size() / 2], nt / med / 1e6, double(bytes) / nvx,
-                expo, cmed, nt / cmed / 1e6, double(cbytes) / nvx, cuts);
+                expo, cmed, cmed > 0 ? nt / cmed / 1e6 : 0.0, double(cbytes) / nvx, cuts);
     std::fflush(stdout);
     prev_t = med;
     prev_n = double(nt);
