@@ -5,7 +5,14 @@
 // per mesh. With --seg-dir DIR, segmentations DIR/<id>.seg computed elsewhere
 // (e.g. benchmarks/peers/cgal_peer sdf) are evaluated with the same code.
 //
-//   bench_segmentation_eval [--psb DIR] [--out DIR] [--seg-dir DIR] [--only ID]
+//   bench_segmentation_eval [--psb DIR] [--out DIR] [--seg-dir DIR] [--only ID] [--detail] [--no-constrictions]
+//
+// --detail prints, per mesh, why boundaries are where they are: the number of
+// topological and concavity boundaries, the ĝ of the topological ones, the
+// lowest raw and filtered contour measure g / ĝ over all Reeb arcs of f_δκ
+// (a constriction needs a negative minimum of ĝ), the fraction of concave
+// vertices (κ_I < 0) and the merges. --no-constrictions: topological
+// boundaries only (SegmentParams::constrictions = false).
 //
 // --out DIR writes DIR/<id>_default.seg and DIR/<id>_nearest.seg.
 
@@ -17,7 +24,9 @@
 #include <string>
 #include <vector>
 
+#include "reeb/mesh/attributes.h"
 #include "reeb/mesh/io.h"
+#include "reeb/reebgraph/reeb_graph.h"
 #include "reeb/segmentation/evaluate.h"
 #include "reeb/segmentation/segment.h"
 
@@ -67,19 +76,57 @@ void print_table(const std::string& title, const std::map<std::string, Sums>& by
   all.print("**all**");
 }
 
+/// One line on the boundaries of `r` (see --detail in the file comment).
+void print_detail(Mesh& mesh, const SegmentationResult& r) {
+  std::vector<double> gt;
+  for (const auto& b : r.boundaries)
+    if (b.topological) gt.push_back(b.g);
+  std::sort(gt.begin(), gt.end());
+  std::vector<double> kappa(mesh.n_vertices()), f(mesh.n_vertices());
+  {
+    auto ci = require(mesh, attr::curvature_index);
+    auto mf = require(mesh, attr::morse_f);
+    for (auto v : mesh.vertices()) {
+      kappa[v.idx()] = ci[v];
+      f[v.idx()] = mf[v];
+    }
+  }
+  const double concave =
+      static_cast<double>(std::count_if(kappa.begin(), kappa.end(), [](double k) { return k < 0; })) / kappa.size();
+  reebgraph::ReebParams rp;
+  rp.fields = {&kappa};
+  const reebgraph::ReebGraph rg = reebgraph::compute_reeb_graph(mesh, f, rp);
+  const skeleton::ControlSkeleton sk = skeleton::compute_skeleton(mesh, rg, SegmentParams{}.skeleton);
+  double g_min = 1e300, gh_min = 1e300;
+  for (const auto& s : sk.signals) {
+    for (double x : s.g.values) g_min = std::min(g_min, x);
+    for (double x : s.g_hat.values) gh_min = std::min(gh_min, x);
+  }
+  std::printf("|   | detail | topological %zu (ĝ %s..%s) | constrictions %d | min g %.3f, min ĝ %.3f | concave vertices %.0f%% "
+              "| merged: concavity %d, length %d | fine pieces %d, nodes %zu |\n",
+              gt.size(), gt.empty() ? "-" : std::to_string(gt.front()).substr(0, 6).c_str(),
+              gt.empty() ? "-" : std::to_string(gt.back()).substr(0, 6).c_str(), r.constrictions, g_min, gh_min,
+              100 * concave, r.merged_by_concavity, r.merged_by_length, r.fine_nodes, r.nodes.size());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string psb = "../shared/data/psb", out_dir, seg_dir;
   int only = -1;
+  bool detail = false;
+  SegmentParams params;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--psb" && i + 1 < argc) psb = argv[++i];
     else if (a == "--out" && i + 1 < argc) out_dir = argv[++i];
     else if (a == "--seg-dir" && i + 1 < argc) seg_dir = argv[++i];
     else if (a == "--only" && i + 1 < argc) only = std::stoi(argv[++i]);
+    else if (a == "--detail") detail = true;
+    else if (a == "--no-constrictions") params.constrictions = false;
     else {
-      std::fprintf(stderr, "usage: bench_segmentation_eval [--psb DIR] [--out DIR] [--seg-dir DIR] [--only ID]\n");
+      std::fprintf(stderr, "usage: bench_segmentation_eval [--psb DIR] [--out DIR] [--seg-dir DIR] [--only ID] "
+                           "[--detail] [--no-constrictions]\n");
       return 2;
     }
   }
@@ -164,7 +211,7 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     SegmentationResult r;
     try {
-      r = segment_mesh(mesh);
+      r = segment_mesh(mesh, params);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "%d: segmentation failed: %s\n", id, e.what());
       continue;
@@ -186,6 +233,7 @@ int main(int argc, char** argv) {
     std::printf("| %d | %s | %zu | %d | %s | %d | %d | %d | %.3f | %.3f | %.2f |\n", id, cat.c_str(),
                 mesh.n_faces(), r.features, counts.c_str(), mode, r.levels[def].segments,
                 r.levels[nearest].segments, md.rand_index, mn.rand_index, secs);
+    if (detail) print_detail(mesh, r);
     std::fflush(stdout);
     if (!out_dir.empty()) {
       write_seg(out_dir + "/" + std::to_string(id) + "_default.seg", r.levels[def].face_labels);
