@@ -98,15 +98,21 @@ void print_detail(Mesh& mesh, const SegmentationResult& r) {
   const reebgraph::ReebGraph rg = reebgraph::compute_reeb_graph(mesh, f, rp);
   const skeleton::ControlSkeleton sk = skeleton::compute_skeleton(mesh, rg, SegmentParams{}.skeleton);
   double g_min = 1e300, gh_min = 1e300;
+  int neg_interior = 0, neg_end = 0;  // arcs whose lowest ĝ is negative, inside the arc / at one of its ends
   for (const auto& s : sk.signals) {
     for (double x : s.g.values) g_min = std::min(g_min, x);
     for (double x : s.g_hat.values) gh_min = std::min(gh_min, x);
+    if (s.g_hat.values.empty()) continue;
+    const auto it = std::min_element(s.g_hat.values.begin(), s.g_hat.values.end());
+    if (*it >= 0) continue;
+    const auto k = static_cast<std::size_t>(it - s.g_hat.values.begin());
+    (k == 0 || k + 1 == s.g_hat.values.size() ? neg_end : neg_interior)++;
   }
   std::printf("|   | detail | topological %zu (ĝ %s..%s) | constrictions %d | min g %.3f, min ĝ %.3f | concave vertices %.0f%% "
-              "| merged: concavity %d, length %d | fine pieces %d, nodes %zu |\n",
+              "| negative ĝ minimum: %d arcs inside, %d at an end | merged: concavity %d, length %d | fine pieces %d, nodes %zu |\n",
               gt.size(), gt.empty() ? "-" : std::to_string(gt.front()).substr(0, 6).c_str(),
               gt.empty() ? "-" : std::to_string(gt.back()).substr(0, 6).c_str(), r.constrictions, g_min, gh_min,
-              100 * concave, r.merged_by_concavity, r.merged_by_length, r.fine_nodes, r.nodes.size());
+              100 * concave, neg_interior, neg_end, r.merged_by_concavity, r.merged_by_length, r.fine_nodes, r.nodes.size());
 }
 
 }  // namespace
