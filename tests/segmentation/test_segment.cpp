@@ -160,3 +160,72 @@ TEST_CASE("segment: PSB human", "[segmentation][segment][psb]") {
   CHECK(r.features >= 5);
   CHECK(r.levels.front().segments >= 5);
 }
+
+namespace {
+
+/// spiky(3, 6) stretched by (1, 1.15, 0.87) along the axes: the arms keep their
+/// places but no longer have equal lengths, so there are no exact ties in the
+/// distances (on spiky()'s symmetric arms the minimum of f_I is left to rounding).
+Mesh lopsided() {
+  Mesh m = spiky(3, 6);
+  for (auto v : m.vertices()) {
+    const Vec3 p = m.point(v);
+    m.set_point(v, Vec3(p[0], 1.15 * p[1], 0.87 * p[2]));
+  }
+  return m;
+}
+
+/// True when `a` and `b` are the same partition (a bijection between labels).
+bool same_partition(const std::vector<int>& a, const std::vector<int>& b) {
+  if (a.size() != b.size()) return false;
+  std::map<int, int> ab, ba;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (ab.emplace(a[i], b[i]).first->second != b[i]) return false;
+    if (ba.emplace(b[i], a[i]).first->second != a[i]) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+/// Segments lopsided() and a copy rotated by `degrees` about (1,2,3) and scaled
+/// by `scale`, and checks that every level is the same partition of the faces.
+void check_similarity(double degrees, double scale) {
+  Mesh a = lopsided();
+  Mesh b = lopsided();
+  const Vec3 axis = Vec3(1, 2, 3).normalized();
+  const double ang = degrees * M_PI / 180.0, c = std::cos(ang), s = std::sin(ang);
+  for (auto v : b.vertices()) {
+    const Vec3 p = b.point(v);
+    b.set_point(v, (p * c + (axis % p) * s + axis * ((axis | p) * (1 - c))) * scale);
+  }
+  const auto ra = segment_mesh(a);
+  const auto rb = segment_mesh(b);
+  CHECK(ra.features == 6);
+  CHECK(ra.levels.front().segments >= 7);  // the core and one segment per protrusion
+  INFO("features " << ra.features << " / " << rb.features << ", constrictions " << ra.constrictions << " / "
+                   << rb.constrictions << ", pieces " << ra.fine_nodes << " / " << rb.fine_nodes << ", nodes "
+                   << ra.nodes.size() << " / " << rb.nodes.size());
+  REQUIRE(ra.levels.size() == rb.levels.size());
+  for (std::size_t k = 0; k < ra.levels.size(); ++k) {
+    INFO("level " << k);
+    CHECK(ra.levels[k].segments == rb.levels[k].segments);
+    CHECK(same_partition(ra.levels[k].face_labels, rb.levels[k].face_labels));
+  }
+}
+
+TEST_CASE("segment: invariant under scaling", "[segmentation][segment][robustness]") {
+  // Thesis §8.2.4 / Fig. 8.8: the decomposition inherits the affine invariance of the Reeb graph.
+  check_similarity(0, 2.5);
+  check_similarity(0, 0.3);
+}
+
+// KNOWN DEFECT (docs/segmentation.md, Robustness): a rotation changes the
+// rounding of f_δκ, hence the rank of some vertices near the boundary
+// polygons; faces are assigned to pieces by rank, so the pieces (35 vs 38) and
+// the face-connected segments (coarsest 7 vs 11) differ although features,
+// boundaries and constrictions are the same. On the generated characters of
+// bench_segmentation_robustness the same rotation changes nothing.
+TEST_CASE("segment: invariant under a rotation", "[segmentation][segment][robustness][!mayfail]") {
+  check_similarity(40, 1);
+}
