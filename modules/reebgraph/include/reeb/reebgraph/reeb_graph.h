@@ -75,7 +75,10 @@ struct ReebGraph {
   std::vector<std::vector<double>> contour_field_sum;
 
   // Reeb charts (§7.2.1): chart id = arc id.
-  std::vector<int> face_chart;    ///< #F: chart of each face (see compute_reeb_graph for the rule)
+  /// #F: chart of each whole face (see compute_reeb_graph for the rule): an
+  /// approximation where an arc's band is thinner than a triangle; the exact
+  /// charts (faces split along critical contours) are compute_reeb_charts() in reeb_charts.h.
+  std::vector<int> face_chart;
   std::vector<int> vertex_chart;  ///< #V: arc of a regular vertex; for a node vertex, its first incident arc
   /// Dual Reeb graph: for each chart (arc), the charts adjacent to it through a
   /// shared graph node (sorted, without duplicates).
