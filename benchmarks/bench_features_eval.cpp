@@ -5,6 +5,11 @@
 // of the diagonal of a true tip (with the right count). Swept over the
 // persistence threshold tau and the witness fraction.
 //   bench_features_eval [--quick] [--shapes-only] [--defaults] [--dijkstra]
+//                       [--poses FIRST-LAST] [--only FAMILY] [--setting TAU,MATCH] [--verbose]
+// --poses restricts the shapes module's poses (0-based, e.g. 0-4 to tune, 5-9 to
+// check); --only keeps the families whose name contains FAMILY; --verbose
+// prints, for every failing case, the missed tips and the extra features with
+// the nearest persistent extrema of f1 and f2 (distance / diameter, persistence / diameter).
 // Families: spheres and ellipsoids (2 features expected), "bump stars" built
 // here (icosphere with k radial protrusions, tips known), and, when the shapes
 // module exists, its stars k = 2..12, hands, humanoids and quadrupeds.
@@ -34,7 +39,73 @@ struct Case {
   std::string family;
   Mesh mesh;
   std::vector<Vec3> tips;
+  int pose = -1;  // shapes module pose (0-based), -1 for the families built here
 };
+
+// Why a case failed: tips without a feature within 5 % of the diagonal, and
+// features without a tip, with the nearest persistent extrema of f1 and f2.
+void explain(const Case& c, const morse::MorseResult& r, double diag) {
+  Mesh m = c.mesh;
+  geodesics::GeodesicSolver solver(m);
+  const geodesics::DiameterResult dr = geodesics::approximate_diameters(m, solver);
+  const double D = r.diameter;
+  std::vector<morse::Extremum> ext[2];
+  for (int i = 0; i < 2; ++i)
+    ext[i] = morse::extrema_persistence(solver, i == 0 ? dr.f1 : dr.f2, dr.components[0].vertices);
+  auto nearest_extrema = [&](const Vec3& p) {
+    std::string out;
+    for (int i = 0; i < 2; ++i) {
+      // The three extrema (maxima or minima) nearest to p, Euclidean.
+      std::vector<std::pair<double, double>> best;
+      for (const auto& e : ext[i]) {
+        const double d = (m.point(VertexHandle(e.vertex)) - p).norm() / D;
+        best.push_back({d, e.persistence / D});
+      }
+      std::sort(best.begin(), best.end());
+      char buf[200];
+      std::snprintf(buf, sizeof buf, " f%d:", i + 1);
+      out += buf;
+      for (std::size_t k = 0; k < best.size() && k < 2; ++k) {
+        std::snprintf(buf, sizeof buf, " (%.3f, %.3f)", best[k].first, best[k].second);
+        out += buf;
+      }
+      for (const auto& b : best)  // nearest extremum above tau = 0.05
+        if (b.second > 0.05) {
+          std::snprintf(buf, sizeof buf, " persistent (%.3f, %.3f)", b.first, b.second);
+          out += buf;
+          break;
+        }
+    }
+    return out;
+  };
+  std::printf("  FAIL %s pose %d: %zu features for %zu tips\n", c.family.c_str(), c.pose, r.features.size(),
+              c.tips.size());
+  for (std::size_t t = 0; t < c.tips.size(); ++t) {
+    double best = 1e300;
+    for (auto f : r.features) best = std::min(best, (m.point(f) - c.tips[t]).norm());
+    if (best > 0.05 * diag)
+      std::printf("    missed tip %zu (nearest feature %.3f diag); extrema near it (dist/D, pers/D):%s\n", t,
+                  best / diag, nearest_extrema(c.tips[t]).c_str());
+  }
+  std::vector<int> claimed(c.tips.size(), -1);
+  for (auto f : r.features) {
+    double best = 1e300;
+    std::size_t tip = 0;
+    for (std::size_t t = 0; t < c.tips.size(); ++t)
+      if ((m.point(f) - c.tips[t]).norm() < best) {
+        best = (m.point(f) - c.tips[t]).norm();
+        tip = t;
+      }
+    if (best <= 0.05 * diag && claimed[tip] >= 0)
+      std::printf("    second feature %d at tip %zu (%.3f diag from it, %.3f D from feature %d); extrema near it:%s\n",
+                  f.idx(), tip, best / diag, (m.point(f) - m.point(VertexHandle(claimed[tip]))).norm() / D,
+                  claimed[tip], nearest_extrema(m.point(f)).c_str());
+    if (best <= 0.05 * diag) claimed[tip] = f.idx();
+    if (best > 0.05 * diag)
+      std::printf("    extra feature %d (nearest tip %.3f diag); extrema near it:%s\n", f.idx(), best / diag,
+                  nearest_extrema(m.point(f)).c_str());
+  }
+}
 
 Mesh icosphere(int levels) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
@@ -140,13 +211,19 @@ struct Score {
 int main(int argc, char** argv) {
   bool quick = false;
   geodesics::Method method = geodesics::Method::fast_marching;
-  bool shapes_only = false;
+  bool shapes_only = false, verbose = false;
+  int first_pose = 0, last_pose = -1;
+  std::string only;
   for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--verbose")) verbose = true;
+    if (!std::strcmp(argv[i], "--poses") && i + 1 < argc) std::sscanf(argv[i + 1], "%d-%d", &first_pose, &last_pose);
+    if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[i + 1];
     if (!std::strcmp(argv[i], "--shapes-only")) shapes_only = true;
     if (!std::strcmp(argv[i], "--quick")) quick = true;
     if (!std::strcmp(argv[i], "--dijkstra")) method = geodesics::Method::dijkstra;
   }
   const int poses = quick ? 3 : 10;
+  if (last_pose < 0) last_pose = poses - 1;
   std::mt19937_64 rng(2026);
   std::vector<Case> cases;
   for (int p = 0; p < poses && !shapes_only; ++p) {
@@ -166,7 +243,7 @@ int main(int argc, char** argv) {
     kinds.push_back({Kind::quadruped, 5});
     const char* names[] = {"sphere", "ellipsoid", "torus", "genus", "star", "hand", "humanoid", "quadruped"};
     for (auto [kind, arms] : kinds)
-      for (int p = 0; p < poses; ++p) {
+      for (int p = first_pose; p <= last_pose; ++p) {
         shapes::ShapeParams sp;
         sp.kind = kind;
         sp.arms = arms;
@@ -177,6 +254,8 @@ int main(int argc, char** argv) {
         Case c;
         c.family = std::string("shapes ") + names[static_cast<int>(kind)] +
                    (kind == Kind::star ? " k=" + std::to_string(arms) : "");
+        c.pose = p;
+        if (!only.empty() && c.family.find(only) == std::string::npos) continue;
         c.mesh = std::move(s.mesh);
         c.tips = s.truth.tips;
         cases.push_back(std::move(c));
@@ -194,8 +273,14 @@ int main(int argc, char** argv) {
   };
   std::vector<Setting> settings = {{0, 1, 0}, {0.05, 1, 0}, {0.02, 1, 0.08}, {0.05, 1, 0.08}, {0.1, 1, 0.08}};
   if (quick) settings = {{0, 1, 0}, {0.05, 1, 0}, {0.05, 1, 0.08}};
-  for (int i = 1; i < argc; ++i)
+  for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--defaults")) settings = {{0.05, 1, 0}, {0.05, 1, 0.08}};
+    if (!std::strcmp(argv[i], "--setting") && i + 1 < argc) {  // one setting: TAU,MATCH
+      Setting one{0.05, 1, 0};
+      std::sscanf(argv[i + 1], "%lf,%lf", &one.tau, &one.match);
+      settings = {one};
+    }
+  }
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   std::printf("method %s, %d poses per family, noise +-0.5%% of the bbox diagonal\n",
               method == geodesics::Method::dijkstra ? "dijkstra" : "fast marching", poses);
@@ -234,6 +319,9 @@ int main(int argc, char** argv) {
           for (auto& t : c.tips) best = std::min(best, (c.mesh.point(f) - t).norm());
           pos_ok = pos_ok && best <= 0.05 * diag;
         }
+      if (verbose && !pos_ok && !c.tips.empty()) explain(c, r, diag);
+      if (verbose && !count_ok && c.tips.empty())
+        std::printf("  FAIL %s: %zu features\n", c.family.c_str(), r.features.size());
       sc.count_ok += count_ok;
       sc.position_ok += pos_ok;
       total[s].count_ok += count_ok;

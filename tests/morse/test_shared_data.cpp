@@ -30,7 +30,7 @@ std::vector<std::string> shared_meshes(const std::string& data) {
 
 // Issue 4 item 4 on real meshes: after the flood, one minimum per component and
 // Morse-Euler on every mesh of ../shared/data (open meshes capped first); the
-// maxima of f should be the feature vertices (meshes where not are reported).
+// maxima of f are exactly the feature vertices.
 TEST_CASE("morse function: one minimum per component and Morse-Euler on every shared mesh", "[morse][data]") {
   REEB_REQUIRE_SHARED_DATA(data);
   std::ostringstream table;
@@ -54,6 +54,10 @@ TEST_CASE("morse function: one minimum per component and Morse-Euler on every sh
       max_not_feature += is_max && !feat[v];
       feature_not_max += !is_max && feat[v];
     }
+    // Features are never adjacent, so every feature is a maximum of f and
+    // nothing else is (issue 4 item 4; elk and spool failed before that rule).
+    CHECK(max_not_feature == 0);
+    CHECK(feature_not_max == 0);
     if (max_not_feature || feature_not_max) ++mismatched;
     table << fs::path(path).filename().string() << ": V " << m.n_vertices() << ", chi " << chi << ", features "
           << r.features.size() << ", maxima " << r.critical.maxima << ", saddles " << r.critical.saddles

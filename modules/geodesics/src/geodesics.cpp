@@ -292,6 +292,7 @@ DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver) {
         d.v0 = v;
       }
     }
+    // Double sweep from v0 (thesis eq. 5.1-5.3).
     solver.solve({d.v0}, kInf);
     d.v1 = argmax(d.vertices);
     solver.solve({d.v1}, kInf);
@@ -300,6 +301,35 @@ DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver) {
     for (int v : d.vertices) r.f1[v] = solver.distances()[v];
     solver.solve({d.v2}, kInf);
     for (int v : d.vertices) r.f2[v] = solver.distances()[v];
+    // Second double sweep, from the vertex farthest (Euclidean) from the
+    // centroid, when that vertex is not already near v1 or v2: the sweep from
+    // v0 can stop at a local optimum (on an ellipsoid v0 is an end of the
+    // shortest axis, and the sweep never leaves that axis). The longer of the
+    // two diameters is kept.
+    int far = d.v0;
+    double far_e = -1;
+    for (int v : d.vertices) {
+      const double e = (mesh.point(VertexHandle(v)) - centroid).sqrnorm();
+      if (e > far_e) {
+        far_e = e;
+        far = v;
+      }
+    }
+    const double near = 0.05 * d.length;
+    if (r.f1[far] > near && r.f2[far] > near) {
+      solver.solve({far}, kInf);
+      const int b1 = argmax(d.vertices);
+      solver.solve({b1}, kInf);
+      const int b2 = argmax(d.vertices);
+      if (solver.distances()[b2] > d.length) {
+        d.v1 = b1;
+        d.v2 = b2;
+        d.length = solver.distances()[b2];
+        for (int v : d.vertices) r.f1[v] = solver.distances()[v];
+        solver.solve({d.v2}, kInf);
+        for (int v : d.vertices) r.f2[v] = solver.distances()[v];
+      }
+    }
   }
   return r;
 }

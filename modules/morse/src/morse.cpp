@@ -45,23 +45,34 @@ int find(std::vector<int>& parent, int x) {
   return x;
 }
 
+// Positions in `vertices` sorted by increasing (f, vertex index), i.e. by below().
+// Sorts contiguous (value, index) pairs: no indirection in the comparisons.
+std::vector<int> ascending_order(const std::vector<double>& f, const std::vector<int>& vertices,
+                                 const std::vector<int>& local) {
+  std::vector<std::pair<double, int>> keys(vertices.size());
+  for (std::size_t i = 0; i < vertices.size(); ++i) keys[i] = {f[vertices[i]], vertices[i]};
+  std::sort(keys.begin(), keys.end());
+  std::vector<int> order(vertices.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) order[i] = local[keys[i].second];
+  return order;
+}
+
 // 0-dimensional persistence of the super-level sets of `f` (when `maxima`)
 // or of its sub-level sets, over `vertices` (sorted by index).
 // `local` (#V) maps the vertices of `vertices` to their position and every
-// other vertex to -1.
+// other vertex to -1; `ascending` is ascending_order(f, vertices, local).
 void sweep(const geodesics::GeodesicSolver& adj, const std::vector<double>& f, const std::vector<int>& vertices,
-           const std::vector<int>& local, bool maxima, std::vector<Extremum>& out) {
+           const std::vector<int>& local, const std::vector<int>& ascending, bool maxima,
+           std::vector<Extremum>& out) {
   const int n = static_cast<int>(vertices.size());
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
   // "Earlier" = higher for maxima, lower for minima.
   auto earlier = [&](int a, int b) {
     return maxima ? below(f, vertices[b], vertices[a]) : below(f, vertices[a], vertices[b]);
   };
-  std::sort(order.begin(), order.end(), earlier);
   std::vector<int> parent(n, -1), birth(n, -1);
   std::vector<int> slot(n, -1);  // index in `out` of the extremum born at local vertex i
-  for (int i : order) {
+  for (int step = 0; step < n; ++step) {
+    const int i = maxima ? ascending[n - 1 - step] : ascending[step];
     const int v = vertices[i];
     int root = -1;
     for (int k = adj.begin(v); k < adj.end(v); ++k) {
@@ -108,8 +119,9 @@ std::vector<Extremum> extrema_persistence(const geodesics::GeodesicSolver& adj, 
     local[sorted[i]] = static_cast<int>(i);
   }
   std::vector<Extremum> out;
-  sweep(adj, f, sorted, local, true, out);
-  sweep(adj, f, sorted, local, false, out);
+  const std::vector<int> ascending = ascending_order(f, sorted, local);
+  sweep(adj, f, sorted, local, ascending, true, out);
+  sweep(adj, f, sorted, local, ascending, false, out);
   return out;
 }
 
@@ -167,8 +179,9 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
     const std::vector<double>* fields[2] = {&dr.f1, &dr.f2};
     for (int i = 0; i < 2; ++i) {
       std::vector<Extremum> ext;
-      sweep(solver, *fields[i], verts, local, true, ext);
-      sweep(solver, *fields[i], verts, local, false, ext);
+      const std::vector<int> ascending = ascending_order(*fields[i], verts, local);
+      sweep(solver, *fields[i], verts, local, ascending, true, ext);
+      sweep(solver, *fields[i], verts, local, ascending, false, ext);
       found[i] = static_cast<int>(ext.size());
       for (const auto& e : ext) {
         if (params.persistence == 0 || e.persistence > params.persistence * diam) F[i].push_back(e.vertex);
@@ -201,10 +214,18 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
       const double sa = dr.f1[a] + dr.f2[a], sb = dr.f1[b] + dr.f2[b];
       return sa > sb || (sa == sb && a < b);
     });
+    // Features are farther apart than ε (third condition) and than the match
+    // radius: the F1 and F2 extrema of one blunt tip can be up to rm apart, and
+    // both are candidates; with a blocking radius below rm both would be kept.
+    const double rb = std::max(r, rm);
     auto accept = [&](int v) {
       cm.features.push_back(v);
-      solver.solve({v}, r);
+      solver.solve({v}, rb);
       for (int u : solver.reached()) blocked[u] = 1;
+      // Never two adjacent features, even where an edge is longer than ε · D
+      // (coarse meshes): of two adjacent f_I = 1 vertices the flood would
+      // visit one before the other, which would then not be a maximum of f.
+      for (int k = solver.begin(v); k < solver.end(v); ++k) blocked[solver.neighbor(k)] = 1;
     };
     accept(cm.diameter.v1);
     if (cm.diameter.v2 != cm.diameter.v1) accept(cm.diameter.v2);  // always a feature, even within ε of v1
