@@ -14,15 +14,42 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 using HeapItem = std::pair<double, int>;
 
+// Quaternary min-heap on (distance, vertex) pairs (lazy deletion: stale
+// entries are skipped when popped). Shallower than a binary heap, so fewer
+// cache misses per operation; the keys are unique pairs, so the pop order, and
+// therefore every result, is the same as with std::push_heap / std::pop_heap.
 inline void heap_push(std::vector<HeapItem>& heap, double d, int v) {
-  heap.emplace_back(d, v);
-  std::push_heap(heap.begin(), heap.end(), std::greater<HeapItem>());
+  const HeapItem x(d, v);
+  std::size_t i = heap.size();
+  heap.push_back(x);
+  while (i > 0) {
+    const std::size_t parent = (i - 1) / 4;
+    if (!(x < heap[parent])) break;
+    heap[i] = heap[parent];
+    i = parent;
+  }
+  heap[i] = x;
 }
 
 inline HeapItem heap_pop(std::vector<HeapItem>& heap) {
-  std::pop_heap(heap.begin(), heap.end(), std::greater<HeapItem>());
-  HeapItem top = heap.back();
+  const HeapItem top = heap.front();
+  const HeapItem x = heap.back();
   heap.pop_back();
+  const std::size_t n = heap.size();
+  if (n == 0) return top;
+  std::size_t i = 0;
+  for (;;) {
+    const std::size_t first = 4 * i + 1;
+    if (first >= n) break;
+    const std::size_t last = std::min(first + 4, n);
+    std::size_t m = first;
+    for (std::size_t j = first + 1; j < last; ++j)
+      if (heap[j] < heap[m]) m = j;
+    if (!(heap[m] < x)) break;
+    heap[i] = heap[m];
+    i = m;
+  }
+  heap[i] = x;
   return top;
 }
 

@@ -108,7 +108,7 @@ DistanceField geodesic_distance(const Mesh& mesh, const std::vector<VertexHandle
 struct Diameter {
   int component = -1;   ///< component id (order of the lowest vertex index)
   int v0 = -1;          ///< vertex nearest (Euclidean) to the area-weighted centroid of the component
-  int v1 = -1;          ///< argmax of f0 = δ(·, v0)
+  int v1 = -1;          ///< argmax of f0 = δ(·, v0), or of the second sweep (approximate_diameters())
   int v2 = -1;          ///< argmax of f1 = δ(·, v1)
   double length = 0;    ///< δ(v1, v2), the approximate geodesic diameter
   std::vector<int> vertices;  ///< vertices of the component, increasing index
@@ -124,7 +124,12 @@ struct DiameterResult {
 
 /// Computes v0, v1, v2 and the approximate diameter δ(v1, v2) of every
 /// connected component with three searches each (thesis eq. 5.1-5.3), using
-/// `solver`'s method and metric. O(V log V). Thesis §5.2.1.
+/// `solver`'s method and metric. When the vertex farthest (Euclidean) from the
+/// centroid is farther than 0.05 · δ(v1, v2) from both v1 and v2, a second
+/// double sweep starts there and the longer diameter is kept (v1, v2, f1, f2
+/// then come from it; v0 stays the thesis' vertex): the sweep from v0 can stop
+/// at a local optimum, e.g. on the short axis of an ellipsoid. Up to six
+/// searches. O(V log V). Thesis §5.2.1.
 DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver);
 
 }  // namespace reeb::geodesics

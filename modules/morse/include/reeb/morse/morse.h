@@ -67,8 +67,9 @@ struct MorseParams {
   /// ε of eq. 5.5 (thesis: 0.05): features are farther than ε apart (third condition), normalized by the diameter.
   double epsilon = 0.05;
   /// Normalized radius of the first two conditions of eq. 5.5 (an F1 and an F2 extremum within it);
-  /// 0 = ε, the thesis' literal method. 0.08 measured best on generated shapes: on blunt tips the
+  /// 0 = ε, the thesis' literal method. 0.08 measured best on generated shapes: on blunt noisy tips the
   /// maxima of f1 and f2 sit on different sides of the cap, up to ~0.06 · diameter apart (docs/morse.md).
+  /// Features are then kept max(ε, match_epsilon) apart, so that one tip's pair gives one feature.
   double match_epsilon = 0.08;
   /// τ: an extremum of f1 / f2 takes part in the intersection only when its persistence exceeds
   /// τ · diameter (SPEC.md §3 "robustness"); 0 = the thesis' literal method. Default from measurements (docs/morse.md).
@@ -124,7 +125,9 @@ struct MorseResult {
 /// component: diameter v1, v2 (eq. 5.1-5.3), extrema F1, F2 of f1, f2
 /// (persistence-filtered when params.persistence > 0), feature vertices
 /// F = F1 ∩ε F2 (eq. 5.5; v1 and v2 always included; greedy in order of
-/// decreasing f1 + f2, with bounded-radius searches: never quadratic),
+/// decreasing f1 + f2, with bounded-radius searches: never quadratic; two
+/// features are farther apart than max(ε, match_epsilon) and never adjacent,
+/// so that every feature is a maximum of f),
 /// f_I = 1 - δ_n(·, nearest feature) normalized to [0, 1] per component
 /// (eq. 5.6-5.7), and the f_I-driven flood of Algorithm 1 from argmin f_I of
 /// each component: f(v) = rank / #V, injective, one minimum per component.
