@@ -126,5 +126,11 @@ inline constexpr FaceAttribute<int> segment_node{"segmentation:node"};
 inline constexpr FaceAttribute<int> segment_coarsest{"segmentation:coarsest"};
 inline constexpr FaceAttribute<int> segment_finest{"segmentation:finest"};
 
+// ---- dynamic ---------------------------------------------------------------
+/// Quadratic edge-length deviation L_d of an animation (thesis eq. 8.2), on the first frame.
+inline constexpr VertexAttribute<double> motion_deviation{"dynamic:deviation"};
+/// Motion segment of each face (edge id of the kinematic skeleton; -1 for cap faces).
+inline constexpr FaceAttribute<int> motion_segment{"dynamic:segment"};
+
 }  // namespace attr
 }  // namespace reeb

@@ -1,0 +1,1 @@
+reeb_add_module(dynamic DEPENDS skeleton reebgraph morse mesh)

@@ -1,0 +1,125 @@
+#pragma once
+/// \file
+/// Motion segmentation of animated meshes (thesis §8.3, SPEC.md §7): the
+/// quadratic edge-length deviation L_d (eq. 8.2), elastic contours (the
+/// constriction machinery of §6.2.2 applied to L_d, maxima instead of minima),
+/// topological boundaries at saddles, and the segmentation abstract graph read
+/// as a kinematic skeleton (critical and elastic nodes, one edge per segment).
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "reeb/dynamic/animation.h"
+#include "reeb/mesh/mesh.h"
+#include "reeb/mesh/progress.h"
+#include "reeb/reebgraph/reeb_graph.h"
+#include "reeb/skeleton/filter.h"
+
+namespace reeb::dynamic {
+
+/// Quadratic edge-length deviation of thesis eq. 8.2 for every vertex v of `mesh`:
+///   L_d(v) = sum_{t=0}^{T-2} sum_{v_i in Lk(v)} (d_t(v, v_i) - d_{t+1}(v, v_i))^2 / |Lk(v)|,
+/// with d_t the Euclidean length in frame t (`frames[t][v]`, one position per
+/// vertex of `mesh`, T = frames.size()). Zero for rigid motions; isolated
+/// vertices get 0. Reads connectivity only. O(V * T) (one pass over the edges
+/// per frame pair, on flat arrays). Throws InvalidInputError when a frame has
+/// the wrong size or a non-finite coordinate.
+std::vector<double> edge_length_deviation(const Mesh& mesh, const std::vector<std::vector<Vec3>>& frames);
+
+/// Parameters of analyze_motion (thesis defaults where the thesis gives one).
+struct MotionParams {
+  double epsilon = 0.05;          ///< feature-vertex radius of the Morse function (eq. 5.5)
+  double cutoff = 8.0;            ///< f_tau: ideal low-pass cut-off, cycles per unit of f_I (eq. 6.5)
+  double delta = 0.1;             ///< Delta: minimal f_I spacing of elastic contours on one arc
+  /// An elastic contour needs a filtered measure of at least this fraction of the
+  /// largest filtered measure of the whole mesh (not in the thesis: L_d >= 0 has
+  /// no sign to threshold, unlike the curvature index; see docs/dynamic.md).
+  double min_relative = 0.1;
+  int min_arc_vertices = 8;       ///< arcs with fewer regular vertices get no elastic contour
+  double samples_per_unit = 512;  ///< resampling density of the measure on the f_I grid
+  ProgressCallback progress;      ///< optional progress report of every stage
+};
+
+/// Kind of a node of the kinematic skeleton.
+enum class NodeType : int {
+  critical = 0,  ///< a critical point of f (minimum, maximum, saddle): barycenter of its contour
+  elastic = 1,   ///< an elastic contour (maximum of the filtered L_d measure): barycenter of the contour
+};
+
+/// "critical", "elastic".
+const char* node_type_name(NodeType type);
+
+/// A node of the segmentation abstract graph / kinematic skeleton.
+struct Node {
+  int id = -1;
+  NodeType type = NodeType::critical;
+  Vec3 position{0, 0, 0};   ///< contour barycenter in the first frame
+  int vertex = -1;          ///< vertex of `Animation::mesh` whose contour defines the node
+  int arc = -1;             ///< elastic: its Reeb arc; critical: -1
+  int component = 0;        ///< mesh component
+  double f_initial = 0;     ///< f_I at the node (position along the graph)
+  double measure = 0;       ///< elastic: filtered length-weighted mean of L_d on the contour; critical: 0
+  /// critical: "minimum", "maximum", "saddle" (an unfolded degenerate saddle is one node); elastic: "elastic".
+  std::string critical;
+};
+
+/// An edge of the kinematic skeleton: one surface segment between two boundaries.
+struct Edge {
+  int id = -1;              ///< = the segment label of its faces
+  int from = -1, to = -1;   ///< node ids (from is the lower end in f)
+  int arc = -1;             ///< the Reeb arc the segment lies on
+  std::size_t faces = 0;    ///< original faces labelled with this segment
+};
+
+/// The per-arc signals, kept for plots and tests.
+struct ElasticSignal {
+  int arc = -1;
+  skeleton::UniformSignal g;      ///< length-weighted mean of L_d on the contours, on a uniform f_I grid
+  skeleton::UniformSignal g_hat;  ///< its low-pass filtered version (eq. 6.5-6.6)
+  std::vector<std::size_t> maxima;  ///< grid indices of the elastic contours found on this arc
+};
+
+/// CPU-independent wall-clock seconds of each stage of analyze_motion.
+struct MotionTimes {
+  double deviation = 0, morse = 0, reeb = 0, elastic = 0, segments = 0;
+  double total() const { return deviation + morse + reeb + elastic + segments; }
+};
+
+/// Result of analyze_motion.
+struct MotionSegmentation {
+  std::vector<double> deviation;      ///< #V of Animation::mesh: L_d (eq. 8.2)
+  double deviation_min = 0;           ///< range of L_d over the original vertices
+  double deviation_max = 0;
+  std::vector<Node> nodes;            ///< critical nodes first, then elastic nodes
+  std::vector<Edge> edges;            ///< one per segment
+  std::vector<int> face_segment;      ///< #F of a frame as given (cap faces dropped): edge id of each face
+  int components = 0;                 ///< connected face regions delimited by the boundaries (= edges when consistent)
+  std::vector<ElasticSignal> signals; ///< one per Reeb arc (index = arc id)
+  reebgraph::ReebGraph graph;         ///< the enhanced Reeb graph of the first frame, L_d as contour field 0
+  MotionTimes times;
+  int count(NodeType type) const;     ///< number of nodes of this type
+};
+
+/// Motion analysis of thesis §8.3 on `anim`:
+/// 1. L_d per vertex (edge_length_deviation).
+/// 2. Morse function of the first frame (§5.2, no curvature term) and its
+///    enhanced Reeb graph with L_d as contour field: the contour measure
+///    g(v) = contour_field_sum[0][v] / (2 P(v)), the length-weighted mean of L_d
+///    on v's contour (eq. 6.4 with L_d for the curvature index). Computed once.
+/// 3. Elastic boundaries: per arc, g on a uniform f_I grid, low-pass filtered
+///    (skeleton::LowPassFilter, f_tau), and its interior local maxima at least
+///    `delta` apart and at least `min_relative` of the largest filtered value.
+/// 4. Topological boundaries: the contours of the saddles.
+/// 5. Segments: the faces are split along the boundary contours (their polygon
+///    edges) into connected regions; each region is the piece of one arc
+///    between two consecutive boundaries, i.e. one edge of the kinematic
+///    skeleton between its two nodes (critical nodes at the barycenters of the
+///    critical contours, elastic nodes at the barycenters of the elastic ones).
+/// Publishes on anim.mesh attr::morse_* (Morse function), attr::reeb_* (graph),
+/// attr::motion_deviation and attr::motion_segment (cap faces: -1).
+/// O(V * T + V log V). Throws InvalidInputError on an animation with fewer
+/// than 2 frames, inconsistent frame sizes or bad parameters.
+MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params = {});
+
+}  // namespace reeb::dynamic
