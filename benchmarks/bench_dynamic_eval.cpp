@@ -1,7 +1,7 @@
 // bench_dynamic_eval: motion segmentation (thesis §8.3) against ground truth (issue 9).
 //
 //   bench_dynamic_eval [--poses N] [--frames F] [--kinds hand,humanoid,quadruped] [--resolution R]
-//                      [--min-relative X] [--delta D] [--cutoff C] [--data DIR] [--skip-generated]
+//                      [--min-relative X] [--merge-ratio M] [--delta D] [--cutoff C] [--data DIR] [--skip-generated]
 //                      [--skip-cylinder] [--skip-speed] [--repeats K] [--verbose] [--json out.json]
 //
 // Item 1 (generated animations, reeb::shapes::generate_animation: rest pose ->
@@ -147,7 +147,7 @@ std::vector<double> match_radius(const std::vector<Vec3>& joints, double cap) {
 }
 
 struct Tally {
-  int shapes = 0, targets = 0, matched = 0, elastic = 0, spurious = 0;
+  int shapes = 0, targets = 0, matched = 0, elastic = 0, spurious = 0, reachable = 0, matched_reachable = 0;
   double sum_err = 0, sum_dy = 0, max_err = 0, max_dy = 0;
   double seconds = 0;
   std::size_t triangles = 0;
@@ -167,11 +167,11 @@ struct Tally {
 json run_generated(const Options& o) {
   std::printf("## Item 1: generated animations (%d random poses per kind, %d frames, rest -> pose)\n\n", o.poses,
               o.frames);
-  std::printf("parameters: f_tau %.3g, Delta %.3g, min_relative %.3g, epsilon %.3g\n\n", o.motion.cutoff,
-              o.motion.delta, o.motion.min_relative, o.motion.epsilon);
+  std::printf("parameters: f_tau %.3g, Delta %.3g, min_relative %.3g, merge_ratio %.3g, epsilon %.3g\n\n",
+              o.motion.cutoff, o.motion.delta, o.motion.min_relative, o.motion.merge_ratio, o.motion.epsilon);
   json out = json::object();
-  std::printf("| kind | triangles | joints > 15 deg | matched | mean error / diag | max | mean |dy| / height | max | elastic nodes | unmatched elastic | analysis s |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| kind | triangles | joints > 15 deg | matched | reachable: matched | mean error / diag | max | mean |dy| / height | max | elastic nodes | unmatched elastic | analysis s |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<std::string> detail;
   for (const auto& kname : o.kinds) {
     Tally tally;
@@ -218,7 +218,17 @@ json run_generated(const Options& o) {
         if (bend[j] > 15.0) targets.push_back(j);
       const std::vector<Match> matches = match(targets, jp, radius, ms.nodes);
       int matched_here = 0;
+      // Reachable: some contour barycenter of the first frame lies within the joint's radius
+      // (joints inside the torso, where a limb meets it, are not on any contour's axis).
+      std::vector<char> reach(nj, 0);
+      for (int t : targets)
+        for (const auto& b : ms.graph.contour_barycenter)
+          if ((b - jp[t]).norm() < radius[t]) {
+            reach[t] = 1;
+            break;
+          }
       for (const auto& m : matches) {
+        if (reach[m.joint]) ++tally.reachable, tally.matched_reachable += m.node >= 0;
         tally.add_match(m, box.diagonal(), box.height());
         auto& pj = tally.per_joint[truth0.joints[m.joint].name];
         ++pj[1];
@@ -255,14 +265,15 @@ json run_generated(const Options& o) {
     }
     const double mean_err = tally.matched ? tally.sum_err / tally.matched : NAN;
     const double mean_dy = tally.matched ? tally.sum_dy / tally.matched : NAN;
-    std::printf("| %s | %zu | %d | %d (%.1f %%) | %.2f %% | %.2f %% | %.2f %% | %.2f %% | %d | %d | %.3f |\n", kname.c_str(),
+    std::printf("| %s | %zu | %d | %d (%.1f %%) | %d / %d | %.2f %% | %.2f %% | %.2f %% | %.2f %% | %d | %d | %.3f |\n", kname.c_str(),
                 tally.triangles, tally.targets, tally.matched, 100.0 * tally.matched / std::max(1, tally.targets),
-                100 * mean_err, 100 * tally.max_err, 100 * mean_dy, 100 * tally.max_dy, tally.elastic, tally.spurious,
+                tally.matched_reachable, tally.reachable, 100 * mean_err, 100 * tally.max_err, 100 * mean_dy, 100 * tally.max_dy, tally.elastic, tally.spurious,
                 tally.seconds / std::max(1, tally.shapes));
     json pj = json::object();
     for (const auto& [name, c] : tally.per_joint) pj[name] = {c[0], c[1]};
     out[kname] = {{"shapes", tally.shapes},          {"triangles", tally.triangles},
                   {"targets", tally.targets},        {"matched", tally.matched},
+                  {"reachable", tally.reachable},    {"matched_reachable", tally.matched_reachable},
                   {"mean_error_diag", mean_err},     {"max_error_diag", tally.max_err},
                   {"mean_dy_height", mean_dy},       {"max_dy_height", tally.max_dy},
                   {"elastic_nodes", tally.elastic},  {"unmatched_elastic", tally.spurious},
@@ -562,6 +573,7 @@ int main(int argc, char** argv) {
     else if (a == "--data") o.data = next();
     else if (a == "--json") o.json_out = next();
     else if (a == "--min-relative") o.motion.min_relative = std::stod(next());
+    else if (a == "--merge-ratio") o.motion.merge_ratio = std::stod(next());
     else if (a == "--delta") o.motion.delta = std::stod(next());
     else if (a == "--cutoff") o.motion.cutoff = std::stod(next());
     else if (a == "--epsilon") o.motion.epsilon = std::stod(next());

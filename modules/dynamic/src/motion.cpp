@@ -219,8 +219,26 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     if (gmax <= floor || static_cast<int>(m) < params.min_arc_vertices || sig.g_hat.values.size() < 3) continue;
     skeleton::UniformSignal inv = sig.g_hat;
     for (double& x : inv.values) x = std::isfinite(x) ? thr - x : 0.0;
-    for (std::size_t k : skeleton::negative_minima(inv, params.delta)) {
-      const double x = sig.g_hat.position(k);
+    // Consecutive maxima with no deep dip between them bound one elastic band: merged at their midpoint.
+    const std::vector<std::size_t> peaks = skeleton::negative_minima(inv, params.delta);
+    std::vector<std::pair<std::size_t, std::size_t>> groups;  // first and last peak of each band
+    for (std::size_t k : peaks) {
+      if (!groups.empty() && params.merge_ratio > 0) {
+        const std::size_t a = groups.back().second;
+        double dip = INFINITY;
+        for (std::size_t i = a; i <= k; ++i) dip = std::min(dip, sig.g_hat.values[i]);
+        if (dip >= params.merge_ratio * std::min(sig.g_hat.values[a], sig.g_hat.values[k])) {
+          groups.back().second = k;
+          continue;
+        }
+      }
+      groups.push_back({k, k});
+    }
+    for (const auto& [k0, k1] : groups) {
+      const double x = 0.5 * (sig.g_hat.position(k0) + sig.g_hat.position(k1));
+      std::size_t k = k0;
+      for (std::size_t i = k0; i <= k1; ++i)
+        if (sig.g_hat.values[i] > sig.g_hat.values[k]) k = i;
       auto idx = static_cast<std::size_t>(std::lower_bound(mono[ai].begin(), mono[ai].end(), x) - mono[ai].begin());
       idx = std::min(idx, m - 1);
       if (idx == 0 || (!cuts[ai].empty() && static_cast<int>(idx) <= cuts[ai].back())) continue;

@@ -35,7 +35,12 @@ struct MotionParams {
   /// An elastic contour needs a filtered measure of at least this fraction of the
   /// largest filtered measure of the whole mesh (not in the thesis: L_d >= 0 has
   /// no sign to threshold, unlike the curvature index; see docs/dynamic.md).
-  double min_relative = 0.1;
+  double min_relative = 0.01;
+  /// Two consecutive maxima of one arc whose filtered measure never falls below merge_ratio times the
+  /// smaller of the two between them bound one elastic band, whose elastic contour is taken at their
+  /// midpoint (in f_I). 0 = every maximum is an elastic contour (thesis literal). Not in the thesis:
+  /// linear blend skinning deforms most at both ends of the blend zone (docs/dynamic.md).
+  double merge_ratio = 0.0;
   int min_arc_vertices = 8;       ///< arcs with fewer regular vertices get no elastic contour
   double samples_per_unit = 512;  ///< resampling density of the measure on the f_I grid
   ProgressCallback progress;      ///< optional progress report of every stage

@@ -1,0 +1,223 @@
+// reebtool motion: motion segmentation and kinematic skeleton of an animation (thesis §8.3).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <chrono>
+#include <fstream>
+#include <sstream>
+
+#include "command.h"
+#include "common.h"
+#include "reeb/dynamic/animation.h"
+#include "reeb/dynamic/motion.h"
+#include "reeb/mesh/errors.h"
+#if __has_include("reeb/render/render.h")
+#include "reeb/render/render.h"
+#define REEBTOOL_HAS_RENDER 1
+#endif
+
+namespace {
+
+using reebtool::json;
+namespace dy = reeb::dynamic;
+
+struct Options {
+  std::vector<std::string> frames;
+  std::string folder;
+  std::string json_out;
+  std::string ply_out;
+  std::string png_out;
+  std::string deviation_png;
+  dy::MotionParams motion;
+  std::vector<double> view, up;
+  int size = 800;
+  bool times = false;
+};
+
+json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, const Options& o) {
+  json j;
+  j["frames"] = anim.names;
+  j["vertices"] = anim.original_vertices;
+  j["faces"] = anim.original_faces;
+  j["capped_loops"] = anim.cap.loops_capped;
+  j["parameters"] = {{"cutoff", o.motion.cutoff}, {"delta", o.motion.delta}, {"min_relative", o.motion.min_relative},
+                     {"merge_ratio", o.motion.merge_ratio},
+                     {"epsilon", o.motion.epsilon}};
+  j["L_d"] = {{"min", m.deviation_min}, {"max", m.deviation_max}};
+  j["counts"] = {{"critical", m.count(dy::NodeType::critical)},
+                 {"elastic", m.count(dy::NodeType::elastic)},
+                 {"edges", m.edges.size()},
+                 {"regions", m.components}};
+  json nodes = json::array();
+  for (const auto& n : m.nodes) {
+    json x = {{"id", n.id}, {"type", dy::node_type_name(n.type)}, {"position", reebtool::to_json(n.position)},
+              {"f_initial", n.f_initial}, {"component", n.component}};
+    if (n.type == dy::NodeType::critical) x["critical"] = n.critical;
+    else x["measure"] = n.measure, x["arc"] = n.arc;
+    nodes.push_back(x);
+  }
+  j["nodes"] = nodes;
+  json edges = json::array();
+  for (const auto& e : m.edges)
+    edges.push_back({{"id", e.id}, {"from", e.from}, {"to", e.to}, {"arc", e.arc}, {"faces", e.faces}});
+  j["edges"] = edges;
+  j["face_labels"] = m.face_segment;
+  return j;
+}
+
+std::array<std::uint8_t, 3> segment_color(int s) {
+#ifdef REEBTOOL_HAS_RENDER
+  return reeb::render::label_color(s);
+#else
+  return {static_cast<std::uint8_t>(37 * s % 200 + 40), static_cast<std::uint8_t>(91 * s % 200 + 40),
+          static_cast<std::uint8_t>(53 * s % 200 + 40)};
+#endif
+}
+
+void write_ply(const dy::Animation& anim, const dy::MotionSegmentation& m, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw reeb::InvalidInputError(path + ": cannot open for writing");
+  out.precision(17);
+  const std::size_t nv = anim.original_vertices, nf = anim.original_faces;
+  out << "ply\nformat ascii 1.0\ncomment reebtool motion: first frame, faces coloured by motion segment\n"
+      << "element vertex " << nv << "\nproperty double x\nproperty double y\nproperty double z\nproperty double L_d\n"
+      << "element face " << nf
+      << "\nproperty list uchar int vertex_indices\nproperty uchar red\nproperty uchar green\nproperty uchar "
+         "blue\nproperty int segment\nend_header\n";
+  for (std::size_t v = 0; v < nv; ++v) {
+    const auto& p = anim.frames[0][v];
+    out << p[0] << ' ' << p[1] << ' ' << p[2] << ' ' << m.deviation[v] << '\n';
+  }
+  std::size_t f = 0;
+  for (auto fh : anim.mesh.faces()) {
+    if (f >= nf) break;
+    out << '3';
+    for (auto v : anim.mesh.fv_range(fh)) out << ' ' << v.idx();
+    const int s = m.face_segment[f++];
+    const auto c = segment_color(s);
+    out << ' ' << int(c[0]) << ' ' << int(c[1]) << ' ' << int(c[2]) << ' ' << s << '\n';
+  }
+  if (!out) throw reeb::InvalidInputError(path + ": write failed");
+}
+
+#ifdef REEBTOOL_HAS_RENDER
+void write_view(const dy::Animation& anim, const dy::MotionSegmentation& m, const Options& o, bool deviation,
+                const std::string& path) {
+  namespace rd = reeb::render;
+  rd::RenderParams rp;
+  rp.width = rp.height = o.size;
+  if (o.view.size() == 3) rp.view = reeb::Vec3(o.view[0], o.view[1], o.view[2]);
+  if (o.up.size() == 3) rp.up = reeb::Vec3(o.up[0], o.up[1], o.up[2]);
+  const reeb::Mesh& mesh = anim.mesh;  // capped first frame: cap faces shown with their neighbours' colour
+  if (deviation) {
+    // sqrt spreads the quadratic measure over the colormap.
+    std::vector<double> s(m.deviation.size());
+    for (std::size_t i = 0; i < s.size(); ++i) s[i] = std::sqrt(std::max(0.0, m.deviation[i]));
+    // Colour range up to the 99th percentile: a few extreme vertices would darken everything else.
+    std::vector<double> sorted(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(anim.original_vertices));
+    const std::size_t k = sorted.size() * 99 / 100;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k), sorted.end());
+    const double hi = sorted.empty() ? 0.0 : sorted[k];
+    rp.vertex_colors = hi > 0 ? rd::colors_from_scalar(s, 0.0, hi) : rd::colors_from_scalar(s);
+  } else {
+    std::vector<int> labels(mesh.n_faces(), -1);
+    for (std::size_t f = 0; f < m.face_segment.size(); ++f) labels[f] = m.face_segment[f];
+    // Cap faces: the label of an adjacent original face.
+    for (auto fh : mesh.faces())
+      if (labels[fh.idx()] < 0)
+        for (auto g : mesh.ff_range(fh))
+          if (static_cast<std::size_t>(g.idx()) < m.face_segment.size()) {
+            labels[fh.idx()] = m.face_segment[g.idx()];
+            break;
+          }
+    rp.face_colors.reserve(labels.size());
+    for (int l : labels) {
+      auto c = rd::label_color(l);
+      for (auto& x : c) x = static_cast<std::uint8_t>(0.6 * x + 0.4 * 255);
+      rp.face_colors.push_back(c);
+    }
+  }
+  const double px = o.size / 800.0;
+  for (const auto& e : m.edges)
+    rp.segments.push_back({m.nodes[e.from].position, m.nodes[e.to].position, {20, 20, 20}, 3.0 * px});
+  for (const auto& n : m.nodes)
+    rp.points.push_back({n.position, n.type == dy::NodeType::elastic ? rd::Color{225, 30, 30} : rd::Color{30, 90, 220},
+                         (n.type == dy::NodeType::elastic ? 6.0 : 5.0) * px});
+  rd::write_png(rd::render(mesh, rp), path);
+}
+#else
+void write_view(const dy::Animation&, const dy::MotionSegmentation&, const Options&, bool, const std::string& path) {
+  throw reeb::InvalidInputError(path + ": this build has no render module (PNG output unavailable)");
+}
+#endif
+
+}  // namespace
+
+REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an animation, thesis §8.3",
+                 [](CLI::App& sub) -> reebtool::Runner {
+  auto o = std::make_shared<Options>();
+  sub.add_option("frames", o->frames, "Frame meshes in order (same connectivity)");
+  sub.add_option("--frames", o->folder, "Folder of frame meshes (natural order of file names)");
+  sub.add_option("-o,--output", o->json_out, "JSON (frames, nodes, edges, face_labels, L_d range); '-' = stdout");
+  sub.add_option("--ply", o->ply_out, "First frame with faces coloured by segment and L_d per vertex (PLY)");
+  sub.add_option("--png", o->png_out, "Picture: segments and kinematic skeleton on the first frame (PNG)");
+  sub.add_option("--deviation-png", o->deviation_png, "Picture: sqrt(L_d) on the first frame with the skeleton (PNG)");
+  sub.add_option("--cutoff", o->motion.cutoff, "Low-pass cut-off f_tau, cycles per unit of f_I (eq. 6.5)")->capture_default_str();
+  sub.add_option("--delta", o->motion.delta, "Minimal f_I spacing of elastic contours on an arc")->capture_default_str();
+  sub.add_option("--min-relative", o->motion.min_relative,
+                 "Elastic contours need this fraction of the largest filtered L_d measure")->capture_default_str();
+  sub.add_option("--merge-ratio", o->motion.merge_ratio,
+                 "Merge consecutive maxima of one arc into one elastic contour when the measure between them stays "
+                 "above this fraction of the smaller (0 = every maximum)")->capture_default_str();
+  sub.add_option("--epsilon", o->motion.epsilon, "Feature-vertex radius of the Morse function (eq. 5.5)")->capture_default_str();
+  sub.add_option("--view", o->view, "PNG: direction from the object towards the camera (x y z)")->expected(3);
+  sub.add_option("--up", o->up, "PNG: world direction shown upwards (x y z)")->expected(3);
+  sub.add_option("--size", o->size, "PNG: width and height in pixels")->capture_default_str()->check(CLI::Range(16, 8192));
+  sub.add_flag("--times", o->times, "Print loading and analysis times on stderr");
+  // Usage check at parse time, so that it exits with the usage status (2).
+  sub.callback([o] {
+    if (o->frames.empty() == o->folder.empty())
+      throw CLI::ValidationError("motion", "give either frame files or --frames DIR (not both)");
+  });
+  return [o] {
+    using Clock = std::chrono::steady_clock;
+    auto t0 = Clock::now();
+    dy::AnimationParams ap;
+    ap.progress = reebtool::make_progress();
+    dy::Animation anim = o->folder.empty() ? dy::load_animation(o->frames, ap) : dy::load_animation_folder(o->folder, ap);
+    reebtool::end_progress();
+    const double load_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    const std::string what = o->folder.empty() ? o->frames.front() : o->folder;
+    if (anim.capped())
+      reebtool::note(what + ": capped " + std::to_string(anim.cap.loops_capped) + " boundary loop(s) in every frame");
+    o->motion.progress = reebtool::make_progress();
+    dy::MotionSegmentation m;
+    try {
+      m = dy::analyze_motion(anim, o->motion);
+    } catch (const reeb::Error& e) {
+      throw reeb::ComputationError(what + ": " + e.what());
+    }
+    reebtool::end_progress();
+    std::ostringstream msg;
+    msg << what << ": " << anim.n_frames() << " frames, " << anim.original_faces << " faces; "
+        << m.count(dy::NodeType::critical) << " critical and " << m.count(dy::NodeType::elastic)
+        << " elastic nodes, " << m.edges.size() << " segments; L_d in [" << m.deviation_min << ", "
+        << m.deviation_max << "]";
+    reebtool::note(msg.str());
+    if (o->times) {
+      std::ostringstream tm;
+      tm.precision(4);
+      tm << "times (s): loading " << load_s << "; analysis " << m.times.total() << " (L_d " << m.times.deviation
+         << ", morse " << m.times.morse << ", reeb graph " << m.times.reeb << ", elastic " << m.times.elastic
+         << ", segments " << m.times.segments << ")";
+      reebtool::note(tm.str());
+    }
+    if (!o->json_out.empty()) reebtool::write_json(motion_json(anim, m, *o), o->json_out);
+    if (!o->ply_out.empty()) write_ply(anim, m, o->ply_out);
+    if (!o->png_out.empty()) write_view(anim, m, *o, false, o->png_out);
+    if (!o->deviation_png.empty()) write_view(anim, m, *o, true, o->deviation_png);
+    if (o->json_out.empty() && o->ply_out.empty() && o->png_out.empty() && o->deviation_png.empty())
+      reebtool::write_json(motion_json(anim, m, *o), "-");
+    return 0;
+  };
+});

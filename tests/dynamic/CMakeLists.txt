@@ -1,0 +1,6 @@
+file(GLOB dynamic_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+set(dynamic_test_libs reeb::dynamic)
+if(TARGET reeb_shapes)
+  list(APPEND dynamic_test_libs reeb::shapes)
+endif()
+reeb_add_test(dynamic SOURCES ${dynamic_tests} LIBS ${dynamic_test_libs})

@@ -1,0 +1,291 @@
+// Tests of reeb::dynamic: animation loading, L_d (eq. 8.2), elastic contours.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "reeb/dynamic/animation.h"
+#include "reeb/dynamic/motion.h"
+#include "reeb/mesh/attributes.h"
+#include "reeb/mesh/errors.h"
+#include "reeb/mesh/io.h"
+#include "test_support.h"
+#if __has_include("reeb/shapes/shapes.h")
+#include "reeb/shapes/shapes.h"
+#define TEST_HAS_SHAPES 1
+#endif
+
+using namespace reeb;
+using namespace reeb::dynamic;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// A closed tube along x in [-L/2, L/2] (rings of n vertices, radius r, fan caps at both ends).
+Mesh tube(int rings, int n, double L, double r) {
+  Mesh m;
+  std::vector<std::vector<VertexHandle>> ring(rings);
+  for (int i = 0; i < rings; ++i) {
+    const double x = -L / 2 + L * i / (rings - 1);
+    for (int k = 0; k < n; ++k) {
+      const double a = 2 * kPi * k / n;
+      ring[i].push_back(m.add_vertex(Vec3(x, r * std::cos(a), r * std::sin(a))));
+    }
+  }
+  for (int i = 0; i + 1 < rings; ++i)
+    for (int k = 0; k < n; ++k) {
+      const int k1 = (k + 1) % n;
+      m.add_face(ring[i][k], ring[i][k1], ring[i + 1][k1]);
+      m.add_face(ring[i][k], ring[i + 1][k1], ring[i + 1][k]);
+    }
+  const VertexHandle c0 = m.add_vertex(Vec3(-L / 2 - r, 0, 0)), c1 = m.add_vertex(Vec3(L / 2 + r, 0, 0));
+  for (int k = 0; k < n; ++k) {
+    const int k1 = (k + 1) % n;
+    m.add_face(c0, ring[0][k1], ring[0][k]);
+    m.add_face(c1, ring[rings - 1][k], ring[rings - 1][k1]);
+  }
+  return m;
+}
+
+Vec3 rotate_z(const Vec3& p, const Vec3& c, double ang) {
+  const double cs = std::cos(ang), sn = std::sin(ang);
+  const Vec3 d = p - c;
+  return c + Vec3(cs * d[0] - sn * d[1], sn * d[0] + cs * d[1], d[2]);
+}
+
+/// Frames of `rest` bent about the z axis at x = joint: points with x > joint + w
+/// rotate by the full angle, points with x < joint - w stay, and a linear blend in between.
+std::vector<Mesh> bend_frames(const Mesh& rest, double joint, double w, double degrees, int frames) {
+  std::vector<Mesh> out;
+  for (int t = 0; t < frames; ++t) {
+    const double ang = degrees * kPi / 180 * t / (frames - 1);
+    Mesh m = rest;
+    for (auto v : m.vertices()) {
+      const Vec3 p = rest.point(v);
+      const double s = std::clamp((p[0] - (joint - w)) / (2 * w), 0.0, 1.0);
+      const Vec3 q = rotate_z(p, Vec3(joint, 0, 0), ang);
+      m.set_point(v, p * (1 - s) + q * s);
+    }
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("natural order and folder listing", "[dynamic]") {
+  CHECK(natural_less("frame2.obj", "frame10.obj"));
+  CHECK_FALSE(natural_less("frame10.obj", "frame2.obj"));
+  CHECK(natural_less("a", "ab"));
+  CHECK(natural_less("f_009", "f_010"));
+  CHECK_FALSE(natural_less("x", "x"));
+  const std::string dir = test::scratch_dir("dynamic_list");
+  const Mesh t = test::tetrahedron();
+  for (const char* name : {"f10.off", "f2.off", "f1.obj"}) save_mesh(t, dir + "/" + name);
+  test::write_text(dir + "/notes.txt", "not a mesh");
+  const auto files = list_frames(dir);
+  REQUIRE(files.size() == 3);
+  CHECK(std::filesystem::path(files[0]).filename() == "f1.obj");
+  CHECK(std::filesystem::path(files[1]).filename() == "f2.off");
+  CHECK(std::filesystem::path(files[2]).filename() == "f10.off");
+  CHECK_THROWS_AS(list_frames(dir + "/missing"), InvalidInputError);
+  const std::string empty = test::scratch_dir("dynamic_list_empty");
+  CHECK_THROWS_AS(list_frames(empty), InvalidInputError);
+}
+
+TEST_CASE("loading: connectivity mismatch names the frame", "[dynamic]") {
+  const std::string dir = test::scratch_dir("dynamic_mismatch");
+  const Mesh a = test::icosphere(1);
+  save_mesh(a, dir + "/f0.off");
+  save_mesh(a, dir + "/f1.off");
+  // Frame 2: same vertex count, one face list differs (a different sphere triangulation
+  // would be hard to get; reverse the faces' order instead).
+  {
+    Mesh b;
+    for (auto v : a.vertices()) b.add_vertex(a.point(v));
+    std::vector<FaceHandle> faces(a.faces().begin(), a.faces().end());
+    for (auto it = faces.rbegin(); it != faces.rend(); ++it) {
+      std::vector<VertexHandle> vs;
+      for (auto v : a.fv_range(*it)) vs.push_back(v);
+      b.add_face(vs);
+    }
+    save_mesh(b, dir + "/f2.off");
+  }
+  save_mesh(test::icosphere(2), dir + "/f3.off");
+  try {
+    load_animation({dir + "/f0.off", dir + "/f1.off", dir + "/f2.off", dir + "/f3.off"});
+    FAIL("no exception");
+  } catch (const InvalidInputError& e) {
+    const std::string msg = e.what();
+    CHECK(msg.find("f2.off") != std::string::npos);
+    CHECK(msg.find("connectivity differs") != std::string::npos);
+    CHECK(msg.find("f3.off") == std::string::npos);
+  }
+  try {
+    load_animation({dir + "/f0.off", dir + "/f3.off"});
+    FAIL("no exception");
+  } catch (const InvalidInputError& e) {
+    CHECK(std::string(e.what()).find("f3.off") != std::string::npos);
+    CHECK(std::string(e.what()).find("vertices") != std::string::npos);
+  }
+  CHECK_THROWS_AS(load_animation({dir + "/f0.off"}), InvalidInputError);                   // one frame
+  CHECK_THROWS_AS(load_animation({dir + "/f0.off", dir + "/nope.off"}), InvalidInputError);  // unreadable
+  CHECK(load_animation({dir + "/f0.off", dir + "/f1.off"}).n_frames() == 2);
+}
+
+TEST_CASE("open frames are capped identically, cap centroid per frame", "[dynamic]") {
+  const Mesh g = test::grid(6, 5);
+  std::vector<Mesh> frames{g, g, g};
+  for (auto v : frames[1].vertices()) frames[1].set_point(v, g.point(v) + Vec3(1, 2, 3));
+  for (auto v : frames[2].vertices()) frames[2].set_point(v, g.point(v) * 2.0);
+  const Animation anim = animation_from_meshes(frames);
+  REQUIRE(anim.capped());
+  REQUIRE(anim.cap_loops.size() == 1);
+  CHECK(anim.mesh.n_vertices() == g.n_vertices() + 1);
+  const std::size_t c = anim.original_vertices;
+  Vec3 mean(0, 0, 0);
+  for (int v : anim.cap_loops[0]) mean += g.point(VertexHandle(v));
+  mean /= static_cast<double>(anim.cap_loops[0].size());
+  CHECK((anim.frames[0][c] - mean).norm() < 1e-12);
+  CHECK((anim.frames[1][c] - (mean + Vec3(1, 2, 3))).norm() < 1e-12);
+  CHECK((anim.frames[2][c] - mean * 2.0).norm() < 1e-12);
+}
+
+TEST_CASE("L_d is zero for a rigid motion and positive at a bent joint", "[dynamic]") {
+  const Mesh rest = tube(61, 16, 4.0, 0.3);
+  std::vector<std::vector<Vec3>> rigid;
+  for (int t = 0; t < 6; ++t) {
+    std::vector<Vec3> pos;
+    for (auto v : rest.vertices()) pos.push_back(rotate_z(rest.point(v), Vec3(0.3, -1, 2), 0.4 * t) + Vec3(t, -2.0 * t, 0.5));
+    rigid.push_back(pos);
+  }
+  const auto ld_rigid = edge_length_deviation(rest, rigid);
+  double mx = 0;
+  for (double x : ld_rigid) mx = std::max(mx, x);
+  CHECK(mx < 1e-20);
+
+  const auto bent = bend_frames(rest, 1.0, 0.15, 60.0, 6);
+  const Animation anim = animation_from_meshes(bent);
+  const auto ld = edge_length_deviation(anim.mesh, anim.frames);
+  double at_joint = 0, far = 0;
+  for (auto v : anim.mesh.vertices()) {
+    const double x = rest.point(v)[0];
+    if (std::abs(x - 1.0) < 0.15) at_joint = std::max(at_joint, ld[v.idx()]);
+    if (std::abs(x - 1.0) > 0.3) far = std::max(far, ld[v.idx()]);
+  }
+  CHECK(at_joint > 1e-6);
+  CHECK(far < 1e-20);
+  CHECK_THROWS_AS(edge_length_deviation(rest, {std::vector<Vec3>(3)}), InvalidInputError);
+}
+
+TEST_CASE("tube bent at one joint: one elastic node near it, consistent segments", "[dynamic]") {
+  const Mesh rest = tube(121, 20, 4.0, 0.3);
+  Animation anim = animation_from_meshes(bend_frames(rest, 1.0, 0.12, 70.0, 8));
+  const MotionSegmentation m = analyze_motion(anim);
+  REQUIRE(m.count(NodeType::elastic) >= 1);
+  double best = 1e9;
+  for (const auto& n : m.nodes)
+    if (n.type == NodeType::elastic) best = std::min(best, (n.position - Vec3(1.0, 0, 0)).norm());
+  CHECK(best < 0.15);  // within the blend zone of the joint (tube length 4.6)
+  // Every original face is labelled with an edge; regions = edges; labels cover the edges with faces.
+  REQUIRE(m.face_segment.size() == rest.n_faces());
+  for (int l : m.face_segment) REQUIRE((l >= 0 && l < static_cast<int>(m.edges.size())));
+  CHECK(m.components == static_cast<int>(m.edges.size()));
+  CHECK(has(anim.mesh, attr::motion_deviation));
+  CHECK(has(anim.mesh, attr::motion_segment));
+  CHECK(m.deviation_max > 0);
+
+  // A rigid sequence of the same tube has no elastic node.
+  std::vector<Mesh> rigid;
+  for (int t = 0; t < 4; ++t) {
+    Mesh f = rest;
+    for (auto v : f.vertices()) f.set_point(v, rotate_z(rest.point(v), Vec3(0, 0, 0), 0.3 * t) + Vec3(0, t, 0));
+    rigid.push_back(std::move(f));
+  }
+  Animation ra = animation_from_meshes(rigid);
+  const MotionSegmentation rm = analyze_motion(ra);
+  CHECK(rm.count(NodeType::elastic) == 0);
+  CHECK(rm.deviation_max < 1e-20);
+}
+
+#ifdef TEST_HAS_SHAPES
+TEST_CASE("generated humanoid bending one elbow: an elastic node near the elbow", "[dynamic]") {
+  shapes::ShapeParams sp;
+  sp.kind = shapes::Kind::humanoid;
+  sp.pose["elbow_l"] = Vec3(0, 0, 70);  // flex the left elbow only
+  auto shapes_frames = shapes::generate_animation(sp, 6);
+  Vec3 elbow(0, 0, 0);
+  for (const auto& j : shapes_frames.front().truth.joints)
+    if (j.name == "elbow_l") elbow = j.position;
+  std::vector<Mesh> meshes;
+  for (auto& s : shapes_frames) meshes.push_back(std::move(s.mesh));
+  Animation anim = animation_from_meshes(meshes);
+  const MotionSegmentation m = analyze_motion(anim);
+  Vec3 lo(1e9, 1e9, 1e9), hi(-1e9, -1e9, -1e9);
+  for (const auto& p : anim.frames[0])
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  const double diag = (hi - lo).norm();
+  double best = 1e9;
+  for (const auto& n : m.nodes)
+    if (n.type == NodeType::elastic) best = std::min(best, (n.position - elbow).norm());
+  INFO("nearest elastic node to the elbow: " << best / diag << " of the diagonal");
+  CHECK(best < 0.05 * diag);
+}
+#endif
+
+TEST_CASE("reebtool motion: JSON, PLY, usage and bad input", "[dynamic][cli]") {
+  const std::string dir = test::scratch_dir("dynamic_cli");
+  const Mesh rest = tube(81, 16, 4.0, 0.3);
+  const auto frames = bend_frames(rest, 1.0, 0.12, 60.0, 5);
+  std::string list;
+  for (std::size_t t = 0; t < frames.size(); ++t) {
+    const std::string p = dir + "/frame_" + std::to_string(t) + ".off";
+    save_mesh(frames[t], p);
+    list += " " + p;
+  }
+  auto r = test::run_reebtool("motion --frames " + dir + " -o " + dir + "/m.json --ply " + dir + "/s.ply");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  std::ifstream in(dir + "/m.json");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* key : {"\"frames\"", "\"nodes\"", "\"edges\"", "\"face_labels\"", "\"L_d\"", "\"elastic\""})
+    CHECK(text.find(key) != std::string::npos);
+  CHECK(std::filesystem::exists(dir + "/s.ply"));
+  r = test::run_reebtool("motion" + list + " -o -");
+  CHECK(r.exit_code == 0);
+  CHECK(r.out.find("\"face_labels\"") != std::string::npos);
+  r = test::run_reebtool("motion");
+  CHECK(r.exit_code == 2);
+  save_mesh(test::icosphere(1), dir + "/frame_9.off");
+  r = test::run_reebtool("motion --frames " + dir);
+  CHECK(r.exit_code == 1);
+  CHECK(r.err.find("frame_9.off") != std::string::npos);
+}
+
+TEST_CASE("shared data: horse gallop (capped) and rigged cylinder", "[dynamic][data]") {
+  REEB_REQUIRE_SHARED_DATA(data);
+  Animation horse = load_animation_folder(data + "/anim/horse-gallop");
+  CHECK(horse.n_frames() == 12);
+  CHECK(horse.original_faces == 16843);
+  CHECK(horse.cap.loops_capped == 2);  // the horse has two holes (16 + 3 boundary edges)
+  const MotionSegmentation hm = analyze_motion(horse);
+  CHECK(hm.face_segment.size() == 16843);
+  CHECK(hm.count(NodeType::elastic) >= 4);  // at least one articulation per leg
+  for (int l : hm.face_segment) REQUIRE(l >= 0);
+
+  const std::string cyl = data + "/anim/cylinder-all";
+  std::vector<std::string> paths{cyl + "/cylinder.obj"};
+  for (int k = 1; k <= 4; ++k) paths.push_back(cyl + "/poses-1/cylinder-" + std::to_string(k) + ".obj");
+  Animation c = load_animation(paths);
+  CHECK(c.original_vertices == 420);
+  CHECK(c.cap.loops_capped == 2);  // an open tube
+  const MotionSegmentation cm = analyze_motion(c);
+  CHECK(cm.count(NodeType::elastic) >= 1);
+}
