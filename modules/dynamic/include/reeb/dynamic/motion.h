@@ -40,7 +40,7 @@ struct MotionParams {
   /// smaller of the two between them bound one elastic band, whose elastic contour is taken at their
   /// midpoint (in f_I). 0 = every maximum is an elastic contour (thesis literal). Not in the thesis:
   /// linear blend skinning deforms most at both ends of the blend zone (docs/dynamic.md).
-  double merge_ratio = 0.0;
+  double merge_ratio = 0.1;
   int min_arc_vertices = 8;       ///< arcs with fewer regular vertices get no elastic contour
   double samples_per_unit = 512;  ///< resampling density of the measure on the f_I grid
   ProgressCallback progress;      ///< optional progress report of every stage
