@@ -80,7 +80,7 @@ std::string frame_path(const std::string& target, int index, const std::string& 
 
 REEBTOOL_COMMAND("generate", "Generate a synthetic shape (and its ground truth)", [](CLI::App& sub) -> reebtool::Runner {
   auto opts = std::make_shared<Options>();
-  sub.add_option("kind", opts->kind, "sphere, ellipsoid, torus, genus, star, hand, humanoid or quadruped")->required();
+  sub.add_option("kind", opts->kind, "sphere, ellipsoid, torus, genus, star, hand, humanoid, quadruped or centaur")->required();
   sub.add_option("-o,--output", opts->output,
                  "Output mesh (.off .obj .ply .stl .om; default KIND.off). With --frames: a pattern "
                  "(frame_%03d.obj) or a folder");

@@ -37,6 +37,7 @@ std::size_t expected_tips(const ShapeParams& p) {
     case Kind::hand: return 6;       // five fingertips and the wrist end
     case Kind::humanoid: return 5;   // head, two hands, two feet
     case Kind::quadruped: return 6;  // nose, tail, four hooves
+    case Kind::centaur: return 8;    // head, two hands, tail, four hooves
   }
   return 0;
 }
@@ -129,7 +130,9 @@ std::vector<ShapeParams> catalogue() {
   return out;
 }
 
-bool posable(Kind k) { return k == Kind::star || k == Kind::hand || k == Kind::humanoid || k == Kind::quadruped; }
+bool posable(Kind k) {
+  return k == Kind::star || k == Kind::hand || k == Kind::humanoid || k == Kind::quadruped || k == Kind::centaur;
+}
 
 }  // namespace
 
@@ -315,6 +318,7 @@ TEST_CASE("an explicit elbow rotation moves the wrist about the elbow", "[shapes
 TEST_CASE("bad parameters throw InvalidInputError", "[shapes]") {
   CHECK_THROWS_AS(parse_kind("cube"), InvalidInputError);
   CHECK(parse_kind("quadruped") == Kind::quadruped);
+  CHECK(parse_kind("centaur") == Kind::centaur);
   ShapeParams p;
   p.kind = Kind::star;
   p.arms = 1;

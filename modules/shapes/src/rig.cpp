@@ -408,6 +408,86 @@ void build_quadruped(Rig& rig) {
   rig.h_max = std::min(rig.gap / kSqrt3, 0.028 / 1.3);
 }
 
+// A centaur (thesis Fig. 7.16): the quadruped's body, tail and legs with a
+// humanoid's upper body (waist, chest, neck, head, arms) in place of the
+// quadruped's neck and head. The humanoid parts keep their sizes and are
+// translated so that the waist sits in the front of the horse body; the two
+// are joined by the same smooth union as every other part.
+void build_centaur(Rig& rig) {
+  Builder b(rig);
+  rig.blend = 0.025;
+  rig.gap = 0.04;
+  const Vec3 x(1, 0, 0), z(0, 0, 1);
+  // quadruped part (as build_quadruped, without neck and head)
+  int spine = b.joint("spine", -1, Vec3(0, 1.0, 0));
+  int tail = b.joint("tail", spine, Vec3(0, 1.1, -0.66), 1.0);
+  int tail_mid = b.joint("tail_mid", tail, Vec3(0, 0.98, -0.95), 1.0);
+  int tail_end = b.joint("tail_end", tail_mid, Vec3(0, 0.7, -1.08));
+  // humanoid part: the humanoid's pelvis (0, 0.98, 0) moves to the waist
+  const Vec3 d(0, 0.24, 0.55);
+  int waist = b.joint("waist", spine, Vec3(0, 0.98, 0) + d, 0.3);
+  int chest = b.joint("chest", waist, Vec3(0, 1.3, 0) + d);
+  int neck = b.joint("neck", chest, Vec3(0, 1.5, 0) + d, 0.4);
+  int head = b.joint("head", neck, Vec3(0, 1.62, 0.005) + d, 0.4, x, -0.5);
+  std::vector<int> body_touches = {spine, tail, waist};
+  std::vector<int> torso_touches = {waist, chest, neck};
+  struct Leg {
+    std::string name;
+    int j[4];
+  };
+  std::vector<Leg> legs;
+  for (int front = 1; front >= 0; --front)
+    for (int s = 0; s < 2; ++s) {
+      double sg = s == 0 ? 1.0 : -1.0, zc = front ? 0.45 : -0.45;
+      std::string n = std::string(front ? "front" : "hind") + (s == 0 ? "_l" : "_r");
+      Leg leg{n, {}};
+      leg.j[0] = b.joint(n + "_hip", spine, Vec3(sg * 0.16, 0.88, zc), 0.6, x, -1.0);
+      leg.j[1] = b.joint(n + "_knee", leg.j[0], Vec3(sg * 0.16, 0.5, zc + 0.02), 1.0, front ? x : -x);
+      leg.j[2] = b.joint(n + "_fetlock", leg.j[1], Vec3(sg * 0.16, 0.15, zc + 0.02), 0.5, front ? -x : x, -0.4);
+      leg.j[3] = b.joint(n + "_hoof", leg.j[2], Vec3(sg * 0.16, 0.02, zc + 0.05));
+      body_touches.push_back(leg.j[0]);
+      legs.push_back(leg);
+    }
+  int shoulder[2], elbow[2], wrist[2], hand_end[2];
+  for (int s = 0; s < 2; ++s) {
+    double sg = s == 0 ? 1.0 : -1.0;
+    std::string suf = s == 0 ? "_l" : "_r";
+    Vec3 arm_dir = Vec3(sg * std::sin(deg(48)), -std::cos(deg(48)), 0);
+    Vec3 elbow_hinge = OpenMesh::cross(arm_dir, z);
+    Vec3 sh = Vec3(sg * 0.155, 1.45, 0) + d;
+    shoulder[s] = b.joint("shoulder" + suf, chest, sh, 1.0);
+    elbow[s] = b.joint("elbow" + suf, shoulder[s], sh + arm_dir * 0.28, 1.0, elbow_hinge);
+    wrist[s] = b.joint("wrist" + suf, elbow[s], sh + arm_dir * 0.53, 0.5);
+    hand_end[s] = b.joint("hand_end" + suf, wrist[s], sh + arm_dir * 0.70);
+    torso_touches.push_back(shoulder[s]);
+  }
+  b.blob("body", spine, body_touches,
+         {ellipsoid(Vec3(0, 1.0, 0.0), Vec3(0.25, 0.27, 0.7)), ellipsoid(Vec3(0, 1.03, 0.38), Vec3(0.24, 0.28, 0.32))});
+  b.blob("torso", waist, torso_touches,
+         {ellipsoid(Vec3(0, 1.33, 0) + d, Vec3(0.185, 0.2, 0.115)),
+          ellipsoid(Vec3(0, 1.14, 0) + d, Vec3(0.155, 0.2, 0.105))});
+  b.limb("neck", neck, head, 0.052, 0.048, 0.05);
+  int head_part = b.blob("head", head, {head}, {ellipsoid(Vec3(0, 1.725, 0.012) + d, Vec3(0.082, 0.108, 0.098))});
+  b.tip("head_top", head_part, Vec3(0, 1.833, 0.012) + d);
+  for (int s = 0; s < 2; ++s) {
+    std::string suf = s == 0 ? "_l" : "_r";
+    b.limb("upper_arm" + suf, shoulder[s], elbow[s], 0.05, 0.056, 0.04);
+    b.limb("forearm" + suf, elbow[s], wrist[s], 0.04, 0.046, 0.032);
+    int hand = b.limb("hand" + suf, wrist[s], hand_end[s], 0.032, 0.045, 0.028, 0.4);
+    b.limb_tip("hand" + suf + "_tip", hand);
+  }
+  b.limb("tail_1", tail, tail_mid, 0.055, 0.05, 0.042);
+  int t2 = b.limb("tail_2", tail_mid, tail_end, 0.042, 0.045, 0.028);
+  b.limb_tip("tail_tip", t2);
+  for (const Leg& leg : legs) {
+    b.limb(leg.name + "_upper", leg.j[0], leg.j[1], 0.085, 0.088, 0.06, 0.4);
+    b.limb(leg.name + "_lower", leg.j[1], leg.j[2], 0.06, 0.064, 0.045, 0.5);
+    int hoof = b.limb(leg.name + "_hoof", leg.j[2], leg.j[3], 0.045, -1, 0.07);
+    rig.tips.push_back({leg.name + "_hoof_tip", hoof, rig.joints[leg.j[3]].rest + Vec3(0, -0.07, 0)});
+  }
+  rig.h_max = std::min(rig.gap / kSqrt3, 0.028 / 1.3);
+}
+
 // ---- clearance samples --------------------------------------------------------
 
 struct Ring {
@@ -496,6 +576,7 @@ Rig build_rig(const ShapeParams& params) {
     case Kind::hand: build_hand(rig); break;
     case Kind::humanoid: build_humanoid(rig); break;
     case Kind::quadruped: build_quadruped(rig); break;
+    case Kind::centaur: build_centaur(rig); break;
   }
   Vec3 lo(1e300, 1e300, 1e300), hi(-1e300, -1e300, -1e300);
   for (const Prim& p : rig.prims) {

@@ -17,7 +17,8 @@ using namespace detail;
 
 namespace {
 
-const char* const kKindNames[] = {"sphere", "ellipsoid", "torus", "genus", "star", "hand", "humanoid", "quadruped"};
+const char* const kKindNames[] = {"sphere", "ellipsoid", "torus", "genus", "star", "hand", "humanoid", "quadruped", "centaur"};
+constexpr int kKindCount = static_cast<int>(sizeof(kKindNames) / sizeof(kKindNames[0]));
 constexpr int kMaxResolution = 3000;
 constexpr int kMinResolution = 6;  // below this even a sphere is a crude polyhedron
 
@@ -242,7 +243,7 @@ void publish_parts(Mesh& mesh, const std::vector<int>& face_part) {
 }  // namespace
 
 Kind parse_kind(const std::string& name) {
-  for (int i = 0; i < 8; ++i)
+  for (int i = 0; i < kKindCount; ++i)
     if (name == kKindNames[i]) return static_cast<Kind>(i);
   std::string all;
   for (const char* n : kKindNames) all += (all.empty() ? "" : ", ") + std::string(n);
@@ -251,13 +252,13 @@ Kind parse_kind(const std::string& name) {
 
 std::string kind_name(Kind kind) {
   int i = static_cast<int>(kind);
-  if (i < 0 || i >= 8) throw InvalidInputError("shapes: invalid Kind value");
+  if (i < 0 || i >= kKindCount) throw InvalidInputError("shapes: invalid Kind value");
   return kKindNames[i];
 }
 
 std::vector<Kind> all_kinds() {
   std::vector<Kind> out;
-  for (int i = 0; i < 8; ++i) out.push_back(static_cast<Kind>(i));
+  for (int i = 0; i < kKindCount; ++i) out.push_back(static_cast<Kind>(i));
   return out;
 }
 
@@ -271,6 +272,7 @@ int default_resolution(Kind kind) {
     case Kind::hand: return 144;
     case Kind::humanoid: return 128;
     case Kind::quadruped: return 128;
+    case Kind::centaur: return 128;
   }
   return 64;
 }

@@ -28,10 +28,10 @@
 namespace reeb::shapes {
 
 /// The shape families.
-enum class Kind { sphere, ellipsoid, torus, genus, star, hand, humanoid, quadruped };
+enum class Kind { sphere, ellipsoid, torus, genus, star, hand, humanoid, quadruped, centaur };
 
 /// "sphere", "ellipsoid", "torus", "genus", "star", "hand", "humanoid",
-/// "quadruped" -> Kind. Throws InvalidInputError on unknown names (the message
+/// "quadruped", "centaur" -> Kind. Throws InvalidInputError on unknown names (the message
 /// lists the valid ones).
 Kind parse_kind(const std::string& name);
 

@@ -1,0 +1,340 @@
+// Partial-matching benchmark on generated shapes (issue 10, item 2), with the
+// diagnostics used to find why Reeb pattern unfolding lost to D2:
+//  - collection: humanoids, hands, quadrupeds, stars, tori in random poses
+//    (--per-kind N each, reeb::shapes at half its default resolution);
+//  - queries in new random poses: hand, quadruped, humanoid and the centaur
+//    (a humanoid torso on a quadruped body, thesis Fig. 7.16), --queries Q each;
+//  - grades: highly relevant = same kind; marginally = shares a part
+//    (hand <-> humanoid, humanoid <-> quadruped; centaur -> humanoid and quadruped);
+//  - per query kind: mean NDCG for Reeb pattern unfolding, its variants and D2,
+//    and what the top 10 results are made of;
+//  - per kind: chart / pattern counts (the spread of the dual graphs).
+// Signatures are cached in --cache FILE (delete it after changing the signature code).
+// Usage: bench_retrieval_partial [--per-kind N] [--queries Q] [--jobs J] [--cache FILE] [--json FILE]
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "reeb/retrieval/evaluation.h"
+#include "reeb/retrieval/hungarian.h"
+#include "reeb/retrieval/query.h"
+#include "reeb/retrieval/signature.h"
+#include "reeb/shapes/shapes.h"
+
+using namespace reeb;
+using namespace reeb::retrieval;
+using shapes::Kind;
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct Item {
+  Kind kind = Kind::sphere;
+  std::uint64_t seed = 0;
+  bool ok = false;
+  std::vector<std::uint8_t> blob;
+  ShapeSignature sig;
+  double seconds = 0;
+};
+
+std::vector<Item> make_items(const std::vector<Kind>& kinds, int per_kind, std::uint64_t seed0) {
+  std::vector<Item> out;
+  for (int i = 0; i < per_kind; ++i)
+    for (std::size_t k = 0; k < kinds.size(); ++k) {
+      Item it;
+      it.kind = kinds[k];
+      it.seed = seed0 + out.size();
+      out.push_back(it);
+    }
+  return out;
+}
+
+void compute(std::vector<Item>& items, int jobs) {
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i; (i = next++) < items.size();) {
+      auto& it = items[i];
+      if (it.ok) continue;
+      try {
+        auto t0 = Clock::now();
+        shapes::ShapeParams p;
+        p.kind = it.kind;
+        p.random_pose = it.seed;
+        p.seed = it.seed;
+        p.resolution = std::max(shapes::min_resolution(p), shapes::default_resolution(p.kind) / 2);
+        auto shape = shapes::generate_shape(p);
+        it.sig = compute_signature(shape.mesh);
+        it.blob = serialize(it.sig);
+        it.seconds = seconds_since(t0);
+        it.ok = true;
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "%s seed %llu failed: %s\n", shapes::kind_name(it.kind).c_str(),
+                     static_cast<unsigned long long>(it.seed), e.what());
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < jobs; ++j) threads.emplace_back(work);
+  for (auto& t : threads) t.join();
+}
+
+// Cache: per item "kind seed size\n" + blob bytes.
+void load_cache(const std::string& path, std::vector<Item>& items) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return;
+  std::map<std::pair<int, std::uint64_t>, std::vector<std::uint8_t>> blobs;
+  int kind;
+  unsigned long long seed;
+  std::size_t size;
+  while (in >> kind >> seed >> size) {
+    in.get();
+    std::vector<std::uint8_t> b(size);
+    in.read(reinterpret_cast<char*>(b.data()), static_cast<std::streamsize>(size));
+    if (!in) break;
+    blobs[{kind, seed}] = std::move(b);
+  }
+  for (auto& it : items) {
+    auto f = blobs.find({static_cast<int>(it.kind), it.seed});
+    if (f == blobs.end()) continue;
+    try {
+      it.sig = deserialize(f->second);
+      it.blob = f->second;
+      it.ok = true;
+    } catch (const std::exception&) {
+    }
+  }
+}
+
+void save_cache(const std::string& path, const std::vector<Item>& a, const std::vector<Item>& b) {
+  std::ofstream out(path, std::ios::binary);
+  for (auto* v : {&a, &b})
+    for (auto& it : *v)
+      if (it.ok) {
+        out << static_cast<int>(it.kind) << " " << it.seed << " " << it.blob.size() << "\n";
+        out.write(reinterpret_cast<const char*>(it.blob.data()), static_cast<std::streamsize>(it.blob.size()));
+      }
+}
+
+int grade(Kind q, Kind t) {
+  if (q == t) return kHighlyRelevant;
+  auto shares = [](Kind a, Kind b) {
+    return (a == Kind::hand && b == Kind::humanoid) || (a == Kind::humanoid && b == Kind::hand) ||
+           (a == Kind::humanoid && b == Kind::quadruped) || (a == Kind::quadruped && b == Kind::humanoid) ||
+           (a == Kind::centaur && (b == Kind::humanoid || b == Kind::quadruped));
+  };
+  return shares(q, t) ? kMarginallyRelevant : kNotRelevant;
+}
+
+// Variant rankings used for the diagnosis.
+using Scorer = std::function<double(const ShapeSignature&, const ShapeSignature&)>;
+
+// Bag of charts: Hungarian on chart similarity (same type) over all charts, no structure.
+double bag_score(const ShapeSignature& q, const ShapeSignature& t, double alpha) {
+  const int r = static_cast<int>(q.charts.size()), c = static_cast<int>(t.charts.size());
+  if (r == 0 || c == 0) return 0;
+  std::vector<double> s(static_cast<std::size_t>(r) * static_cast<std::size_t>(c));
+  for (int i = 0; i < r; ++i)
+    for (int j = 0; j < c; ++j) {
+      const auto &a = q.charts[static_cast<std::size_t>(i)], &b = t.charts[static_cast<std::size_t>(j)];
+      s[static_cast<std::size_t>(i * c + j)] =
+          a.type == b.type ? std::pow(std::max(0.0, 1 - stretch_distance(a.stretch, b.stretch)), alpha) : 0.0;
+    }
+  auto asg = solve_assignment(s, r, c, true);
+  double sum = 0;
+  for (int i = 0; i < r; ++i) {
+    int j = asg.row_to_col[static_cast<std::size_t>(i)];
+    if (j >= 0) sum += s[static_cast<std::size_t>(i * c + j)];
+  }
+  return sum / r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int per_kind = 40, queries_per_kind = 4, jobs = 2;
+  std::string cache, json_out;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::runtime_error(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--per-kind") per_kind = std::stoi(value());
+    else if (a == "--queries") queries_per_kind = std::stoi(value());
+    else if (a == "--jobs") jobs = std::stoi(value());
+    else if (a == "--cache") cache = value();
+    else if (a == "--json") json_out = value();
+    else {
+      std::fprintf(stderr, "usage: %s [--per-kind N] [--queries Q] [--jobs J] [--cache FILE] [--json FILE]\n", argv[0]);
+      return 2;
+    }
+  }
+  const std::vector<Kind> kinds = {Kind::humanoid, Kind::hand, Kind::quadruped, Kind::star, Kind::torus};
+  const std::vector<Kind> query_kinds = {Kind::hand, Kind::quadruped, Kind::humanoid, Kind::centaur};
+  auto coll = make_items(kinds, per_kind, 1000);
+  auto qs = make_items(query_kinds, queries_per_kind, 900000);
+  if (!cache.empty()) {
+    load_cache(cache, coll);
+    load_cache(cache, qs);
+  }
+  std::size_t cached = 0;
+  for (auto& it : coll) cached += it.ok;
+  auto t0 = Clock::now();
+  compute(coll, jobs);
+  double coll_seconds = seconds_since(t0);
+  compute(qs, jobs);
+  if (!cache.empty()) save_cache(cache, coll, qs);
+  json report;
+  std::size_t computed = 0;
+  double sig_seconds = 0;
+  for (auto& it : coll)
+    if (it.seconds > 0) {
+      ++computed;
+      sig_seconds += it.seconds;
+    }
+  if (computed > 0) {
+    std::printf("collection: %zu signatures computed in %.1f s on %d threads (%.2f shapes/s; %.2f s per shape on one)\n",
+                computed, coll_seconds, jobs, computed / coll_seconds, sig_seconds / computed);
+    report["shapes_per_second"] = computed / coll_seconds;
+  }
+  std::vector<ShapeSignature> sigs;
+  std::vector<Kind> sig_kind;
+  for (auto& it : coll)
+    if (it.ok) {
+      sigs.push_back(it.sig);
+      sig_kind.push_back(it.kind);
+    }
+  std::printf("collection: %zu of %zu shapes (%zu from the cache)\n", sigs.size(), coll.size(), cached);
+
+  // Dual graph statistics per kind.
+  std::vector<Kind> all = kinds;
+  all.push_back(Kind::centaur);
+  json stats;
+  for (Kind k : all) {
+    std::map<int, int> charts_hist;
+    std::map<std::string, int> pattern_hist;
+    int n = 0;
+    auto add = [&](const ShapeSignature& s) {
+      ++n;
+      charts_hist[static_cast<int>(s.charts.size())]++;
+      std::vector<std::string> ps;
+      for (auto& p : s.patterns) ps.push_back("(" + std::to_string(p.n_disk) + "," + std::to_string(p.n_annulus) + ")");
+      std::sort(ps.begin(), ps.end());
+      std::string key;
+      for (auto& p : ps) key += p;
+      pattern_hist[key]++;
+    };
+    for (auto& it : coll)
+      if (it.ok && it.kind == k) add(it.sig);
+    for (auto& it : qs)
+      if (it.ok && it.kind == k) add(it.sig);
+    std::string line;
+    for (auto& [c, m] : charts_hist) line += " " + std::to_string(c) + "x" + std::to_string(m);
+    std::printf("%-10s %3d shapes, charts:%s\n", shapes::kind_name(k).c_str(), n, line.c_str());
+    std::vector<std::pair<int, std::string>> top;
+    for (auto& [p, m] : pattern_hist) top.push_back({m, p});
+    std::sort(top.rbegin(), top.rend());
+    for (std::size_t i = 0; i < std::min<std::size_t>(3, top.size()); ++i)
+      std::printf("           patterns %s: %d\n", top[i].second.empty() ? "(none)" : top[i].second.c_str(), top[i].first);
+    stats[shapes::kind_name(k)] = {{"shapes", n}, {"charts", charts_hist}};
+  }
+  report["dual_graphs"] = stats;
+
+  // Methods.
+  SimilarityParams base;
+  std::vector<std::pair<std::string, Scorer>> methods = {
+      {"reeb", [&](const ShapeSignature& q, const ShapeSignature& t) { return score_pair(q, t, Method::reeb, base).score; }},
+      {"d2", [&](const ShapeSignature& q, const ShapeSignature& t) { return score_pair(q, t, Method::d2, base).score; }},
+      {"bag", [&](const ShapeSignature& q, const ShapeSignature& t) { return bag_score(q, t, base.alpha); }},
+      {"reeb_S1", [&](const ShapeSignature& q, const ShapeSignature& t) {
+         // S_1 of thesis Fig. 7.20: size of the common sub-graph (geometry ignored in the score)
+         auto s = partial_similarity(q, t, base);
+         return static_cast<double>(s.matches.size()) / static_cast<double>(std::max<std::size_t>(1, q.charts.size()));
+       }},
+  };
+  std::map<std::string, std::map<std::string, std::vector<std::vector<double>>>> curves;  // method -> qkind -> curves
+  std::map<std::string, std::map<std::string, std::map<std::string, int>>> top10;       // method -> qkind -> kind -> n
+  std::vector<double> times;
+  for (auto& q : qs) {
+    if (!q.ok) continue;
+    std::string qk = shapes::kind_name(q.kind);
+    for (auto& [name, scorer] : methods) {
+      auto t1 = Clock::now();
+      std::vector<std::pair<double, std::size_t>> scored(sigs.size());
+      for (std::size_t i = 0; i < sigs.size(); ++i) scored[i] = {scorer(q.sig, sigs[i]), i};
+      std::stable_sort(scored.begin(), scored.end(), [](auto& l, auto& r) { return l.first > r.first; });
+      if (name == "reeb") times.push_back(seconds_since(t1));
+      std::vector<int> grades;
+      for (auto& [s, i] : scored) grades.push_back(grade(q.kind, sig_kind[i]));
+      auto c = ndcg(grades);
+      curves[name][qk].push_back(c);
+      curves[name]["all"].push_back(c);
+      for (std::size_t r = 0; r < std::min<std::size_t>(10, scored.size()); ++r)
+        top10[name][qk][shapes::kind_name(sig_kind[scored[r].second])]++;
+    }
+  }
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+  };
+  std::printf("\nmean NDCG over all ranks (and @10) per query kind:\n%-10s", "");
+  for (auto& [name, s] : methods) std::printf(" %16s", name.c_str());
+  std::printf("\n");
+  for (std::string qk : {"hand", "quadruped", "humanoid", "centaur", "all"}) {
+    std::printf("%-10s", qk.c_str());
+    for (auto& [name, s] : methods) {
+      auto c = mean_curve(curves[name][qk]);
+      if (c.empty()) continue;
+      std::printf("    %.3f (%.3f)", mean(c), c[std::min<std::size_t>(9, c.size() - 1)]);
+      report["ndcg"][name][qk] = {{"mean", mean(c)}, {"at10", c[std::min<std::size_t>(9, c.size() - 1)]}};
+    }
+    std::printf("\n");
+  }
+  for (auto& [name, s] : methods) {
+    if (name == "d2") continue;
+    auto a = mean_curve(curves[name]["all"]), b = mean_curve(curves["d2"]["all"]);
+    std::printf("gain of %s over D2 (eq. 7.21): %+.1f%%", name.c_str(), 100 * ndcg_gain(a, b));
+    report["gain_over_d2"][name] = ndcg_gain(a, b);
+    for (std::string qk : {"hand", "quadruped", "humanoid", "centaur"}) {
+      auto x = mean_curve(curves[name][qk]), y = mean_curve(curves["d2"][qk]);
+      if (!x.empty()) std::printf("  %s %+.1f%%", qk.c_str(), 100 * ndcg_gain(x, y));
+    }
+    std::printf("\n");
+  }
+  for (int k : {1, 5, 10, 20, 50, 100}) {
+    auto a = mean_curve(curves["reeb"]["all"]), b = mean_curve(curves["d2"]["all"]);
+    if (k <= static_cast<int>(a.size()))
+      std::printf("NDCG@%-3d reeb %.3f  d2 %.3f\n", k, a[static_cast<std::size_t>(k - 1)], b[static_cast<std::size_t>(k - 1)]);
+  }
+  report["ndcg_curve_reeb"] = mean_curve(curves["reeb"]["all"]);
+  report["ndcg_curve_d2"] = mean_curve(curves["d2"]["all"]);
+  std::printf("\ntop-10 composition (summed over the queries of a kind):\n");
+  for (auto& [name, s] : methods)
+    for (std::string qk : {"hand", "quadruped", "humanoid", "centaur"}) {
+      std::printf("%-8s %-10s", name.c_str(), qk.c_str());
+      for (Kind k : kinds) std::printf(" %s %2d", shapes::kind_name(k).c_str(), top10[name][qk][shapes::kind_name(k)]);
+      std::printf("\n");
+      report["top10"][name][qk] = top10[name][qk];
+    }
+  std::sort(times.begin(), times.end());
+  if (!times.empty())
+    std::printf("reeb ranking of %zu signatures: median %.4f s, max %.4f s\n", sigs.size(), times[times.size() / 2],
+                times.back());
+  if (!json_out.empty()) std::ofstream(json_out) << report.dump(2) << "\n";
+  return 0;
+}
