@@ -10,7 +10,10 @@
 //    and what the top 10 results are made of;
 //  - per kind: chart / pattern counts (the spread of the dual graphs).
 // Signatures are cached in --cache FILE (delete it after changing the signature code).
-// Usage: bench_retrieval_partial [--per-kind N] [--queries Q] [--jobs J] [--cache FILE] [--json FILE]
+// Usage: bench_retrieval_partial [--per-kind N] [--queries Q] [--jobs J] [--cache FILE] [--json FILE] [--profile]
+// --profile: time the signature stages on one shape per kind and exit.
+#include <time.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -26,6 +29,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "reeb/morse/morse.h"
+#include "reeb/reebgraph/reeb_graph.h"
+#include "reeb/retrieval/d2.h"
 #include "reeb/retrieval/evaluation.h"
 #include "reeb/retrieval/hungarian.h"
 #include "reeb/retrieval/query.h"
@@ -162,11 +168,52 @@ double bag_score(const ShapeSignature& q, const ShapeSignature& t, double alpha)
   return sum / r;
 }
 
+
+// CPU seconds of the calling thread (the machine is shared: wall time varies with the load).
+double thread_cpu() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Where the signature time goes: one shape per kind, stage by stage, in CPU
+// seconds of this thread (the Morse stages as reported by MorseTimings).
+void profile(const std::vector<Kind>& kinds) {
+  std::printf("%-10s %7s %8s %8s %8s %8s %8s %8s %8s %8s\n", "kind", "verts", "generate", "m.diam", "m.extr",
+              "m.init", "m.flood", "m.total", "reeb", "sig+d2");
+  for (Kind k : kinds) {
+    shapes::ShapeParams p;
+    p.kind = k;
+    p.random_pose = 4242;
+    p.resolution = std::max(shapes::min_resolution(p), shapes::default_resolution(p.kind) / 2);
+    double t0 = thread_cpu();
+    auto shape = shapes::generate_shape(p);
+    double gen = thread_cpu() - t0;
+    t0 = thread_cpu();
+    auto mr = morse::compute_morse_function(shape.mesh);
+    double morse_s = thread_cpu() - t0;
+    t0 = thread_cpu();
+    reebgraph::ReebParams rp;
+    rp.charts = true;
+    auto graph = reebgraph::compute_reeb_graph(shape.mesh, rp);
+    double reeb_s = thread_cpu() - t0;
+    t0 = thread_cpu();
+    auto sig = signature_from_graph(shape.mesh, graph);
+    sig.d2 = compute_d2(shape.mesh);
+    double sig_s = thread_cpu() - t0;
+    const auto& t = mr.timings;
+    std::printf("%-10s %7zu %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f\n", shapes::kind_name(k).c_str(),
+                shape.mesh.n_vertices(), gen, t.diameter, t.extrema + t.intersection, t.initial, t.flood, morse_s, reeb_s,
+                sig_s);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int per_kind = 40, queries_per_kind = 4, jobs = 2;
   std::string cache, json_out;
+  bool profile_only = false;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -178,13 +225,20 @@ int main(int argc, char** argv) {
     else if (a == "--jobs") jobs = std::stoi(value());
     else if (a == "--cache") cache = value();
     else if (a == "--json") json_out = value();
+    else if (a == "--profile") profile_only = true;
     else {
-      std::fprintf(stderr, "usage: %s [--per-kind N] [--queries Q] [--jobs J] [--cache FILE] [--json FILE]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--per-kind N] [--queries Q] [--jobs J] [--cache FILE] [--json FILE] [--profile]\n", argv[0]);
       return 2;
     }
   }
   const std::vector<Kind> kinds = {Kind::humanoid, Kind::hand, Kind::quadruped, Kind::star, Kind::torus};
   const std::vector<Kind> query_kinds = {Kind::hand, Kind::quadruped, Kind::humanoid, Kind::centaur};
+  if (profile_only) {
+    auto k = kinds;
+    k.push_back(Kind::centaur);
+    profile(k);
+    return 0;
+  }
   auto coll = make_items(kinds, per_kind, 1000);
   auto qs = make_items(query_kinds, queries_per_kind, 900000);
   if (!cache.empty()) {
@@ -266,6 +320,28 @@ int main(int argc, char** argv) {
          return static_cast<double>(s.matches.size()) / static_cast<double>(std::max<std::size_t>(1, q.charts.size()));
        }},
   };
+  // Why a query kind ranks a target kind where it does: matched fraction of the
+  // query charts, mean chart similarity (1 - L_N1) of the matches, score.
+  std::printf("\nreeb explained (query kind -> target kind: matched fraction, mean 1 - L_N1, mean score):\n");
+  for (Kind qk : query_kinds)
+    for (Kind tk : kinds) {
+      double frac = 0, simsum = 0, score = 0;
+      int n = 0, m = 0;
+      for (auto& q : qs)
+        if (q.ok && q.kind == qk)
+          for (std::size_t i = 0; i < sigs.size(); ++i)
+            if (sig_kind[i] == tk) {
+              auto r = partial_similarity(q.sig, sigs[i], base);
+              frac += static_cast<double>(r.matches.size()) / static_cast<double>(q.sig.charts.size());
+              for (auto& c : r.matches) simsum += c.similarity;
+              m += static_cast<int>(r.matches.size());
+              score += r.score;
+              ++n;
+            }
+      if (n > 0)
+        std::printf("  %-10s -> %-10s %.2f  %.3f  %.3f\n", shapes::kind_name(qk).c_str(), shapes::kind_name(tk).c_str(),
+                    frac / n, m > 0 ? simsum / m : 0.0, score / n);
+    }
   std::map<std::string, std::map<std::string, std::vector<std::vector<double>>>> curves;  // method -> qkind -> curves
   std::map<std::string, std::map<std::string, std::map<std::string, int>>> top10;       // method -> qkind -> kind -> n
   std::vector<double> times;

@@ -51,6 +51,77 @@ TEST_CASE("D2 is seeded, scale invariant and separates shapes", "[retrieval][d2]
 }
 
 namespace {
+// The sampler of compute_d2 with a plain binary search over all faces (the
+// reference for its bucketed face lookup): same generator, same draws.
+std::vector<double> reference_d2(const Mesh& mesh, const D2Params& params) {
+  std::vector<Vec3> tri;
+  std::vector<double> cumulative;
+  double total = 0;
+  for (auto f : mesh.faces()) {
+    Vec3 p[3];
+    int k = 0;
+    for (auto v : mesh.fv_range(f)) p[k++] = mesh.point(v);
+    double a = 0.5 * ((p[1] - p[0]) % (p[2] - p[0])).norm();
+    if (a <= 0) continue;
+    total += a;
+    tri.insert(tri.end(), p, p + 3);
+    cumulative.push_back(total);
+  }
+  std::uint64_t state = params.seed;
+  auto next = [&] {
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  };
+  auto uniform = [&] { return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0); };
+  auto sample = [&] {
+    double r = uniform() * total;
+    auto i = static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin());
+    i = std::min(i, cumulative.size() - 1);
+    double s = std::sqrt(uniform()), t = uniform();
+    return tri[3 * i] * (1 - s) + tri[3 * i + 1] * (s * (1 - t)) + tri[3 * i + 2] * (s * t);
+  };
+  std::vector<double> dist(static_cast<std::size_t>(params.pairs));
+  double sum = 0;
+  for (auto& d : dist) {
+    Vec3 a = sample();
+    Vec3 b = sample();
+    d = (a - b).norm();
+    sum += d;
+  }
+  double mean = sum / static_cast<double>(dist.size());
+  std::vector<double> hist(static_cast<std::size_t>(params.bins), 0.0);
+  const double scale = params.bins / (params.range_over_mean * mean);
+  for (double d : dist)
+    hist[static_cast<std::size_t>(std::min(params.bins - 1, static_cast<int>(d * scale)))] += 1.0 / static_cast<double>(dist.size());
+  return hist;
+}
+}  // namespace
+
+TEST_CASE("D2's bucketed face lookup draws the same faces as a binary search", "[retrieval][d2]") {
+  // Faces of very different areas: a torus (thin inner side) and a graded grid.
+  Mesh torus = test::torus(2, 0.5, 48, 24);
+  Mesh grid = test::grid(30, 30);
+  for (auto v : grid.vertices()) {
+    auto p = grid.point(v);
+    grid.set_point(v, Vec3(p[0] * p[0] * p[0], p[1] * std::abs(p[1]), 0));
+  }
+  for (Mesh* m : {&torus, &grid}) {
+    D2Params params;
+    params.pairs = 1 << 14;
+    for (std::uint64_t seed : {1u, 7u, 123u}) {
+      params.seed = seed;
+      auto got = compute_d2(*m, params), want = reference_d2(*m, params);
+      REQUIRE(got.size() == want.size());
+      double l1 = 0;
+      for (std::size_t i = 0; i < got.size(); ++i) l1 += std::abs(got[i] - want[i]);
+      CHECK(l1 < 1e-12);
+    }
+  }
+}
+
+namespace {
 double brute_force_best(const std::vector<double>& s, int rows, int cols, bool maximize) {
   // Enumerate injective maps from the smaller side.
   bool t = rows > cols;

@@ -51,11 +51,31 @@ std::vector<double> compute_d2(const Mesh& mesh, const D2Params& params) {
   }
   if (cumulative.empty() || !(total > 0)) throw InvalidInputError("compute_d2: mesh has no face of positive area");
 
+  // Face lookup: upper_bound over the cumulative areas, narrowed by a bucket
+  // table (bucket k covers r in [k h, (k+1) h), h = total / buckets) so that a
+  // sample costs O(1) expected instead of a cache-missing binary search over
+  // every face; the face found is the same as with the full search.
+  const std::size_t buckets = cumulative.size();
+  const double h = total / static_cast<double>(buckets);
+  std::vector<std::size_t> first(buckets + 1);
+  for (std::size_t k = 0, i = 0; k <= buckets; ++k) {
+    const double r = static_cast<double>(k) * h;
+    while (i < cumulative.size() && !(r < cumulative[i])) ++i;
+    first[k] = i;  // upper_bound(cumulative, k h)
+  }
+  auto face_of = [&](double r) {
+    auto k = static_cast<std::size_t>(r / h);
+    auto lo = cumulative.begin(), hi = cumulative.end();
+    if (k < buckets && static_cast<double>(k) * h <= r && r < static_cast<double>(k + 1) * h) {
+      lo = cumulative.begin() + static_cast<std::ptrdiff_t>(first[k]);
+      hi = cumulative.begin() + static_cast<std::ptrdiff_t>(std::min(first[k + 1] + 1, cumulative.size()));
+    }
+    return static_cast<std::size_t>(std::upper_bound(lo, hi, r) - cumulative.begin());
+  };
   SplitMix rng{params.seed};
   auto sample = [&]() {
     double r = rng.uniform() * total;
-    std::size_t i = static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin());
-    i = std::min(i, cumulative.size() - 1);
+    std::size_t i = std::min(face_of(r), cumulative.size() - 1);
     double s = std::sqrt(rng.uniform()), t = rng.uniform();
     const Vec3& a = tri[3 * i];
     const Vec3& b = tri[3 * i + 1];

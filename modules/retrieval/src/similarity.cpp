@@ -71,21 +71,32 @@ class Expansion {
   }
 
   // Runs one mapping from a seed pair of charts; when both root homologous
-  // patterns they are matched as patterns.
-  Similarity run(int a, int b) {
+  // patterns they are matched as patterns. When the expansion stops, it
+  // restarts from the next pair of `restarts` (homologous pattern pairs, best
+  // first) whose two patterns are still wholly unvisited (thesis §7.4.2,
+  // step 1: "restarts from another unvisited pair of topology equivalent
+  // Reeb patterns"), until no such pair is left.
+  Similarity run(int a, int b, const std::vector<std::array<int, 2>>& restarts) {
     ++stamp_;
     Similarity out;
     std::deque<std::array<int, 2>> queue;
     match(a, b, out, queue);
-    while (!queue.empty()) {
-      auto [x, y] = queue.front();
-      queue.pop_front();
-      bool pattern_pair = is_pattern_pair(x, y);
-      for (int g = 0; g < 4; ++g) {
-        if (pattern_pair && g >= 2) continue;  // the inside of matched patterns is done
-        expand_group(q_.groups[static_cast<std::size_t>(x)][static_cast<std::size_t>(g)],
-                     t_.groups[static_cast<std::size_t>(y)][static_cast<std::size_t>(g)], out, queue);
+    std::size_t next = 0;
+    for (;;) {
+      while (!queue.empty()) {
+        auto [x, y] = queue.front();
+        queue.pop_front();
+        bool pattern_pair = is_pattern_pair(x, y);
+        for (int g = 0; g < 4; ++g) {
+          if (pattern_pair && g >= 2) continue;  // the inside of matched patterns is done
+          expand_group(q_.groups[static_cast<std::size_t>(x)][static_cast<std::size_t>(g)],
+                       t_.groups[static_cast<std::size_t>(y)][static_cast<std::size_t>(g)], out, queue);
+        }
       }
+      while (next < restarts.size() && !unvisited_pair(restarts[next][0], restarts[next][1])) ++next;
+      if (next == restarts.size()) break;
+      match(q_.sig->patterns[static_cast<std::size_t>(restarts[next][0])].root,
+            t_.sig->patterns[static_cast<std::size_t>(restarts[next][1])].root, out, queue);
     }
     double sum = 0;
     for (auto& m : out.matches) sum += std::pow(std::max(0.0, m.similarity), alpha_);
@@ -95,6 +106,15 @@ class Expansion {
   }
 
  private:
+  // Patterns P (query) and Q (target) have no visited chart.
+  bool unvisited_pair(int P, int Q) const {
+    for (int c : q_.sig->patterns[static_cast<std::size_t>(P)].charts)
+      if (vq_[static_cast<std::size_t>(c)] == stamp_) return false;
+    for (int c : t_.sig->patterns[static_cast<std::size_t>(Q)].charts)
+      if (vt_[static_cast<std::size_t>(c)] == stamp_) return false;
+    return true;
+  }
+
   bool is_pattern_pair(int x, int y) const {
     int P = q_.pattern_of_root[static_cast<std::size_t>(x)], Q = t_.pattern_of_root[static_cast<std::size_t>(y)];
     if (P < 0 || Q < 0) return false;
@@ -181,21 +201,28 @@ Similarity compare(const Prepared& q, const Prepared& t, const SimilarityParams&
   // Seeds: homologous pattern pairs ranked by root similarity weighted by pattern size, then the minima.
   struct Seed {
     double rank;
-    int a, b;
+    int a, b;  // pattern indices (query, target)
   };
   std::vector<Seed> seeds;
   const auto &pq = q.sig->patterns, &pt = t.sig->patterns;
-  for (const auto& P : pq)
-    for (const auto& Q : pt)
-      if (P.n_disk == Q.n_disk && P.n_annulus == Q.n_annulus)
-        seeds.push_back({ex.sim(P.root, Q.root) * static_cast<double>(P.charts.size()), P.root, Q.root});
+  for (std::size_t i = 0; i < pq.size(); ++i)
+    for (std::size_t j = 0; j < pt.size(); ++j)
+      if (pq[i].n_disk == pt[j].n_disk && pq[i].n_annulus == pt[j].n_annulus)
+        seeds.push_back({ex.sim(pq[i].root, pt[j].root) * static_cast<double>(pq[i].charts.size()), static_cast<int>(i),
+                         static_cast<int>(j)});
   std::sort(seeds.begin(), seeds.end(), [](const Seed& l, const Seed& r) {
     return l.rank > r.rank || (l.rank == r.rank && (l.a < r.a || (l.a == r.a && l.b < r.b)));
   });
-  if (static_cast<int>(seeds.size()) > params.max_seeds) seeds.resize(static_cast<std::size_t>(std::max(0, params.max_seeds)));
-  if (q.root_chart >= 0 && t.root_chart >= 0) seeds.push_back({0, q.root_chart, t.root_chart});
+  std::vector<std::array<int, 2>> restarts;  // every homologous pair, best first
+  for (const auto& s : seeds) restarts.push_back({s.a, s.b});
+  std::vector<std::array<int, 2>> starts;  // seed charts
   for (const auto& s : seeds) {
-    auto r = ex.run(s.a, s.b);
+    if (static_cast<int>(starts.size()) >= params.max_seeds) break;
+    starts.push_back({pq[static_cast<std::size_t>(s.a)].root, pt[static_cast<std::size_t>(s.b)].root});
+  }
+  if (q.root_chart >= 0 && t.root_chart >= 0) starts.push_back({q.root_chart, t.root_chart});
+  for (const auto& s : starts) {
+    auto r = ex.run(s[0], s[1], restarts);
     ++best.seeds;
     if (r.score > best.score || best.matches.empty()) {
       int n = best.seeds;
