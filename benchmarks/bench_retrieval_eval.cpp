@@ -214,13 +214,16 @@ int main(int argc, char** argv) {
       for (auto& [path, err] : rep.failures) psbj["failures"].push_back({{"path", path}, {"error", err}});
       std::printf("PSB: %zu files indexed in %.2f s on %d threads (%.2f shapes/s), %zu failed\n", rep.files, rep.seconds,
                   jobs, static_cast<double>(rep.files) / rep.seconds, rep.failed);
-      for (auto method : {Method::reeb, Method::d2}) {
+      for (int variant = 0; variant < 3; ++variant) {
+        Method method = variant == 2 ? Method::d2 : Method::reeb;
+        SimilarityParams sp;
+        sp.restart = variant == 0;
         auto t0 = Clock::now();
-        auto m = classified_measures(leave_one_out(loaded.signatures, method), labels);
-        const char* name = method == Method::reeb ? "reeb" : "d2";
+        auto m = classified_measures(leave_one_out(loaded.signatures, method, sp), labels);
+        const char* name = variant == 0 ? "reeb" : variant == 1 ? "reeb_norestart" : "d2";
         psbj[name] = measures_json(m);
         psbj[name]["seconds"] = seconds_since(t0);
-        std::printf("PSB leave-one-out %-4s: NN %.3f  FT %.3f  ST %.3f  DCG %.3f  (%d queries)\n", name,
+        std::printf("PSB leave-one-out %-14s: NN %.3f  FT %.3f  ST %.3f  DCG %.3f  (%d queries)\n", name,
                     m.nearest_neighbor, m.first_tier, m.second_tier, m.dcg, m.queries);
       }
       report["psb"] = psbj;

@@ -214,6 +214,7 @@ int main(int argc, char** argv) {
   int per_kind = 40, queries_per_kind = 4, jobs = 2;
   std::string cache, json_out;
   bool profile_only = false;
+  std::string dump;  // kind whose charts are printed (diagnosis)
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -226,6 +227,7 @@ int main(int argc, char** argv) {
     else if (a == "--cache") cache = value();
     else if (a == "--json") json_out = value();
     else if (a == "--profile") profile_only = true;
+    else if (a == "--dump") dump = value();
     else {
       std::fprintf(stderr, "usage: %s [--per-kind N] [--queries Q] [--jobs J] [--cache FILE] [--json FILE] [--profile]\n", argv[0]);
       return 2;
@@ -264,6 +266,23 @@ int main(int argc, char** argv) {
     std::printf("collection: %zu signatures computed in %.1f s on %d threads (%.2f shapes/s; %.2f s per shape on one)\n",
                 computed, coll_seconds, jobs, computed / coll_seconds, sig_seconds / computed);
     report["shapes_per_second"] = computed / coll_seconds;
+  }
+  if (!dump.empty()) {  // the charts of the first two shapes of one kind
+    int shown = 0;
+    for (auto& it : coll) {
+      if (!it.ok || shapes::kind_name(it.kind) != dump || shown++ >= 2) continue;
+      double total = 0;
+      for (auto& c : it.sig.charts) total += c.area;
+      std::printf("%s seed %llu: %zu charts\n", dump.c_str(), static_cast<unsigned long long>(it.seed), it.sig.charts.size());
+      for (std::size_t i = 0; i < it.sig.charts.size(); ++i) {
+        auto& c = it.sig.charts[i];
+        std::printf("  %2zu %s %2d->%2d area %.3f faces %5d  l:", i, c.type == reebgraph::ChartType::disk ? "D" : "A", c.from,
+                    c.to, c.area / total, c.faces);
+        for (float x : c.stretch) std::printf(" %.2f", x);
+        std::printf("\n");
+      }
+    }
+    return 0;
   }
   std::vector<ShapeSignature> sigs;
   std::vector<Kind> sig_kind;
@@ -312,6 +331,11 @@ int main(int argc, char** argv) {
   SimilarityParams base;
   std::vector<std::pair<std::string, Scorer>> methods = {
       {"reeb", [&](const ShapeSignature& q, const ShapeSignature& t) { return score_pair(q, t, Method::reeb, base).score; }},
+      {"reeb_norestart", [&](const ShapeSignature& q, const ShapeSignature& t) {
+         SimilarityParams p = base;
+         p.restart = false;
+         return partial_similarity(q, t, p).score;
+       }},
       {"d2", [&](const ShapeSignature& q, const ShapeSignature& t) { return score_pair(q, t, Method::d2, base).score; }},
       {"bag", [&](const ShapeSignature& q, const ShapeSignature& t) { return bag_score(q, t, base.alpha); }},
       {"reeb_S1", [&](const ShapeSignature& q, const ShapeSignature& t) {
@@ -369,7 +393,7 @@ int main(int argc, char** argv) {
     return v.empty() ? 0.0 : s / static_cast<double>(v.size());
   };
   std::printf("\nmean NDCG over all ranks (and @10) per query kind:\n%-10s", "");
-  for (auto& [name, s] : methods) std::printf(" %16s", name.c_str());
+  for (auto& [name, s] : methods) std::printf(" %16s", name.substr(0, 16).c_str());
   std::printf("\n");
   for (std::string qk : {"hand", "quadruped", "humanoid", "centaur", "all"}) {
     std::printf("%-10s", qk.c_str());

@@ -63,7 +63,7 @@ int degree(const Prepared& p, int c) { return static_cast<int>(p.sig->adjacency[
 class Expansion {
  public:
   Expansion(const Prepared& q, const Prepared& t, const SimilarityParams& params)
-      : q_(q), t_(t), alpha_(params.alpha), vq_(q.sig->charts.size(), 0), vt_(t.sig->charts.size(), 0) {}
+      : q_(q), t_(t), alpha_(params.alpha), restart_(params.restart), vq_(q.sig->charts.size(), 0), vt_(t.sig->charts.size(), 0) {}
 
   double sim(int a, int b) const {
     return 1.0 - stretch_distance(q_.sig->charts[static_cast<std::size_t>(a)].stretch,
@@ -93,6 +93,7 @@ class Expansion {
                        t_.groups[static_cast<std::size_t>(y)][static_cast<std::size_t>(g)], out, queue);
         }
       }
+      if (!restart_) break;
       while (next < restarts.size() && !unvisited_pair(restarts[next][0], restarts[next][1])) ++next;
       if (next == restarts.size()) break;
       match(q_.sig->patterns[static_cast<std::size_t>(restarts[next][0])].root,
@@ -187,6 +188,7 @@ class Expansion {
   const Prepared& q_;
   const Prepared& t_;
   double alpha_;
+  bool restart_;
   std::vector<int> vq_, vt_;
   int stamp_ = 0;
 };

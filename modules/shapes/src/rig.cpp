@@ -425,7 +425,7 @@ void build_centaur(Rig& rig) {
   int tail_end = b.joint("tail_end", tail_mid, Vec3(0, 0.7, -1.08));
   // humanoid part: the humanoid's pelvis (0, 0.98, 0) moves to the waist
   const Vec3 d(0, 0.24, 0.55);
-  int waist = b.joint("waist", spine, Vec3(0, 0.98, 0) + d, 0.3);
+  int waist = b.joint("waist", spine, Vec3(0, 0.98, 0) + d);  // rigid: a tilted chest could touch the body
   int chest = b.joint("chest", waist, Vec3(0, 1.3, 0) + d);
   int neck = b.joint("neck", chest, Vec3(0, 1.5, 0) + d, 0.4);
   int head = b.joint("head", neck, Vec3(0, 1.62, 0.005) + d, 0.4, x, -0.5);

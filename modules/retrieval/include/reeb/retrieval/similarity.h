@@ -18,6 +18,8 @@ namespace reeb::retrieval {
 struct SimilarityParams {
   double alpha = 4;    ///< α of eq. 7.20 (thesis: 4, after training)
   int max_seeds = 32;  ///< homologous pattern pairs expanded per comparison (the best by root-chart similarity)
+  bool restart = true; ///< when an expansion stops, restart it from the next wholly unvisited homologous pattern
+                       ///< pair (§7.4.2 step 1); false = one seed pair per mapping (the first session's behaviour)
 };
 
 /// A pair of matched charts (query chart id, target chart id).
