@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "reeb/mesh/errors.h"
 #include "reeb/mesh/io.h"
 #include "reeb/retrieval/index.h"
 #include "reeb_available.h"
@@ -134,7 +135,13 @@ TEST_CASE("reebtool index killed with SIGKILL resumes to a complete index", "[re
   std::size_t total = reeb::retrieval::collect_mesh_files({psb}).size();
   std::size_t previous = 0;
   int interrupted = 0;
-  for (int delay_ms : {700, 1500, 2500, 4000}) {
+  // Each round kills the indexer as soon as the index holds a row more than
+  // before (polled every 2 ms), not after a fixed delay: fixed delays let a
+  // fast machine finish the 38 meshes before the kills, and a slow one be
+  // killed before its first row. A round that sees no new row within 120 s
+  // kills anyway (and counts as an interruption only if the process was
+  // still running).
+  for (int round = 0; round < 4; ++round) {
     pid_t pid = fork();
     REQUIRE(pid >= 0);
     if (pid == 0) {
@@ -143,10 +150,26 @@ TEST_CASE("reebtool index killed with SIGKILL resumes to a complete index", "[re
             static_cast<char*>(nullptr));
       _exit(127);
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
-    kill(pid, SIGKILL);
     int status = 0;
-    waitpid(pid, &status, 0);
+    bool exited = false;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      if (waitpid(pid, &status, WNOHANG) == pid) {
+        exited = true;
+        break;
+      }
+      try {
+        reeb::retrieval::ShapeIndex probe(db, reeb::retrieval::ShapeIndex::Mode::read_only);
+        if (probe.size() > previous) break;
+      } catch (const reeb::Error&) {
+        // not created yet (or mid-creation): keep polling
+      }
+    }
+    if (!exited) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+    }
     if (WIFSIGNALED(status)) ++interrupted;
     reeb::retrieval::ShapeIndex index(db, reeb::retrieval::ShapeIndex::Mode::read_only);
     CHECK(index.integrity_check() == "ok");
