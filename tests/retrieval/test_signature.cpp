@@ -2,6 +2,8 @@
 // blob serialisation, and the partial similarity of §7.4 on hand-made dual graphs.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "reeb/mesh/attributes.h"
@@ -226,6 +228,26 @@ TEST_CASE("partial similarity of hand-made dual graphs", "[retrieval][similarity
     CHECK(ranked[0].index == 2);
     CHECK(ranked[1].index == 1);
     CHECK(ranked[2].index == 0);
+  }
+  SECTION("the expansion restarts from the next unvisited homologous pattern pair") {
+    // Two (2,1) patterns under node 1 in both; the query has one more disk at node 1, so the
+    // charts around node 1 differ in dual degree and no expansion crosses from one pattern to
+    // the other: only a restart (thesis 7.4.2 step 1) matches the second pattern pair.
+    auto q = make_graph(9, {{0, 1, D}, {1, 2, A}, {1, 5, A}, {1, 8, D}, {2, 3, D}, {2, 4, D}, {5, 6, D}, {5, 7, D}});
+    auto t = make_graph(8, {{0, 1, D}, {1, 2, A}, {1, 5, A}, {2, 3, D}, {2, 4, D}, {5, 6, D}, {5, 7, D}});
+    for (auto* g : {&q, &t})
+      for (auto& c : g->charts) std::fill(c.stretch.begin(), c.stretch.end(), 1.0f);
+    REQUIRE(q.patterns.size() == 2);
+    REQUIRE(t.patterns.size() == 2);
+    SimilarityParams once;
+    once.restart = false;
+    auto without = partial_similarity(q, t, once);
+    auto with = partial_similarity(q, t);
+    CHECK(without.patterns.size() == 1);
+    CHECK(without.score == Approx(3.0 / 8));
+    CHECK(with.patterns.size() == 2);
+    // best mapping: the minima pair (its seed) and both pattern pairs by restarts: 7 of 8 charts
+    CHECK(with.score == Approx(7.0 / 8));
   }
   SECTION("bad parameters") {
     SimilarityParams p;
