@@ -331,7 +331,7 @@ int main(int argc, char** argv) {
                       d2_curve[static_cast<std::size_t>(k - 1)]);
       std::printf("NDCG gain of Reeb pattern unfolding over D2 (eq. 7.21): %+.1f%%\n", 100 * gain);
     }
-    cj["centaur_query"] = "not built: reeb::shapes has no composition of a humanoid torso on a quadruped body";
+    cj["centaur_query"] = "see bench_retrieval_partial (centaur queries, per-kind NDCG and diagnosis)";
     report["collection"] = cj;
   }
 #else
