@@ -14,15 +14,42 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 using HeapItem = std::pair<double, int>;
 
+// Quaternary min-heap on (distance, vertex) pairs (lazy deletion: stale
+// entries are skipped when popped). Shallower than a binary heap, so fewer
+// cache misses per operation; the keys are unique pairs, so the pop order, and
+// therefore every result, is the same as with std::push_heap / std::pop_heap.
 inline void heap_push(std::vector<HeapItem>& heap, double d, int v) {
-  heap.emplace_back(d, v);
-  std::push_heap(heap.begin(), heap.end(), std::greater<HeapItem>());
+  const HeapItem x(d, v);
+  std::size_t i = heap.size();
+  heap.push_back(x);
+  while (i > 0) {
+    const std::size_t parent = (i - 1) / 4;
+    if (!(x < heap[parent])) break;
+    heap[i] = heap[parent];
+    i = parent;
+  }
+  heap[i] = x;
 }
 
 inline HeapItem heap_pop(std::vector<HeapItem>& heap) {
-  std::pop_heap(heap.begin(), heap.end(), std::greater<HeapItem>());
-  HeapItem top = heap.back();
+  const HeapItem top = heap.front();
+  const HeapItem x = heap.back();
   heap.pop_back();
+  const std::size_t n = heap.size();
+  if (n == 0) return top;
+  std::size_t i = 0;
+  for (;;) {
+    const std::size_t first = 4 * i + 1;
+    if (first >= n) break;
+    const std::size_t last = std::min(first + 4, n);
+    std::size_t m = first;
+    for (std::size_t j = first + 1; j < last; ++j)
+      if (heap[j] < heap[m]) m = j;
+    if (!(heap[m] < x)) break;
+    heap[i] = heap[m];
+    i = m;
+  }
+  heap[i] = x;
   return top;
 }
 
@@ -292,6 +319,7 @@ DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver) {
         d.v0 = v;
       }
     }
+    // Double sweep from v0 (thesis eq. 5.1-5.3).
     solver.solve({d.v0}, kInf);
     d.v1 = argmax(d.vertices);
     solver.solve({d.v1}, kInf);
@@ -300,6 +328,35 @@ DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver) {
     for (int v : d.vertices) r.f1[v] = solver.distances()[v];
     solver.solve({d.v2}, kInf);
     for (int v : d.vertices) r.f2[v] = solver.distances()[v];
+    // Second double sweep, from the vertex farthest (Euclidean) from the
+    // centroid, when that vertex is not already near v1 or v2: the sweep from
+    // v0 can stop at a local optimum (on an ellipsoid v0 is an end of the
+    // shortest axis, and the sweep never leaves that axis). The longer of the
+    // two diameters is kept.
+    int far = d.v0;
+    double far_e = -1;
+    for (int v : d.vertices) {
+      const double e = (mesh.point(VertexHandle(v)) - centroid).sqrnorm();
+      if (e > far_e) {
+        far_e = e;
+        far = v;
+      }
+    }
+    const double near = 0.05 * d.length;
+    if (r.f1[far] > near && r.f2[far] > near) {
+      solver.solve({far}, kInf);
+      const int b1 = argmax(d.vertices);
+      solver.solve({b1}, kInf);
+      const int b2 = argmax(d.vertices);
+      if (solver.distances()[b2] > d.length) {
+        d.v1 = b1;
+        d.v2 = b2;
+        d.length = solver.distances()[b2];
+        for (int v : d.vertices) r.f1[v] = solver.distances()[v];
+        solver.solve({d.v2}, kInf);
+        for (int v : d.vertices) r.f2[v] = solver.distances()[v];
+      }
+    }
   }
   return r;
 }
