@@ -1,7 +1,7 @@
 // bench_skeleton_eval: the control skeleton against the ground truth of the
 // generated characters (issue 6, items 1-3).
 //
-//   bench_skeleton_eval [--poses N] [--noise X] [--resolution R] [--json out.json]
+//   bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json]
 //
 // For each kind (hand, humanoid, quadruped) and N random poses (seeds 1..N)
 // with +-X (fraction of the bbox diagonal) vertex noise: recall (a true joint
@@ -79,30 +79,31 @@ std::string counts_key(const ControlSkeleton& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int poses = 10, resolution = 0;
+  int poses = 10, resolution = 0, first = 1;
   double noise = 0.005;
   std::string json_out;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
     if (a == "--poses") poses = std::stoi(next());
+    else if (a == "--first") first = std::stoi(next());
     else if (a == "--noise") noise = std::stod(next());
     else if (a == "--resolution") resolution = std::stoi(next());
     else if (a == "--json") json_out = next();
     else {
-      std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--noise X] [--resolution R] [--json out.json]\n");
+      std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json]\n");
       return 2;
     }
   }
   const std::vector<double> cutoffs = {1, 5, 8, 10, 20};
   const std::vector<double> deltas = {0, 0.05, 0.1, 0.2};
-  const std::vector<double> margins = {0, 0.03, 0.06, 0.1};
+  const std::vector<double> margins = {0, 0.03, 0.05, 0.08, 0.12};  // min_depth sweep (0 = thesis criterion only)
   std::map<std::string, std::vector<std::string>> table_margin;
   json report;
   report["poses"] = poses;
   report["noise"] = noise;
-  std::printf("# control skeleton vs ground truth: %d random poses per kind, noise +-%.2f %% of the bbox diagonal\n\n",
-              poses, 100 * noise);
+  std::printf("# control skeleton vs ground truth: %d random poses per kind (seeds %d-%d), noise +-%.2f %% of the bbox diagonal\n\n",
+              poses, first, first + poses - 1, 100 * noise);
   std::printf("| kind | triangles | true joints | recall | precision | joints (mean) | constrictions (mean) | joints inside | polyline points inside | pose-invariant counts | time per shape s |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::map<std::string, std::vector<std::string>> table61, table62;
@@ -125,7 +126,7 @@ int main(int argc, char** argv) {
           acc[4] += m.joints;
     };
     double seconds = 0;
-    for (int s = 1; s <= poses; ++s) {
+    for (int s = first; s < first + poses; ++s) {
       auto t0 = std::chrono::steady_clock::now();
       Analysed a = analyse(kind, static_cast<std::uint64_t>(s), noise, resolution);
       ControlSkeleton sk = compute_skeleton(a.shape.mesh, a.graph);
@@ -160,7 +161,7 @@ int main(int argc, char** argv) {
       }
       for (std::size_t e = 0; e < margins.size(); ++e) {
         SkeletonParams sp;
-        sp.end_margin = margins[e];
+        sp.min_depth = margins[e];
         score(a, sp, v_mar[e]);
       }
     }
@@ -229,8 +230,8 @@ int main(int argc, char** argv) {
     for (auto& x : row) std::printf(" %s |", x.c_str());
     std::printf("\n");
   }
-  std::printf("\n## end margin (beyond the thesis): constrictions closer than this (f_I) to an arc end are dropped\n\n| kind |");
-  for (double e : margins) std::printf(" end_margin = %g |", e);
+  std::printf("\n## min_depth (beyond the thesis): local minima of g_hat this far below their surroundings (within 0.1 in f_I) are constrictions too; 0 = thesis (negative minima only)\n\n| kind |");
+  for (double e : margins) std::printf(" min_depth = %g |", e);
   std::printf("\n|---|");
   for (std::size_t i = 0; i < margins.size(); ++i) std::printf("---|");
   std::printf("\n");

@@ -30,6 +30,8 @@ struct Options {
   double delta = 0.1;
   double epsilon = 0.05;
   double end_margin = 0.0;
+  double min_depth = sk::SkeletonParams{}.min_depth;
+  double depth_window = sk::SkeletonParams{}.depth_window;
   double tip_offset = 0.02;
   bool times = false;
   std::vector<double> view, up;
@@ -57,7 +59,8 @@ json skeleton_json(const sk::ControlSkeleton& s, const Options& o, const reeb::M
   j["mesh"] = o.mesh;
   j["vertices"] = mesh.n_vertices();
   j["parameters"] = {{"cutoff", o.cutoff}, {"delta", o.delta}, {"epsilon", o.epsilon},
-                     {"end_margin", o.end_margin}, {"tip_offset", o.tip_offset}};
+                     {"end_margin", o.end_margin}, {"tip_offset", o.tip_offset},
+                     {"min_depth", o.min_depth}, {"depth_window", o.depth_window}};
   j["counts"] = {{"root", s.count(sk::JointType::root)},
                  {"branch", s.count(sk::JointType::branch)},
                  {"extremity", s.count(sk::JointType::extremity)},
@@ -184,6 +187,10 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
   sub.add_option("--delta", o->delta, "Minimal f_I spacing of constrictions on an arc")->capture_default_str();
   sub.add_option("--epsilon", o->epsilon, "Feature-vertex radius of the Morse function (eq. 5.5)")->capture_default_str();
   sub.add_option("--end-margin", o->end_margin, "Drop constrictions closer than this (f_I) to an arc end")->capture_default_str();
+  sub.add_option("--min-depth", o->min_depth,
+                 "Minima of g_hat this far below their surroundings are constrictions even when positive (0 = thesis: negative only)")
+      ->capture_default_str();
+  sub.add_option("--depth-window", o->depth_window, "Half-width (f_I) of the surroundings of --min-depth")->capture_default_str();
   sub.add_option("--tip-offset", o->tip_offset, "Extremity/root joints sit this far (f_I) inside their arc")->capture_default_str();
   sub.add_option("--view", o->view, "PNG: direction from the object towards the camera (x y z)")->expected(3);
   sub.add_option("--up", o->up, "PNG: world direction shown upwards (x y z)")->expected(3);
@@ -199,6 +206,8 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
     p.skeleton.cutoff = o->cutoff;
     p.skeleton.delta = o->delta;
     p.skeleton.end_margin = o->end_margin;
+    p.skeleton.min_depth = o->min_depth;
+    p.skeleton.depth_window = o->depth_window;
     p.skeleton.tip_offset = o->tip_offset;
     p.progress = reebtool::make_progress();
     sk::StageTimes t;

@@ -129,3 +129,49 @@ TEST_CASE("resample: box means on a uniform grid, empty cells interpolated", "[s
   CHECK(resample_uniform({}, {}, 3).values.empty());
   CHECK(resample_uniform({0.3, 0.3}, {1.0, 2.0}, 8).values == std::vector<double>{1.5});
 }
+
+TEST_CASE("constriction minima: positive dips count when deep enough (min_depth)", "[skeleton][filter]") {
+  // Minima of cos(2 pi 2 x) + 1.5 at 0.25 and 0.75 (value 0.5): no negative minimum, but
+  // each lies 1 + cos(0.6 pi) ~ 0.69 below the highest value within +-0.1.
+  auto pos = sample(1.0, 401, [](double x) { return std::cos(2 * M_PI * 2 * x) + 1.5; });
+  CHECK(negative_minima(pos, 0.1).empty());
+  const std::size_t i = 100;  // x = 0.25
+  // Highest value within 0.1 on either side: cos(2 pi 2 0.15) + 1.5.
+  CHECK(dip_depth(pos, i, 0.1) == Approx(std::cos(2 * M_PI * 2 * 0.15) + 1.5 - 0.5).margin(1e-9));
+  auto m = constriction_minima(pos, pos, 0.1, 0.05, 0.1);
+  REQUIRE(m.size() == 2);
+  CHECK(pos.position(m[0]) == Approx(0.25).margin(0.003));
+  CHECK(pos.position(m[1]) == Approx(0.75).margin(0.003));
+  CHECK(constriction_minima(pos, pos, 0.1, 2.0, 0.1).empty());   // not that deep
+  CHECK(constriction_minima(pos, pos, 0.1, 0.0, 0.1).empty());   // min_depth <= 0: thesis criterion only
+  CHECK(constriction_minima(pos, pos, 0.6, 0.05, 0.1).size() == 1);  // Delta thins them together
+  // A ramp and a bump have no dip.
+  auto ramp = sample(1.0, 201, [](double x) { return x + 2.0; });
+  CHECK(constriction_minima(ramp, ramp, 0.1, 1e-6, 0.1).empty());
+  CHECK(dip_depth(ramp, 100, 0.1) < 0);
+  // Negative minima are kept whatever their depth, as in the thesis.
+  auto neg = sample(1.0, 401, [](double x) { return 0.01 * std::cos(2 * M_PI * 2 * x) - 0.2; });
+  CHECK(constriction_minima(neg, neg, 0.1, 0.05, 0.1).size() == 2);
+}
+
+TEST_CASE("gaussian low-pass: no ringing next to a deep dip", "[skeleton][filter]") {
+  // A narrow deep dip: the ideal filter rings (extra local minima beside it), the Gaussian does not.
+  auto s = sample(1.0, 512, [](double x) { return 0.5 - 1.5 * std::exp(-std::pow((x - 0.4) / 0.02, 2)); });
+  LowPassFilter f;
+  auto count_minima = [](const UniformSignal& u) {
+    int n = 0;
+    for (std::size_t i = 1; i + 1 < u.values.size(); ++i)
+      n += u.values[i] < u.values[i - 1] - 1e-9 && u.values[i] < u.values[i + 1] - 1e-9;  // above round-off
+    return n;
+  };
+  auto ideal = f.apply(s, 8.0), gauss = f.apply_gaussian(s, 8.0);
+  CHECK(count_minima(ideal) > 1);
+  CHECK(count_minima(gauss) == 1);
+  // The mean is kept, and the dip stays in place.
+  double mi = 0, mg = 0;
+  for (std::size_t i = 0; i < s.values.size(); ++i) mi += s.values[i], mg += gauss.values[i];
+  CHECK(mg == Approx(mi).epsilon(1e-9));
+  CHECK(std::min_element(gauss.values.begin(), gauss.values.end()) - gauss.values.begin() == Approx(0.4 * 511).margin(1.5));
+  // With min_depth the ringing of the ideal filter makes no extra constriction.
+  CHECK(constriction_minima(ideal, gauss, 0.1, 0.05, 0.1).size() == 1);
+}

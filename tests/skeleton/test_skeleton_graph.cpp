@@ -141,6 +141,33 @@ TEST_CASE("skeleton: no waist, no constriction; cut-off 0 removes it", "[skeleto
   CHECK(compute_skeleton(m, g, p).count(JointType::constriction) == 0);
 }
 
+TEST_CASE("skeleton: a shallow waist with positive g_hat is found by min_depth only", "[skeleton][graph]") {
+  REEB_REQUIRE_REEBGRAPH();
+  // Radius 0.25 and a 3 % dip: the axial concave curvature (~3) stays below the
+  // circumferential one (~4), so the curvature index of the waist is positive,
+  // like at the elbows and knees of smooth real meshes.
+  Mesh m = peanut(0.03);
+  auto g = height_graph(m);
+  SkeletonParams thesis;
+  thesis.min_depth = 0;
+  ControlSkeleton t = compute_skeleton(m, g, thesis);
+  CHECK(t.count(JointType::constriction) == 0);
+  const auto& gh = t.signals[0].g_hat;
+  REQUIRE(gh.values.size() > 10);
+  CHECK(*std::min_element(gh.values.begin() + 1, gh.values.end() - 1) > 0);
+  ControlSkeleton sk = compute_skeleton(m, g);  // default min_depth
+  REQUIRE(sk.count(JointType::constriction) == 1);
+  for (const auto& j : sk.joints)
+    if (j.type == JointType::constriction) {
+      CHECK(j.f_initial == Approx(0.5).margin(0.03));
+      CHECK(j.g_hat > 0);
+    }
+  // The plain body has no dip at all.
+  Mesh plain = peanut(0.0);
+  auto g0 = height_graph(plain);
+  CHECK(compute_skeleton(plain, g0).count(JointType::constriction) == 0);
+}
+
 TEST_CASE("skeleton: signals are kept per arc", "[skeleton][graph]") {
   REEB_REQUIRE_REEBGRAPH();
   Mesh m = peanut(0.5);

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "reeb/mesh/attributes.h"
+#include "reeb/mesh/errors.h"
 #include "reeb/mesh/io.h"
 #include "reeb/shapes/shapes.h"
 #include "reeb/skeleton/evaluate.h"
@@ -202,3 +203,47 @@ TEST_CASE("skeleton shapes: full ground-truth sweep, 10 poses per kind (items 1-
   }
 }
 #endif
+
+namespace {
+int feature_count(Mesh& m) {
+  auto f = require(m, attr::morse_feature);
+  int n = 0;
+  for (auto v : m.vertices()) n += f[v] ? 1 : 0;
+  return n;
+}
+}  // namespace
+
+TEST_CASE("skeleton shapes: extract_skeleton(mesh, {}, &t) uses the default epsilon", "[skeleton][shapes]") {
+  REEB_REQUIRE_REEBGRAPH();
+  shapes::ShapeParams sp;
+  sp.kind = shapes::Kind::star;
+  sp.arms = 6;
+  sp.noise = 0.005;
+  sp.seed = 3;
+  Mesh base = shapes::generate_shape(sp).mesh;
+  // epsilon = 0 is rejected by the Morse function, so a braced {} that lost the
+  // default would throw; a small epsilon gives other features than the default.
+  Mesh mz = base;
+  PipelineParams zero;
+  zero.epsilon = 0;
+  CHECK_THROWS_AS(extract_skeleton(mz, zero), reeb::Error);
+  Mesh m0 = base;
+  PipelineParams small;
+  small.epsilon = 0.005;
+  extract_skeleton(m0, small);
+  Mesh m1 = base;
+  ControlSkeleton named = extract_skeleton(m1, PipelineParams{});
+  const int defaults = feature_count(m1);
+  REQUIRE(feature_count(m0) != defaults);
+  // Brace-initialised, with and without the times argument.
+  Mesh m2 = base;
+  StageTimes t;
+  ControlSkeleton braced;
+  REQUIRE_NOTHROW(braced = extract_skeleton(m2, {}, &t));
+  CHECK(feature_count(m2) == defaults);
+  CHECK(braced.joints.size() == named.joints.size());
+  CHECK(t.morse > 0);
+  Mesh m3 = base;
+  REQUIRE_NOTHROW(extract_skeleton(m3, {}));
+  CHECK(feature_count(m3) == defaults);
+}

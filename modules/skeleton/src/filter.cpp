@@ -95,6 +95,14 @@ LowPassFilter::LowPassFilter() = default;
 LowPassFilter::~LowPassFilter() = default;
 
 UniformSignal LowPassFilter::apply(const UniformSignal& signal, double cutoff) {
+  return filter(signal, cutoff, false);
+}
+
+UniformSignal LowPassFilter::apply_gaussian(const UniformSignal& signal, double cutoff) {
+  return filter(signal, cutoff, true);
+}
+
+UniformSignal LowPassFilter::filter(const UniformSignal& signal, double cutoff, bool gaussian) {
   if (!(cutoff >= 0)) throw InvalidInputError("low-pass filter: the cut-off frequency must be >= 0");
   const std::size_t n = signal.values.size();
   if (n < 3 || !(signal.step > 0)) return signal;
@@ -105,8 +113,16 @@ UniformSignal LowPassFilter::apply(const UniformSignal& signal, double cutoff) {
   fftw_execute(p.forward);
   // Coefficient k has frequency k / (2 n h); keep k <= 2 n h cutoff.
   const double kmax = 2.0 * static_cast<double>(n) * signal.step * cutoff;
-  for (std::size_t k = 1; k < n; ++k)
-    if (static_cast<double>(k) > kmax + 1e-9) p.out[k] = 0.0;
+  if (gaussian) {
+    // exp(-nu^2 / (2 cutoff^2)) with nu = k / (2 n h): exp(-(k / kmax)^2 / 2).
+    for (std::size_t k = 1; k < n; ++k) {
+      const double r = kmax > 0 ? static_cast<double>(k) / kmax : INFINITY;
+      p.out[k] *= r > 40 ? 0.0 : std::exp(-0.5 * r * r);
+    }
+  } else {
+    for (std::size_t k = 1; k < n; ++k)
+      if (static_cast<double>(k) > kmax + 1e-9) p.out[k] = 0.0;
+  }
   fftw_execute(p.backward);
   UniformSignal out = signal;
   const double scale = 1.0 / (2.0 * static_cast<double>(n));
@@ -119,11 +135,25 @@ UniformSignal low_pass(const UniformSignal& signal, double cutoff) {
   return filter.apply(signal, cutoff);
 }
 
-std::vector<std::size_t> negative_minima(const UniformSignal& filtered, double delta) {
-  const auto& g = filtered.values;
+double dip_depth(const UniformSignal& signal, std::size_t i, double window) {
+  const auto& g = signal.values;
   const std::size_t n = g.size();
-  std::vector<std::size_t> candidates;
-  if (n < 3) return candidates;
+  if (i == 0 || i + 1 >= n) return 0.0;
+  const auto w = static_cast<std::size_t>(signal.step > 0 ? std::floor(window / signal.step + 1e-9) : 0.0);
+  const std::size_t span = std::max<std::size_t>(w, 1);
+  double left = -INFINITY, right = -INFINITY;
+  for (std::size_t k = i - std::min(span, i); k < i; ++k) left = std::max(left, g[k]);
+  for (std::size_t k = i + 1; k <= std::min(i + span, n - 1); ++k) right = std::max(right, g[k]);
+  return std::min(left, right) - g[i];
+}
+
+namespace {
+
+/// Interior strict local minima of g (a plateau counts once, at its middle).
+template <class Keep>
+void strict_minima(const std::vector<double>& g, Keep&& keep) {
+  const std::size_t n = g.size();
+  if (n < 3) return;
   // Relative tolerance so that round-off ripples of a flat signal are no minima.
   double scale = 0;
   for (double x : g) scale = std::max(scale, std::abs(x));
@@ -132,10 +162,29 @@ std::vector<std::size_t> negative_minima(const UniformSignal& filtered, double d
   while (i + 1 < n) {
     std::size_t j = i;
     while (j + 1 < n && std::abs(g[j + 1] - g[i]) <= tol) ++j;  // plateau [i, j]
-    if (j + 1 < n && g[i - 1] > g[i] + tol && g[j + 1] > g[i] + tol && g[i] < -tol)
-      candidates.push_back((i + j) / 2);
+    if (j + 1 < n && g[i - 1] > g[i] + tol && g[j + 1] > g[i] + tol) keep((i + j) / 2, tol);
     i = j + 1;
   }
+}
+
+}  // namespace
+
+std::vector<std::size_t> constriction_minima(const UniformSignal& filtered, const UniformSignal& smooth, double delta,
+                                             double min_depth, double window) {
+  const auto& g = filtered.values;
+  if (min_depth > 0 && smooth.values.size() != g.size())
+    throw InvalidInputError("constriction_minima: the two signals have " + std::to_string(g.size()) + " and " +
+                            std::to_string(smooth.values.size()) + " samples");
+  std::vector<std::size_t> candidates;
+  strict_minima(g, [&](std::size_t i, double tol) {
+    if (g[i] < -tol) candidates.push_back(i);
+  });
+  if (min_depth > 0)
+    strict_minima(smooth.values, [&](std::size_t i, double) {
+      if (dip_depth(smooth, i, window) >= min_depth) candidates.push_back(i);
+    });
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
   std::stable_sort(candidates.begin(), candidates.end(),
                    [&](std::size_t a, std::size_t b) { return g[a] < g[b]; });
   std::vector<std::size_t> kept;
@@ -150,6 +199,10 @@ std::vector<std::size_t> negative_minima(const UniformSignal& filtered, double d
   }
   std::sort(kept.begin(), kept.end());
   return kept;
+}
+
+std::vector<std::size_t> negative_minima(const UniformSignal& filtered, double delta) {
+  return constriction_minima(filtered, filtered, delta, 0.0, 0.0);
 }
 
 }  // namespace reeb::skeleton

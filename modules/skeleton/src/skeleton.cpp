@@ -63,8 +63,8 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
   if (graph.contour_field_sum.empty() || graph.contour_field_sum[0].size() != nv)
     fail("the Reeb graph has no contour field 0 (compute it with the curvature index as field 0)");
   if (!(params.cutoff >= 0) || !(params.delta >= 0) || !(params.end_margin >= 0) || !(params.tip_offset >= 0) ||
-      !(params.samples_per_unit > 0))
-    fail("cutoff, delta, end_margin and tip_offset must be >= 0 and samples_per_unit > 0");
+      !(params.samples_per_unit > 0) || std::isnan(params.min_depth) || !(params.depth_window >= 0))
+    fail("cutoff, delta, end_margin, tip_offset and depth_window must be >= 0, samples_per_unit > 0 and min_depth a number");
   auto f_prop = require(mesh, attr::morse_f_initial);
   std::vector<double> fi(nv);
   for (auto v : mesh.vertices()) fi[v.idx()] = f_prop[v];
@@ -175,8 +175,9 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
       samples = samples >= 3 ? pow2 : samples;
       sig.g = resample_uniform(pos, val, samples);
       sig.g_hat = filter.apply(sig.g, params.cutoff);
+      if (params.min_depth > 0) sig.g_smooth = filter.apply_gaussian(sig.g, params.cutoff);
       if (static_cast<int>(m) >= params.min_arc_vertices && !sig.g_hat.values.empty()) {
-        std::vector<std::size_t> minima = negative_minima(sig.g_hat, params.delta);
+        std::vector<std::size_t> minima = constriction_minima(sig.g_hat, sig.g_smooth, params.delta, params.min_depth, params.depth_window);
         const double f_lo = std::min(fi[nodes[a.from].vertex], lo), f_hi = std::max(fi[nodes[a.to].vertex], hi);
         for (std::size_t k : minima) {
           double x = sig.g_hat.position(k);

@@ -59,7 +59,15 @@ class LowPassFilter {
   /// Filtered copy of `signal` (same grid). Throws InvalidInputError when cutoff < 0 or is NaN.
   UniformSignal apply(const UniformSignal& signal, double cutoff);
 
+  /// Gaussian low-pass on the same transform (beyond the thesis): coefficient
+  /// k of frequency nu is multiplied by exp(-nu^2 / (2 cutoff^2)), i.e. a
+  /// Gaussian of sigma = 1 / (2 pi cutoff) in position. Unlike the ideal
+  /// filter it does not ring, so it creates no new minima next to a deep dip.
+  /// Same conventions and errors as apply().
+  UniformSignal apply_gaussian(const UniformSignal& signal, double cutoff);
+
  private:
+  UniformSignal filter(const UniformSignal& signal, double cutoff, bool gaussian);
   struct Plans;
   std::map<std::size_t, std::unique_ptr<Plans>> plans_;
 };
@@ -75,5 +83,25 @@ UniformSignal low_pass(const UniformSignal& signal, double cutoff);
 /// last samples are never constrictions (they are the arc's end nodes).
 /// Returned in increasing position. O(n log n).
 std::vector<std::size_t> negative_minima(const UniformSignal& filtered, double delta);
+
+/// Depth of the interior sample i of `signal` below its surroundings: the
+/// smaller of the two maxima of the signal over [x_i - window, x_i) and
+/// (x_i, x_i + window] (clipped to the signal), minus signal[i]. Positive at
+/// a dip, <= 0 on a ramp or a bump. O(window / step).
+double dip_depth(const UniformSignal& signal, std::size_t i, double window);
+
+/// Constrictions of a contour measure: the negative interior strict local
+/// minima of the ideally filtered `filtered` (thesis §6.2.2, as
+/// negative_minima), plus, when min_depth > 0, the interior strict local
+/// minima of the Gaussian-filtered `smooth` (same grid) whose
+/// dip_depth(smooth, ·, window) is at least min_depth, whatever their sign
+/// (beyond the thesis: on smooth meshes the curvature index of a neck is
+/// positive, see docs/skeleton.md; the ideal filter's ringing next to a deep
+/// dip would make false dips, hence the Gaussian). Both kinds are thinned
+/// together, lowest `filtered` value first, to be at least `delta` apart.
+/// Returned in increasing position. O(n log n + n window / step).
+/// Throws InvalidInputError when the two signals differ in length.
+std::vector<std::size_t> constriction_minima(const UniformSignal& filtered, const UniformSignal& smooth, double delta,
+                                             double min_depth, double window);
 
 }  // namespace reeb::skeleton

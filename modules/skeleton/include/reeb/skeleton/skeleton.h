@@ -57,6 +57,7 @@ struct ArcSignal {
   int arc = -1;
   UniformSignal g;      ///< contour measure g resampled on a uniform f_I grid (eq. 6.4)
   UniformSignal g_hat;  ///< its low-pass filtered version (eq. 6.6)
+  UniformSignal g_smooth;  ///< its Gaussian-filtered version (for SkeletonParams::min_depth; empty when min_depth <= 0)
   std::vector<std::size_t> minima;  ///< grid indices of the constrictions found on this arc
 };
 
@@ -64,6 +65,9 @@ struct ArcSignal {
 struct SkeletonParams {
   double cutoff = 8.0;          ///< f_tau: ideal low-pass cut-off, cycles per unit of f_I (eq. 6.5)
   double delta = 0.1;           ///< Delta: minimal f_I spacing of consecutive constrictions on an arc
+  double min_depth = 0.05;      ///< beyond the thesis: a local minimum of the Gaussian-filtered g this far below its highest
+                                ///< value within depth_window on both sides is a constriction even when g_hat >= 0 (<= 0: thesis only)
+  double depth_window = 0.1;    ///< half-width (f_I) of the neighbourhood of min_depth
   double end_margin = 0.0;      ///< constrictions closer than this (f_I) to an arc end node are dropped (0 = thesis)
   int min_arc_vertices = 8;     ///< arcs with fewer regular vertices get no constriction (too short to filter)
   double samples_per_unit = 512; ///< resampling density of g on the f_I grid (samples per unit of f_I, at most #arc vertices)
