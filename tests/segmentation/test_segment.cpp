@@ -163,14 +163,17 @@ TEST_CASE("segment: PSB human", "[segmentation][segment][psb]") {
 
 namespace {
 
-/// spiky(3, 6) stretched by (1, 1.15, 0.87) along the axes: the arms keep their
+/// spiky(3, 6) stretched by (1, 1.08, 0.95) along the axes: the arms keep their
 /// places but no longer have equal lengths, so there are no exact ties in the
 /// distances (on spiky()'s symmetric arms the minimum of f_I is left to rounding).
+/// The stretch is mild on purpose: with the diameter between the (longest) y
+/// arms, a 0.87 squash left the z arms maxima of f1 with a persistence of only
+/// 0.035 D, below τ = 0.05 (rightly no features); here they have 0.059 D.
 Mesh lopsided() {
   Mesh m = spiky(3, 6);
   for (auto v : m.vertices()) {
     const Vec3 p = m.point(v);
-    m.set_point(v, Vec3(p[0], 1.15 * p[1], 0.87 * p[2]));
+    m.set_point(v, Vec3(p[0], 1.08 * p[1], 0.95 * p[2]));
   }
   return m;
 }
