@@ -256,7 +256,9 @@ ShapeSignature signature_from_graph(Mesh& mesh, const reebgraph::ReebGraph& grap
       double gmin = *std::min_element(g, g + poly.size), gmax = *std::max_element(g, g + poly.size);
       dmin = (gmin <= f_ref[C] && f_ref[C] <= gmax) ? 0.0 : std::min(std::abs(gmin - f_ref[C]), std::abs(gmax - f_ref[C]));
       // First k (0-based, ρ = (k+1)/K) with the piece wholly inside; the last sample takes everything.
-      int kfull = std::clamp(static_cast<int>(std::ceil(dmax / delta[C] * K)) - 1, 0, K - 1);
+      // In double before the cast: a sliver chart (tiny Δf_I) makes the ratio exceed int.
+      const double kd = std::ceil(dmax / delta[C] * K) - 1;
+      int kfull = !(kd < K - 1) ? K - 1 : kd <= 0 ? 0 : static_cast<int>(kd);
       while (kfull > 0 && (kfull) * delta[C] / K >= dmax) --kfull;
       full[C * static_cast<std::size_t>(K) + static_cast<std::size_t>(kfull)] += area;
       const double twice = bary_twice_area(poly.weight, poly.size);
