@@ -9,16 +9,25 @@
 
 #include "reeb/mesh/attributes.h"
 #include "reeb/mesh/errors.h"
+#include "memory_util.h"
 
 namespace reeb {
 namespace {
 
+/// v = n copies of x, reusing v's storage when it is large enough, else in
+/// fresh huge-page memory (no 4 KiB page fault per 512 doubles).
+template <class T, class A>
+void fill(std::vector<T, A>& v, std::size_t n, const T& x) {
+  if (v.capacity() >= n) v.assign(n, x);
+  else detail::assign_huge(v, n, x);
+}
+
 struct FlatMesh {
   const Vec3* points = nullptr;  // the mesh's own contiguous point array
   std::size_t nv = 0;
-  std::vector<std::array<int, 3>> faces;
-  std::vector<std::pair<int, int>> edges;  // filled on demand (add_edges)
-  std::vector<char> boundary;
+  detail::BigVector<std::array<int, 3>> faces;
+  detail::BigVector<std::pair<int, int>> edges;  // filled on demand (add_edges)
+  detail::BigVector<char> boundary;
 };
 
 FlatMesh flatten(const Mesh& mesh) {
@@ -30,7 +39,7 @@ FlatMesh flatten(const Mesh& mesh) {
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
       throw InvalidInputError("curvature: vertex " + std::to_string(v) + " has a non-finite coordinate");
   }
-  m.faces.reserve(mesh.n_faces());
+  detail::reserve_huge(m.faces, mesh.n_faces());
   for (auto f : mesh.faces()) {
     const HalfedgeHandle h0 = mesh.halfedge_handle(f), h1 = mesh.next_halfedge_handle(h0),
                          h2 = mesh.next_halfedge_handle(h1);
@@ -39,7 +48,7 @@ FlatMesh flatten(const Mesh& mesh) {
     m.faces.push_back({mesh.to_vertex_handle(h0).idx(), mesh.to_vertex_handle(h1).idx(),
                        mesh.to_vertex_handle(h2).idx()});
   }
-  m.boundary.assign(m.nv, 0);
+  fill(m.boundary, m.nv, char(0));
   for (auto v : mesh.vertices())
     if (mesh.is_boundary(v)) m.boundary[v.idx()] = 1;
   return m;
@@ -47,7 +56,7 @@ FlatMesh flatten(const Mesh& mesh) {
 
 void add_edges(const Mesh& mesh, FlatMesh& m) {
   if (!m.edges.empty()) return;
-  m.edges.reserve(mesh.n_edges());
+  detail::reserve_huge(m.edges, mesh.n_edges());
   for (auto e : mesh.edges()) {
     auto h = mesh.halfedge_handle(e, 0);
     m.edges.emplace_back(mesh.from_vertex_handle(h).idx(), mesh.to_vertex_handle(h).idx());
@@ -94,9 +103,11 @@ double clamped_cot(double dot, double area2, double max_cot) {
 }
 
 /// Connected components of the face graph through shared vertices (union-find).
-std::vector<int> vertex_components(const FlatMesh& m, int& count) {
+detail::BigVector<int> vertex_components(const FlatMesh& m, int& count) {
   const int nv = static_cast<int>(m.nv);
-  std::vector<int> parent(nv);
+  detail::BigVector<int> parent;
+  detail::reserve_huge(parent, static_cast<std::size_t>(nv));
+  parent.resize(static_cast<std::size_t>(nv));
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int x) {
     while (parent[x] != x) {
@@ -112,7 +123,9 @@ std::vector<int> vertex_components(const FlatMesh& m, int& count) {
       if (r != r0) parent[r] = r0;
     }
   }
-  std::vector<int> label(nv, -1), root_label(nv, -1);
+  detail::BigVector<int> label, root_label;
+  fill(label, static_cast<std::size_t>(nv), -1);
+  fill(root_label, static_cast<std::size_t>(nv), -1);
   count = 0;
   for (int v = 0; v < nv; ++v) {
     int r = find(v);
@@ -150,25 +163,32 @@ std::vector<double> defects_of(const FlatMesh& m) {
 
 }  // namespace
 
-Curvature curvature(const Mesh& mesh, const CurvatureParams& params) {
+namespace {
+
+/// The work of curvature(); the vectors of `r` are reused when large enough.
+void curvature_into(const Mesh& mesh, const CurvatureParams& params, Curvature& r) {
   check_params(params);
   FlatMesh m = flatten(mesh);
   const std::size_t nv = m.nv;
   const double max_cot = params.max_cotangent;
 
-  Curvature r;
-  r.mixed_area.assign(nv, 0.0);
-  std::vector<Vec3> laplace(nv, Vec3(0, 0, 0)), normal(nv, Vec3(0, 0, 0));
-  std::vector<double> angle_sum(nv, 0.0);
-  std::vector<char> used(nv, 0);
+  r.filled_vertices = 0;
+  fill(r.mixed_area, nv, 0.0);
+  detail::BigVector<Vec3> laplace, normal;
+  fill(laplace, nv, Vec3(0, 0, 0));
+  fill(normal, nv, Vec3(0, 0, 0));
+  detail::BigVector<double> angle_sum;
+  fill(angle_sum, nv, 0.0);
+  detail::BigVector<char> used;
+  fill(used, nv, char(0));
 
   // Origin for the enclosed-volume test (keeps the triple products well conditioned).
   Vec3 origin(0, 0, 0);
   for (std::size_t v = 0; v < nv; ++v) origin += m.points[v];
   if (nv) origin /= static_cast<double>(nv);
   int ncomp = 0;
-  const std::vector<int> comp = params.orient_outward ? vertex_components(m, ncomp) : std::vector<int>();
-  std::vector<double> volume(ncomp, 0.0);
+  const detail::BigVector<int> comp = params.orient_outward ? vertex_components(m, ncomp) : detail::BigVector<int>();
+  std::vector<double> volume(static_cast<std::size_t>(ncomp), 0.0);
 
   double total_area = 0;
   for (const auto& t : m.faces) {
@@ -211,12 +231,13 @@ Curvature curvature(const Mesh& mesh, const CurvatureParams& params) {
     for (std::size_t v = 0; v < nv; ++v)
       if (volume[comp[v]] < 0) normal[v] = -normal[v];
 
-  r.mean.assign(nv, 0.0);
-  r.gaussian.assign(nv, 0.0);
-  r.angle_defect.assign(nv, 0.0);
+  fill(r.mean, nv, 0.0);
+  fill(r.gaussian, nv, 0.0);
+  fill(r.angle_defect, nv, 0.0);
   const double mean_area = m.faces.empty() ? 0.0 : total_area / static_cast<double>(nv);
   const double area_floor = 1e-10 * mean_area;
-  std::vector<char> valid(nv, 0);
+  detail::BigVector<char> valid;
+  fill(valid, nv, char(0));
   std::size_t invalid = 0;
   for (std::size_t v = 0; v < nv; ++v) {
     if (!used[v]) continue;
@@ -232,19 +253,20 @@ Curvature curvature(const Mesh& mesh, const CurvatureParams& params) {
     r.mean[v] = h / (4 * A);
     r.gaussian[v] = r.angle_defect[v] / A;
   }
-  std::vector<Vec3>().swap(laplace);
-  std::vector<Vec3>().swap(normal);
-  std::vector<double>().swap(angle_sum);
+  detail::BigVector<Vec3>().swap(laplace);
+  detail::BigVector<Vec3>().swap(normal);
+  detail::BigVector<double>().swap(angle_sum);
 
   // Invalid vertices (boundary, zero mixed area) take the mean of valid neighbours;
   // a few passes let the values cross small degenerate patches.
-  std::vector<double> sum_h, sum_k;
+  detail::BigVector<double> sum_h, sum_k;
   if (invalid > 0 || params.smoothing_passes > 0) {
     add_edges(mesh, m);
-    sum_h.resize(nv);
-    sum_k.resize(nv);
+    fill(sum_h, nv, 0.0);
+    fill(sum_k, nv, 0.0);
   }
-  std::vector<int> cnt(invalid > 0 ? nv : 0);
+  detail::BigVector<int> cnt;
+  if (invalid > 0) fill(cnt, nv, 0);
   for (int pass = 0; pass < 4 && invalid > 0; ++pass) {
     std::fill(sum_h.begin(), sum_h.end(), 0.0);
     std::fill(sum_k.begin(), sum_k.end(), 0.0);
@@ -277,7 +299,11 @@ Curvature curvature(const Mesh& mesh, const CurvatureParams& params) {
 
   // Optional Laplacian smoothing of H and K (area-weighted neighbour means).
   if (params.smoothing_passes > 0) {
-    std::vector<double> wsum(nv), nh(nv), nk(nv);
+    detail::BigVector<double> wsum;
+    std::vector<double> nh, nk;
+    fill(wsum, nv, 0.0);
+    fill(nh, nv, 0.0);
+    fill(nk, nv, 0.0);
     const double w = params.smoothing_weight;
     for (int pass = 0; pass < params.smoothing_passes; ++pass) {
       std::fill(sum_h.begin(), sum_h.end(), 0.0);
@@ -306,9 +332,9 @@ Curvature curvature(const Mesh& mesh, const CurvatureParams& params) {
     }
   }
 
-  r.k1.assign(nv, 0.0);
-  r.k2.assign(nv, 0.0);
-  r.index.assign(nv, 0.0);
+  fill(r.k1, nv, 0.0);
+  fill(r.k2, nv, 0.0);
+  fill(r.index, nv, 0.0);
   for (std::size_t v = 0; v < nv; ++v) {
     const double h = r.mean[v], k = r.gaussian[v];
     const double d = std::sqrt(std::max(h * h - k, 0.0));
@@ -317,26 +343,50 @@ Curvature curvature(const Mesh& mesh, const CurvatureParams& params) {
     // atan2 gives the limits: +-pi/2 at umbilics (d = 0, H != 0), 0 when H = d = 0.
     r.index[v] = (2 / M_PI) * std::atan2(h, d);
   }
+}
+
+}  // namespace
+
+Curvature curvature(const Mesh& mesh, const CurvatureParams& params) {
+  Curvature r;
+  curvature_into(mesh, params, r);
   return r;
 }
 
 void compute_curvature(Mesh& mesh, const CurvatureParams& params) {
-  const Curvature c = curvature(mesh, params);
+  check_params(params);
+  // On bad input nothing may be left behind: remember what existed before.
+  const bool existed[] = {has(mesh, attr::mean_curvature), has(mesh, attr::gaussian_curvature),
+                          has(mesh, attr::mixed_area),     has(mesh, attr::k1),
+                          has(mesh, attr::k2),             has(mesh, attr::curvature_index)};
   auto h = publish(mesh, attr::mean_curvature);
   auto k = publish(mesh, attr::gaussian_curvature);
   auto a = publish(mesh, attr::mixed_area);
   auto p1 = publish(mesh, attr::k1);
   auto p2 = publish(mesh, attr::k2);
   auto ki = publish(mesh, attr::curvature_index);
-  for (auto v : mesh.all_vertices()) {
-    const int i = v.idx();
-    h[v] = c.mean[i];
-    k[v] = c.gaussian[i];
-    a[v] = c.mixed_area[i];
-    p1[v] = c.k1[i];
-    p2[v] = c.k2[i];
-    ki[v] = c.index[i];
+  // The values are computed in the properties' own arrays (one value per vertex,
+  // deleted ones included, in index order): no second copy of six arrays.
+  std::vector<double>* arrays[] = {
+      &mesh.property(h.getRawProperty()).data_vector(), &mesh.property(k.getRawProperty()).data_vector(),
+      &mesh.property(a.getRawProperty()).data_vector(), &mesh.property(p1.getRawProperty()).data_vector(),
+      &mesh.property(p2.getRawProperty()).data_vector(), &mesh.property(ki.getRawProperty()).data_vector()};
+  Curvature c;
+  std::vector<double>* mine[] = {&c.mean, &c.gaussian, &c.mixed_area, &c.k1, &c.k2, &c.index};
+  for (int i = 0; i < 6; ++i) arrays[i]->swap(*mine[i]);
+  try {
+    curvature_into(mesh, params, c);
+  } catch (...) {
+    for (int i = 0; i < 6; ++i) arrays[i]->swap(*mine[i]);
+    if (!existed[0]) remove(mesh, attr::mean_curvature);
+    if (!existed[1]) remove(mesh, attr::gaussian_curvature);
+    if (!existed[2]) remove(mesh, attr::mixed_area);
+    if (!existed[3]) remove(mesh, attr::k1);
+    if (!existed[4]) remove(mesh, attr::k2);
+    if (!existed[5]) remove(mesh, attr::curvature_index);
+    throw;
   }
+  for (int i = 0; i < 6; ++i) arrays[i]->swap(*mine[i]);
 }
 
 std::vector<double> angle_defects(const Mesh& mesh) { return defects_of(flatten(mesh)); }

@@ -21,6 +21,7 @@
 #include <unordered_map>
 
 #include "reeb/mesh/errors.h"
+#include "memory_util.h"
 
 namespace reeb {
 
@@ -30,13 +31,23 @@ using Index = std::int64_t;
 
 /// A polygon soup as read from a file, before any check.
 struct Soup {
-  std::vector<Vec3> points;
-  std::vector<std::size_t> offsets{0};  // polygon p is indices[offsets[p], offsets[p+1])
-  std::vector<Index> indices;           // 0-based, unchecked
+  detail::BigVector<Vec3> points;
+  detail::BigVector<std::size_t> offsets{0};  // polygon p is indices[offsets[p], offsets[p+1])
+  detail::BigVector<Index> indices;           // 0-based, unchecked
   std::size_t declared_vertices = 0;
   std::size_t declared_faces = 0;
   bool merge_duplicates = false;        // STL: every corner is its own vertex
   void add_polygon_end() { offsets.push_back(indices.size()); }
+  /// Room for `polygons` faces of `corners` indices in all, in huge-page memory.
+  void reserve_faces(std::size_t polygons, std::size_t corners) {
+    detail::reserve_huge(offsets, polygons + 1);
+    offsets.push_back(0);
+    detail::reserve_huge(indices, corners);
+  }
+  void reserve(std::size_t vertices, std::size_t polygons, std::size_t corners) {
+    detail::reserve_huge(points, vertices);
+    reserve_faces(polygons, corners);
+  }
   std::size_t n_polygons() const { return offsets.size() - 1; }
 };
 
@@ -158,7 +169,7 @@ std::string at_line(const TextCursor& c) { return "line " + std::to_string(c.lin
 // ---------------------------------------------------------------------------
 // OFF
 
-Soup parse_off(const std::string& path, const std::string& data) {
+Soup parse_off(const std::string& path, std::string_view data) {
   Soup s;
   TextCursor c(data.data(), data.data() + data.size());
   c.skip_space(true);
@@ -182,9 +193,9 @@ Soup parse_off(const std::string& path, const std::string& data) {
   s.declared_vertices = static_cast<std::size_t>(nv);
   s.declared_faces = static_cast<std::size_t>(nf);
   // Every vertex needs at least 6 bytes and every face 8: do not trust huge counts.
-  s.points.reserve(std::min<std::size_t>(s.declared_vertices, data.size() / 6 + 1));
-  s.offsets.reserve(std::min<std::size_t>(s.declared_faces, data.size() / 8 + 1) + 1);
-  s.indices.reserve(std::min<std::size_t>(3 * s.declared_faces, data.size() / 2 + 1));
+  s.reserve(std::min<std::size_t>(s.declared_vertices, data.size() / 6 + 1),
+            std::min<std::size_t>(s.declared_faces, data.size() / 8 + 1),
+            std::min<std::size_t>(3 * s.declared_faces, data.size() / 2 + 1));
   for (Index i = 0; i < nv; ++i) {
     c.skip_space(true);
     if (c.eof())
@@ -225,11 +236,10 @@ Soup parse_off(const std::string& path, const std::string& data) {
 // ---------------------------------------------------------------------------
 // OBJ
 
-Soup parse_obj(const std::string& path, const std::string& data) {
+Soup parse_obj(const std::string& path, std::string_view data) {
   Soup s;
   TextCursor c(data.data(), data.data() + data.size());
-  s.points.reserve(data.size() / 40);
-  s.indices.reserve(data.size() / 12);
+  s.reserve(data.size() / 40, data.size() / 36, data.size() / 12);
   while (!c.eof()) {
     c.skip_blank();
     std::string_view key = c.word();
@@ -350,7 +360,7 @@ class PlyReader {
   bool swap_;
 };
 
-Soup parse_ply(const std::string& path, const std::string& data, std::string& format_name) {
+Soup parse_ply(const std::string& path, std::string_view data, std::string& format_name) {
   Soup s;
   TextCursor c(data.data(), data.data() + data.size());
   if (c.word() != "ply") fail(path, "not a PLY file (no 'ply' magic)");
@@ -425,14 +435,13 @@ Soup parse_ply(const std::string& path, const std::string& data, std::string& fo
       if (ix < 0 || iy < 0 || iz < 0) fail(path, "PLY vertex element lacks x, y or z");
       have_vertex = true;
       s.declared_vertices = e.count;
-      s.points.reserve(e.count);
+      detail::reserve_huge(s.points, e.count);
     }
     if (is_face) {
       if (iface < 0) fail(path, "PLY face element has no vertex_indices list");
       have_face = true;
       s.declared_faces = e.count;
-      s.offsets.reserve(e.count + 1);
-      s.indices.reserve(3 * e.count);
+      s.reserve_faces(e.count, 3 * e.count);
     }
     const std::string where = "element '" + e.name + "'";
     for (std::size_t i = 0; i < e.count; ++i) {
@@ -471,7 +480,7 @@ Soup parse_ply(const std::string& path, const std::string& data, std::string& fo
 // ---------------------------------------------------------------------------
 // STL
 
-Soup parse_stl(const std::string& path, const std::string& data, std::string& format_name) {
+Soup parse_stl(const std::string& path, std::string_view data, std::string& format_name) {
   Soup s;
   s.merge_duplicates = true;
   bool binary = false;
@@ -491,9 +500,7 @@ Soup parse_stl(const std::string& path, const std::string& data, std::string& fo
     if (!host_little_endian()) std::reverse(reinterpret_cast<unsigned char*>(&n), reinterpret_cast<unsigned char*>(&n) + 4);
     s.declared_faces = n;
     s.declared_vertices = 3ull * n;
-    s.points.reserve(3ull * n);
-    s.indices.reserve(3ull * n);
-    s.offsets.reserve(n + 1ull);
+    s.reserve(3ull * n, n, 3ull * n);
     const char* p = data.data() + 84;
     for (std::uint32_t t = 0; t < n; ++t, p += 50)
       for (int k = 0; k < 3; ++k) {
@@ -568,8 +575,8 @@ std::string describe_point(const Vec3& p) {
 constexpr double kMaxCoordinate = 1e150;
 
 struct Triangles {
-  std::vector<std::array<int, 3>> t;
-  std::vector<std::size_t> source;  // polygon of the file that gave each triangle
+  detail::BigVector<std::array<int, 3>> t;
+  detail::BigVector<std::size_t> source;  // polygon of the file that gave each triangle
 };
 
 void merge_exact_duplicates(Soup& s, LoadReport& rep) {
@@ -591,8 +598,8 @@ void merge_exact_duplicates(Soup& s, LoadReport& rep) {
   };
   std::unordered_map<Key, int, Hash> first;
   first.reserve(s.points.size() / 2 + 1);
-  std::vector<int> remap(s.points.size());
-  std::vector<Vec3> pts;
+  detail::BigVector<int> remap(s.points.size());
+  detail::BigVector<Vec3> pts;
   pts.reserve(s.points.size() / 2 + 1);
   for (std::size_t i = 0; i < s.points.size(); ++i) {
     const Vec3& p = s.points[i];
@@ -622,8 +629,9 @@ Triangles triangulate(const std::string& path, const Soup& s, LoadReport& rep) {
                        " (squared lengths would overflow)");
   if (s.declared_faces == 0 || s.n_polygons() == 0) fail(path, "no faces (the file declares none)");
   Triangles tr;
-  tr.t.reserve(s.indices.size() >= 2 * s.n_polygons() ? s.indices.size() - 2 * s.n_polygons() : 0);
-  tr.source.reserve(tr.t.capacity());
+  const std::size_t expected = s.indices.size() >= 2 * s.n_polygons() ? s.indices.size() - 2 * s.n_polygons() : 0;
+  detail::reserve_huge(tr.t, expected);
+  detail::reserve_huge(tr.source, expected);
   std::size_t few = 0, repeated = 0, simplified = 0, triangulated = 0, extra_triangles = 0;
   std::vector<int> poly;
   for (std::size_t p = 0; p < s.n_polygons(); ++p) {
@@ -697,8 +705,8 @@ Triangles triangulate(const std::string& path, const Soup& s, LoadReport& rep) {
 /// (corners i -> i+1), the triangle across it (-1 on the boundary) and
 /// whether it runs the same way (inconsistent orientation).
 struct Adjacency {
-  std::vector<int> across;          // 3T
-  std::vector<std::uint8_t> same;   // 3T, 1 when the neighbour runs the edge in the same direction
+  detail::BigVector<int> across;          // 3T
+  detail::BigVector<std::uint8_t> same;   // 3T, 1 when the neighbour runs the edge in the same direction
 };
 
 struct EdgeEntry {
@@ -710,13 +718,18 @@ struct EdgeEntry {
 /// Groups the half-edges of `tris` by undirected edge, CSR over the smaller
 /// vertex. `fn(group_begin, group_end, lo)` is called once per edge.
 template <class Fn>
-void for_each_edge(const std::vector<std::array<int, 3>>& tris, std::size_t nv, Fn&& fn) {
-  std::vector<std::uint32_t> start(nv + 1, 0);
+void for_each_edge(const detail::BigVector<std::array<int, 3>>& tris, std::size_t nv, Fn&& fn) {
+  detail::BigVector<std::uint32_t> start;
+  detail::assign_huge(start, nv + 1, std::uint32_t(0));
   for (const auto& t : tris)
     for (int i = 0; i < 3; ++i) ++start[std::min(t[i], t[(i + 1) % 3]) + 1];
   for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-  std::vector<EdgeEntry> entries(3 * tris.size());
-  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  detail::BigVector<EdgeEntry> entries;
+  detail::reserve_huge(entries, 3 * tris.size());
+  entries.resize(3 * tris.size());
+  detail::BigVector<std::uint32_t> fill;
+  detail::reserve_huge(fill, nv);
+  fill.assign(start.begin(), start.end() - 1);
   for (std::size_t f = 0; f < tris.size(); ++f)
     for (int i = 0; i < 3; ++i) {
       const int a = tris[f][i], b = tris[f][(i + 1) % 3];
@@ -775,8 +788,8 @@ void drop_duplicate_faces(Triangles& tr, std::size_t nv, LoadReport& rep) {
 /// Fills `adj`; returns false (without checking anything else) when the
 /// soup has duplicate faces, which must be dropped first.
 bool build_adjacency(const std::string& path, const Triangles& tr, std::size_t nv, Adjacency& adj) {
-  adj.across.assign(3 * tr.t.size(), -1);
-  adj.same.assign(3 * tr.t.size(), 0);
+  detail::assign_huge(adj.across, 3 * tr.t.size(), -1);
+  detail::assign_huge(adj.same, 3 * tr.t.size(), std::uint8_t(0));
   std::size_t nonmanifold = 0;
   int ex_a = -1, ex_b = -1;
   std::size_t ex_k = 0;
@@ -814,19 +827,20 @@ bool build_adjacency(const std::string& path, const Triangles& tr, std::size_t n
 /// a non-orientable component.
 void orient(const std::string& path, Triangles& tr, Adjacency& adj, const LoadParams& params, LoadReport& rep) {
   const std::size_t nt = tr.t.size();
-  std::vector<std::int8_t> flip(nt, -1);
-  std::vector<int> queue, comp;
+  detail::BigVector<std::int8_t> flip;
+  detail::assign_huge(flip, nt, std::int8_t(-1));
+  // The queue of one BFS ends up holding exactly the faces of its component.
+  detail::BigVector<int> queue;
+  detail::reserve_huge(queue, nt);
   std::size_t total = 0;
   for (std::size_t s = 0; s < nt; ++s) {
     if (flip[s] >= 0) continue;
-    comp.clear();
     queue.clear();
     flip[s] = 0;
     queue.push_back(static_cast<int>(s));
     std::size_t flips = 0;
     for (std::size_t qi = 0; qi < queue.size(); ++qi) {
       const int f = queue[qi];
-      comp.push_back(f);
       flips += flip[f];
       for (int i = 0; i < 3; ++i) {
         const int g = adj.across[3 * f + i];
@@ -841,9 +855,9 @@ void orient(const std::string& path, Triangles& tr, Adjacency& adj, const LoadPa
         }
       }
     }
-    if (2 * flips > comp.size()) {
-      for (int f : comp) flip[f] ^= 1;
-      flips = comp.size() - flips;
+    if (2 * flips > queue.size()) {
+      for (int f : queue) flip[f] ^= 1;
+      flips = queue.size() - flips;
     }
     total += flips;
   }
@@ -867,21 +881,27 @@ int corner_of(const std::array<int, 3>& t, int v) { return t[0] == v ? 0 : t[1] 
 
 /// Every vertex must have its faces in one fan (a disk or a half-disk). Other
 /// vertices ("bow-ties") are rejected, or split into one vertex per fan.
-void check_vertex_fans(const std::string& path, Triangles& tr, const Adjacency& adj, std::vector<Vec3>& points,
+void check_vertex_fans(const std::string& path, Triangles& tr, const Adjacency& adj, detail::BigVector<Vec3>& points,
                        const LoadParams& params, LoadReport& rep) {
   const std::size_t nv = points.size(), nt = tr.t.size();
-  std::vector<std::uint32_t> start(nv + 1, 0);
+  detail::BigVector<std::uint32_t> start;
+  detail::assign_huge(start, nv + 1, std::uint32_t(0));
   for (const auto& t : tr.t)
     for (int v : t) ++start[v + 1];
   for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-  std::vector<int> vf(3 * nt);
+  detail::BigVector<int> vf;
+  detail::reserve_huge(vf, 3 * nt);
+  vf.resize(3 * nt);
   {
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    detail::BigVector<std::uint32_t> fill;
+    detail::reserve_huge(fill, nv);
+    fill.assign(start.begin(), start.end() - 1);
     for (std::size_t f = 0; f < nt; ++f)
       for (int v : tr.t[f]) vf[fill[v]++] = static_cast<int>(f);
   }
   // fan_of[corner 3f+c]: fan label of that corner within its vertex.
-  std::vector<int> fan(3 * nt, -1);
+  detail::BigVector<int> fan;
+  detail::assign_huge(fan, 3 * nt, -1);
   std::size_t bad = 0, extra_fans = 0;
   int example = -1, example_fans = 0;
   for (std::size_t v = 0; v < nv; ++v) {
@@ -941,13 +961,39 @@ void check_vertex_fans(const std::string& path, Triangles& tr, const Adjacency& 
                         plural(bad + extra_fans, "vertex", "vertices") + " (one per fan of faces)");
 }
 
+// The mesh's arrays were reserved (allocated, not yet touched): ask for huge
+// pages on them from their first element on (std::vector storage is contiguous).
+// They are about to be written in full: fault them in at once.
+template <class T>
+void prepare(T& first, std::size_t n) {
+  detail::advise_huge(&first, n * sizeof(T));
+  detail::populate(&first, n * sizeof(T));
+}
+
+void advise_vertex_storage(Mesh& mesh, std::size_t nv) {
+  const VertexHandle v0(0);
+  prepare(mesh.vertex(v0), nv);
+  prepare(mesh.point(v0), nv);
+  prepare(mesh.status(v0), nv);
+}
+
+void advise_face_storage(Mesh& mesh, std::size_t ne, std::size_t nf) {
+  const EdgeHandle e0(0);
+  const FaceHandle f0(0);
+  prepare(mesh.edge(e0), ne);
+  prepare(mesh.status(e0), ne);
+  prepare(mesh.status(HalfedgeHandle(0)), 2 * ne);
+  prepare(mesh.face(f0), nf);
+  prepare(mesh.status(f0), nf);
+}
+
 Mesh build(const std::string& path, Soup& soup, LoadReport& rep, const LoadParams& params) {
   if (soup.merge_duplicates && params.repair) merge_exact_duplicates(soup, rep);
   Triangles tr = triangulate(path, soup, rep);
-  std::vector<Vec3>& points = soup.points;
+  detail::BigVector<Vec3>& points = soup.points;
   const std::size_t n_polygons = soup.n_polygons();
-  std::vector<std::size_t>().swap(soup.offsets);
-  std::vector<Index>().swap(soup.indices);
+  detail::BigVector<std::size_t>().swap(soup.offsets);
+  detail::BigVector<Index>().swap(soup.indices);
   if (tr.t.empty())
   {
     std::string reasons;
@@ -963,7 +1009,8 @@ Mesh build(const std::string& path, Soup& soup, LoadReport& rep, const LoadParam
   check_vertex_fans(path, tr, adj, points, params, rep);
 
   // Unreferenced vertices.
-  std::vector<int> remap(points.size(), -1);
+  detail::BigVector<int> remap;
+  detail::assign_huge(remap, points.size(), -1);
   for (const auto& t : tr.t)
     for (int v : t) remap[v] = 0;
   std::size_t unused = static_cast<std::size_t>(std::count(remap.begin(), remap.end(), -1));
@@ -975,15 +1022,24 @@ Mesh build(const std::string& path, Soup& soup, LoadReport& rep, const LoadParam
     rep.repairs.push_back("removed " + plural(unused, "unreferenced vertex", "unreferenced vertices"));
   }
 
+  // Exact element counts (an edge has one or two faces): nothing is reallocated.
+  std::size_t n_edges = 0;
+  for (std::size_t k = 0; k < adj.across.size(); ++k)
+    if (adj.across[k] < 0 || static_cast<std::size_t>(adj.across[k]) > k / 3) ++n_edges;
+  const std::size_t n_vertices = static_cast<std::size_t>(next), n_faces = tr.t.size();
   Mesh mesh;
-  mesh.reserve(static_cast<std::size_t>(next), 3 * tr.t.size() / 2 + 3, tr.t.size());
-  for (std::size_t v = 0; v < points.size(); ++v)
-    if (remap[v] >= 0) mesh.add_vertex(points[v]);
+  mesh.reserve(n_vertices, n_edges, n_faces);
+  for (std::size_t v = 0; v < points.size(); ++v) {
+    if (remap[v] < 0) continue;
+    const VertexHandle vh = mesh.add_vertex(points[v]);
+    if (vh.idx() == 0) advise_vertex_storage(mesh, n_vertices);
+  }
   std::vector<std::size_t> failed_sources;
   for (std::size_t f = 0; f < tr.t.size(); ++f) {
     const auto& t = tr.t[f];
     auto fh = mesh.add_face(VertexHandle(remap[t[0]]), VertexHandle(remap[t[1]]), VertexHandle(remap[t[2]]));
     if (!fh.is_valid()) failed_sources.push_back(tr.source[f]);
+    else if (mesh.n_faces() == 1) advise_face_storage(mesh, n_edges, n_faces);
   }
   if (!failed_sources.empty()) {
     // Should not happen after the checks above; still never silent.
@@ -1117,7 +1173,7 @@ Vec3 face_normal(const Flat& fl, const std::array<int, 3>& t) {
   return l > 0 ? n / l : Vec3(0, 0, 0);
 }
 
-void check_not_empty(const std::string& path, const std::string& data) {
+void check_not_empty(const std::string& path, std::string_view data) {
   if (data.empty()) fail(path, "empty file");
   for (char ch : data)
     if (!is_space(ch)) return;
@@ -1152,7 +1208,8 @@ Mesh load_mesh(const std::string& path, LoadReport* report, const LoadParams& pa
   }
   Soup soup;
   {
-  const std::string data = read_whole_file(path);
+  const detail::FileData file(path);
+  const std::string_view data = file.view();
   check_not_empty(path, data);
   if (ext == "off") {
     rep.format = "off";
