@@ -70,6 +70,17 @@ void check_graph(const Mesh& mesh, const ReebGraph& graph, const char* who) {
 }
 
 // Chart of a vertex that is not a saddle: its arc, or the only arc of its extremum node.
+// The neighbours of vertex s in the order of its outgoing halfedges from cn.out(s).
+void one_ring(const Conn& cn, int s, std::vector<int>& nb) {
+  nb.clear();
+  const int h0 = cn.out(s);
+  int h = h0;
+  do {
+    nb.push_back(cn.to(h));
+    h = cn.next(h ^ 1);
+  } while (h != h0);
+}
+
 int vertex_chart_of(const ReebGraph& g, int v) {
   if (g.vertex_arc[v] >= 0) return g.vertex_arc[v];
   const int node = g.vertex_node[v];
@@ -267,15 +278,10 @@ ReebCharts compute_reeb_charts(const Mesh& mesh, const std::vector<double>& f, c
     for (std::size_t k = 0; k < graph.saddle_vertices.size(); ++k) {
       const int s = graph.saddle_vertices[k], rs = rank[s];
       const int* wa = graph.wedge_arc.data() + graph.wedge_offset[k];
-      nb.clear();
       const int h0 = cn.out(s);
-      int h = h0;
-      do {
-        nb.push_back(cn.to(h));
-        h = cn.next(h ^ 1);
-      } while (h != h0);
+      one_ring(cn, s, nb);
       const int d = static_cast<int>(nb.size());
-      h = h0;
+      int h = h0;
       for (int i = 0; i < d; ++i, h = cn.next(h ^ 1)) {
         const int t = cn.face(h);
         const int third = cn.to(cn.next(h));
@@ -465,13 +471,8 @@ std::vector<ChartTopology> chart_group_topology(const Mesh& mesh, const ReebGrap
       const int s = graph.saddle_vertices[k], rs = rank[s];
       const int wo = graph.wedge_offset[k];
       const int* wa = graph.wedge_arc.data() + wo;
-      nb.clear();
       const int h0 = cn.out(s);
-      int h = h0;
-      do {
-        nb.push_back(cn.to(h));
-        h = cn.next(h ^ 1);
-      } while (h != h0);
+      one_ring(cn, s, nb);
       const int d = static_cast<int>(nb.size());
       gi.assign(d, -1);
       for (int i = 0; i < d; ++i) gi[i] = G(wa[i]);
@@ -498,7 +499,7 @@ std::vector<ChartTopology> chart_group_topology(const Mesh& mesh, const ReebGrap
         }
         fan[i] = cur;
       }
-      h = h0;
+      int h = h0;
       for (int i = 0; i < d; ++i, h = cn.next(h ^ 1)) {
         const int third = cn.to(cn.next(h));
         const int j = nb[(i + d - 1) % d] == third ? (i + d - 1) % d : (i + 1) % d;

@@ -161,6 +161,20 @@ class Sweep {
 
   bool swept(int u) const { return u < t_; }
 
+  // Lower-link components of the unswept neighbour nb_[i] once the current
+  // vertex (with d neighbours, swept flags in sw_) is swept: it joins the run
+  // of its swept ring neighbours, bridges two runs, or starts a new one.
+  int runs_after_sweep(int i, int d) const {
+    const int u = nb_[i];
+    const bool p = sw_[(i + d - 1) % d], q = sw_[(i + 1) % d];
+    int nr = nruns_[u];
+    if (p && q)
+      nr -= (nupper_[u] == 1) ? 0 : 1;
+    else if (!p && !q)
+      nr += 1;
+    return nr;
+  }
+
   int find(int c) {
     while (parent_[c] != c) {
       parent_[c] = parent_[parent_[c]];
@@ -436,12 +450,7 @@ void Sweep::sweep_vertex(int v) {
   for (int i = 0; i < d; ++i) {
     if (sw_[i]) continue;
     const int u = nb_[i];
-    const bool p = sw_[(i + d - 1) % d], q = sw_[(i + 1) % d];
-    int nr = nruns_[u];
-    if (p && q)
-      nr -= (nupper_[u] == 1) ? 0 : 1;
-    else if (!p && !q)
-      nr += 1;
+    const int nr = runs_after_sweep(i, d);
     if (nruns_[u] >= 2 || nr >= 2) w_.push_back(u);
   }
   for (int u : w_) contribution(u, t_, -1);
@@ -666,12 +675,7 @@ void Sweep::sweep_saddle(int v, int d, int k) {
   for (int i = 0; i < d; ++i) {
     if (sw_[i]) continue;
     const int u = nb_[i];
-    const bool p = sw_[(i + d - 1) % d], q = sw_[(i + 1) % d];
-    int nr = nruns_[u];
-    if (p && q)
-      nr -= (nupper_[u] == 1) ? 0 : 1;
-    else if (!p && !q)
-      nr += 1;
+    const int nr = runs_after_sweep(i, d);
     newruns[i] = nr;
     if (nruns_[u] >= 2 || nr >= 2) add_w(u);
   }

@@ -351,23 +351,16 @@ void build_humanoid(Rig& rig) {
   rig.h_max = std::min(rig.gap / kSqrt3, 0.028 / 1.3);
 }
 
-void build_quadruped(Rig& rig) {
-  Builder b(rig);
-  rig.blend = 0.03;
-  rig.gap = 0.04;
+// The quadruped's legs, shared with the centaur.
+struct Leg {
+  std::string name;
+  int j[4];  // hip, knee, fetlock, hoof
+};
+
+// Joints of the four legs under `spine` (front pair first, left before right);
+// each hip is appended to `body_touches`.
+std::vector<Leg> quadruped_leg_joints(Builder& b, int spine, std::vector<int>& body_touches) {
   const Vec3 x(1, 0, 0);
-  int spine = b.joint("spine", -1, Vec3(0, 1.0, 0));
-  int neck = b.joint("neck", spine, Vec3(0, 1.12, 0.52), 0.4);
-  int head = b.joint("head", neck, Vec3(0, 1.55, 0.88), 0.5, x, -0.6);
-  int head_end = b.joint("nose", head, Vec3(0, 1.3, 1.3));
-  int tail = b.joint("tail", spine, Vec3(0, 1.1, -0.66), 1.0);
-  int tail_mid = b.joint("tail_mid", tail, Vec3(0, 0.98, -0.95), 1.0);
-  int tail_end = b.joint("tail_end", tail_mid, Vec3(0, 0.7, -1.08));
-  std::vector<int> body_touches = {spine, neck, tail};
-  struct Leg {
-    std::string name;
-    int j[4];
-  };
   std::vector<Leg> legs;
   for (int front = 1; front >= 0; --front)
     for (int s = 0; s < 2; ++s) {
@@ -382,6 +375,37 @@ void build_quadruped(Rig& rig) {
       body_touches.push_back(leg.j[0]);
       legs.push_back(leg);
     }
+  return legs;
+}
+
+// The tail's two limbs and the legs' three limbs each, with their tips.
+void quadruped_tail_and_leg_limbs(Builder& b, Rig& rig, int tail, int tail_mid, int tail_end,
+                                  const std::vector<Leg>& legs) {
+  b.limb("tail_1", tail, tail_mid, 0.055, 0.05, 0.042);
+  int t2 = b.limb("tail_2", tail_mid, tail_end, 0.042, 0.045, 0.028);
+  b.limb_tip("tail_tip", t2);
+  for (const Leg& leg : legs) {
+    b.limb(leg.name + "_upper", leg.j[0], leg.j[1], 0.085, 0.088, 0.06, 0.4);
+    b.limb(leg.name + "_lower", leg.j[1], leg.j[2], 0.06, 0.064, 0.045, 0.5);
+    int hoof = b.limb(leg.name + "_hoof", leg.j[2], leg.j[3], 0.045, -1, 0.07);
+    rig.tips.push_back({leg.name + "_hoof_tip", hoof, rig.joints[leg.j[3]].rest + Vec3(0, -0.07, 0)});
+  }
+}
+
+void build_quadruped(Rig& rig) {
+  Builder b(rig);
+  rig.blend = 0.03;
+  rig.gap = 0.04;
+  const Vec3 x(1, 0, 0);
+  int spine = b.joint("spine", -1, Vec3(0, 1.0, 0));
+  int neck = b.joint("neck", spine, Vec3(0, 1.12, 0.52), 0.4);
+  int head = b.joint("head", neck, Vec3(0, 1.55, 0.88), 0.5, x, -0.6);
+  int head_end = b.joint("nose", head, Vec3(0, 1.3, 1.3));
+  int tail = b.joint("tail", spine, Vec3(0, 1.1, -0.66), 1.0);
+  int tail_mid = b.joint("tail_mid", tail, Vec3(0, 0.98, -0.95), 1.0);
+  int tail_end = b.joint("tail_end", tail_mid, Vec3(0, 0.7, -1.08));
+  std::vector<int> body_touches = {spine, neck, tail};
+  std::vector<Leg> legs = quadruped_leg_joints(b, spine, body_touches);
   b.blob("body", spine, body_touches,
          {ellipsoid(Vec3(0, 1.0, 0.0), Vec3(0.25, 0.27, 0.7)), ellipsoid(Vec3(0, 1.03, 0.38), Vec3(0.24, 0.28, 0.32))});
   b.limb("neck", neck, head, 0.16, 0.13, 0.09, 0.45);
@@ -395,16 +419,7 @@ void build_quadruped(Rig& rig) {
   int head_part = b.blob("head", head, {head, head_end},
                          {ellipsoid(rig.joints[head].rest + hd * (0.5 * hl), Vec3(0.1, 0.12, 0.5 * hl + 0.02), frame)});
   b.tip("nose_tip", head_part, rig.joints[head].rest + hd * (hl + 0.02));
-  b.limb("tail_1", tail, tail_mid, 0.055, 0.05, 0.042);
-  int t2 = b.limb("tail_2", tail_mid, tail_end, 0.042, 0.045, 0.028);
-  b.limb_tip("tail_tip", t2);
-  for (const Leg& leg : legs) {
-    b.limb(leg.name + "_upper", leg.j[0], leg.j[1], 0.085, 0.088, 0.06, 0.4);
-    b.limb(leg.name + "_lower", leg.j[1], leg.j[2], 0.06, 0.064, 0.045, 0.5);
-    int hoof = b.limb(leg.name + "_hoof", leg.j[2], leg.j[3], 0.045, -1, 0.07);
-    (void)hoof;
-    rig.tips.push_back({leg.name + "_hoof_tip", hoof, rig.joints[leg.j[3]].rest + Vec3(0, -0.07, 0)});
-  }
+  quadruped_tail_and_leg_limbs(b, rig, tail, tail_mid, tail_end, legs);
   rig.h_max = std::min(rig.gap / kSqrt3, 0.028 / 1.3);
 }
 
@@ -431,23 +446,7 @@ void build_centaur(Rig& rig) {
   int head = b.joint("head", neck, Vec3(0, 1.62, 0.005) + d, 0.4, x, -0.5);
   std::vector<int> body_touches = {spine, tail, waist};
   std::vector<int> torso_touches = {waist, chest, neck};
-  struct Leg {
-    std::string name;
-    int j[4];
-  };
-  std::vector<Leg> legs;
-  for (int front = 1; front >= 0; --front)
-    for (int s = 0; s < 2; ++s) {
-      double sg = s == 0 ? 1.0 : -1.0, zc = front ? 0.45 : -0.45;
-      std::string n = std::string(front ? "front" : "hind") + (s == 0 ? "_l" : "_r");
-      Leg leg{n, {}};
-      leg.j[0] = b.joint(n + "_hip", spine, Vec3(sg * 0.16, 0.88, zc), 0.6, x, -1.0);
-      leg.j[1] = b.joint(n + "_knee", leg.j[0], Vec3(sg * 0.16, 0.5, zc + 0.02), 1.0, front ? x : -x);
-      leg.j[2] = b.joint(n + "_fetlock", leg.j[1], Vec3(sg * 0.16, 0.15, zc + 0.02), 0.5, front ? -x : x, -0.4);
-      leg.j[3] = b.joint(n + "_hoof", leg.j[2], Vec3(sg * 0.16, 0.02, zc + 0.05));
-      body_touches.push_back(leg.j[0]);
-      legs.push_back(leg);
-    }
+  std::vector<Leg> legs = quadruped_leg_joints(b, spine, body_touches);
   int shoulder[2], elbow[2], wrist[2], hand_end[2];
   for (int s = 0; s < 2; ++s) {
     double sg = s == 0 ? 1.0 : -1.0;
@@ -476,15 +475,7 @@ void build_centaur(Rig& rig) {
     int hand = b.limb("hand" + suf, wrist[s], hand_end[s], 0.032, 0.045, 0.028, 0.4);
     b.limb_tip("hand" + suf + "_tip", hand);
   }
-  b.limb("tail_1", tail, tail_mid, 0.055, 0.05, 0.042);
-  int t2 = b.limb("tail_2", tail_mid, tail_end, 0.042, 0.045, 0.028);
-  b.limb_tip("tail_tip", t2);
-  for (const Leg& leg : legs) {
-    b.limb(leg.name + "_upper", leg.j[0], leg.j[1], 0.085, 0.088, 0.06, 0.4);
-    b.limb(leg.name + "_lower", leg.j[1], leg.j[2], 0.06, 0.064, 0.045, 0.5);
-    int hoof = b.limb(leg.name + "_hoof", leg.j[2], leg.j[3], 0.045, -1, 0.07);
-    rig.tips.push_back({leg.name + "_hoof_tip", hoof, rig.joints[leg.j[3]].rest + Vec3(0, -0.07, 0)});
-  }
+  quadruped_tail_and_leg_limbs(b, rig, tail, tail_mid, tail_end, legs);
   rig.h_max = std::min(rig.gap / kSqrt3, 0.028 / 1.3);
 }
 
