@@ -18,6 +18,9 @@ namespace reeb::test {
 /// vertices jittered by `jitter` (fraction of a voxel) with `seed`.
 Mesh genus_plate(int g, int s = 2, double jitter = 0.1, unsigned seed = 1);
 
+/// Two components: icosphere(1) at the origin and a torus (R 2, r 0.5, 12 x 8) at x = 5.
+Mesh sphere_and_torus();
+
 /// f = height along a random direction (seed) plus a tiny random term: injective in practice.
 std::vector<double> random_height(const Mesh& mesh, unsigned seed);
 /// f = a random permutation of 0..N-1.

@@ -132,15 +132,7 @@ TEST_CASE("reeb charts: ties in f (symbolic perturbation by index)", "[reebgraph
 }
 
 TEST_CASE("reeb charts: several components and bad input", "[reebgraph][charts]") {
-  Mesh m = test::icosphere(1);
-  Mesh t = test::torus(2.0, 0.5, 12, 8);
-  std::vector<VertexHandle> map;
-  for (auto v : t.vertices()) map.push_back(m.add_vertex(t.point(v) + Vec3(5, 0, 0)));
-  for (auto fh : t.faces()) {
-    std::vector<VertexHandle> vs;
-    for (auto v : t.fv_range(fh)) vs.push_back(map[v.idx()]);
-    m.add_face(vs);
-  }
+  Mesh m = test::sphere_and_torus();
   auto f = test::random_height(m, 5);
   const auto g = compute_reeb_graph(m, f);
   check_exact(m, f, g, true);

@@ -298,6 +298,45 @@ void build_hand(Rig& rig) {
   rig.h_max = std::min(rig.gap / kSqrt3, 0.044 / 1.3);
 }
 
+// The humanoid's arms, neck and head, shared with the centaur (whose upper
+// body is the humanoid's moved by `offset`).
+struct Arm {
+  int shoulder, elbow, wrist, hand_end;
+};
+
+// Joints of arm `s` (0 left, 1 right) under `chest`.
+Arm humanoid_arm_joints(Builder& b, int chest, int s, const Vec3& offset) {
+  const Vec3 z(0, 0, 1);
+  const double sg = s == 0 ? 1.0 : -1.0;
+  const std::string suf = s == 0 ? "_l" : "_r";
+  const Vec3 arm_dir = Vec3(sg * std::sin(deg(48)), -std::cos(deg(48)), 0);
+  const Vec3 elbow_hinge = OpenMesh::cross(arm_dir, z);  // flexes the forearm forward
+  const Vec3 sh = Vec3(sg * 0.155, 1.45, 0) + offset;
+  Arm a{};
+  a.shoulder = b.joint("shoulder" + suf, chest, sh, 1.0);
+  a.elbow = b.joint("elbow" + suf, a.shoulder, sh + arm_dir * 0.28, 1.0, elbow_hinge);
+  a.wrist = b.joint("wrist" + suf, a.elbow, sh + arm_dir * 0.53, 0.5);
+  a.hand_end = b.joint("hand_end" + suf, a.wrist, sh + arm_dir * 0.70);
+  return a;
+}
+
+// Upper arm, forearm and hand of arm `s`, with the hand's tip.
+void humanoid_arm_limbs(Builder& b, const Arm& a, int s) {
+  const std::string suf = s == 0 ? "_l" : "_r";
+  b.limb("upper_arm" + suf, a.shoulder, a.elbow, 0.05, 0.056, 0.04);
+  b.limb("forearm" + suf, a.elbow, a.wrist, 0.04, 0.046, 0.032);
+  int hand = b.limb("hand" + suf, a.wrist, a.hand_end, 0.032, 0.045, 0.028, 0.4);
+  b.limb_tip("hand" + suf + "_tip", hand);
+}
+
+// Neck limb, head blob and the head's tip.
+void humanoid_neck_and_head(Builder& b, int neck, int head, const Vec3& offset) {
+  b.limb("neck", neck, head, 0.052, 0.048, 0.05);
+  int head_part =
+      b.blob("head", head, {head}, {ellipsoid(Vec3(0, 1.725, 0.012) + offset, Vec3(0.082, 0.108, 0.098))});
+  b.tip("head_top", head_part, Vec3(0, 1.833, 0.012) + offset);
+}
+
 void build_humanoid(Rig& rig) {
   Builder b(rig);
   rig.blend = 0.02;
@@ -309,40 +348,30 @@ void build_humanoid(Rig& rig) {
   int head = b.joint("head", neck, Vec3(0, 1.62, 0.005), 0.4, x, -0.5);
   std::vector<int> torso_touches = {pelvis, chest, neck};
   struct Side {
-    int shoulder, elbow, wrist, hand_end, hip, knee, ankle, toe;
+    Arm arm;
+    int hip, knee, ankle, toe;
   };
   Side side[2];
   for (int s = 0; s < 2; ++s) {
     double sg = s == 0 ? 1.0 : -1.0;
     std::string suf = s == 0 ? "_l" : "_r";
-    Vec3 arm_dir = Vec3(sg * std::sin(deg(48)), -std::cos(deg(48)), 0);
-    Vec3 elbow_hinge = OpenMesh::cross(arm_dir, z);  // flexes the forearm forward
     Side& sd = side[s];
-    Vec3 sh(sg * 0.155, 1.45, 0);
-    sd.shoulder = b.joint("shoulder" + suf, chest, sh, 1.0);
-    sd.elbow = b.joint("elbow" + suf, sd.shoulder, sh + arm_dir * 0.28, 1.0, elbow_hinge);
-    sd.wrist = b.joint("wrist" + suf, sd.elbow, sh + arm_dir * 0.53, 0.5);
-    sd.hand_end = b.joint("hand_end" + suf, sd.wrist, sh + arm_dir * 0.70);
+    sd.arm = humanoid_arm_joints(b, chest, s, Vec3(0, 0, 0));
     sd.hip = b.joint("hip" + suf, pelvis, Vec3(sg * 0.095, 0.93, 0), 1.0);
     sd.knee = b.joint("knee" + suf, sd.hip, Vec3(sg * 0.13, 0.52, 0.0), 1.0, x);  // shin flexes backward
     sd.ankle = b.joint("ankle" + suf, sd.knee, Vec3(sg * 0.15, 0.1, -0.01), 0.5, x, -0.6);
     sd.toe = b.joint("toe" + suf, sd.ankle, Vec3(sg * 0.16, 0.04, 0.16));
-    torso_touches.push_back(sd.shoulder);
+    torso_touches.push_back(sd.arm.shoulder);
     torso_touches.push_back(sd.hip);
   }
   b.blob("torso", pelvis, torso_touches,
          {ellipsoid(Vec3(0, 1.33, 0), Vec3(0.185, 0.2, 0.115)), ellipsoid(Vec3(0, 1.14, 0), Vec3(0.155, 0.2, 0.105)),
           ellipsoid(Vec3(0, 0.97, 0), Vec3(0.165, 0.11, 0.11))});
-  b.limb("neck", neck, head, 0.052, 0.048, 0.05);
-  int head_part = b.blob("head", head, {head}, {ellipsoid(Vec3(0, 1.725, 0.012), Vec3(0.082, 0.108, 0.098))});
-  b.tip("head_top", head_part, Vec3(0, 1.833, 0.012));
+  humanoid_neck_and_head(b, neck, head, Vec3(0, 0, 0));
   for (int s = 0; s < 2; ++s) {
     std::string suf = s == 0 ? "_l" : "_r";
     const Side& sd = side[s];
-    b.limb("upper_arm" + suf, sd.shoulder, sd.elbow, 0.05, 0.056, 0.04);
-    b.limb("forearm" + suf, sd.elbow, sd.wrist, 0.04, 0.046, 0.032);
-    int hand = b.limb("hand" + suf, sd.wrist, sd.hand_end, 0.032, 0.045, 0.028, 0.4);
-    b.limb_tip("hand" + suf + "_tip", hand);
+    humanoid_arm_limbs(b, sd.arm, s);
     b.limb("thigh" + suf, sd.hip, sd.knee, 0.075, 0.083, 0.056, 0.4);
     b.limb("shin" + suf, sd.knee, sd.ankle, 0.056, 0.06, 0.042, 0.4);
     int foot = b.limb("foot" + suf, sd.ankle, sd.toe, 0.042, 0.048, 0.034);
@@ -447,34 +476,18 @@ void build_centaur(Rig& rig) {
   std::vector<int> body_touches = {spine, tail, waist};
   std::vector<int> torso_touches = {waist, chest, neck};
   std::vector<Leg> legs = quadruped_leg_joints(b, spine, body_touches);
-  int shoulder[2], elbow[2], wrist[2], hand_end[2];
+  Arm arm[2];
   for (int s = 0; s < 2; ++s) {
-    double sg = s == 0 ? 1.0 : -1.0;
-    std::string suf = s == 0 ? "_l" : "_r";
-    Vec3 arm_dir = Vec3(sg * std::sin(deg(48)), -std::cos(deg(48)), 0);
-    Vec3 elbow_hinge = OpenMesh::cross(arm_dir, z);
-    Vec3 sh = Vec3(sg * 0.155, 1.45, 0) + d;
-    shoulder[s] = b.joint("shoulder" + suf, chest, sh, 1.0);
-    elbow[s] = b.joint("elbow" + suf, shoulder[s], sh + arm_dir * 0.28, 1.0, elbow_hinge);
-    wrist[s] = b.joint("wrist" + suf, elbow[s], sh + arm_dir * 0.53, 0.5);
-    hand_end[s] = b.joint("hand_end" + suf, wrist[s], sh + arm_dir * 0.70);
-    torso_touches.push_back(shoulder[s]);
+    arm[s] = humanoid_arm_joints(b, chest, s, d);
+    torso_touches.push_back(arm[s].shoulder);
   }
   b.blob("body", spine, body_touches,
          {ellipsoid(Vec3(0, 1.0, 0.0), Vec3(0.25, 0.27, 0.7)), ellipsoid(Vec3(0, 1.03, 0.38), Vec3(0.24, 0.28, 0.32))});
   b.blob("torso", waist, torso_touches,
          {ellipsoid(Vec3(0, 1.33, 0) + d, Vec3(0.185, 0.2, 0.115)),
           ellipsoid(Vec3(0, 1.14, 0) + d, Vec3(0.155, 0.2, 0.105))});
-  b.limb("neck", neck, head, 0.052, 0.048, 0.05);
-  int head_part = b.blob("head", head, {head}, {ellipsoid(Vec3(0, 1.725, 0.012) + d, Vec3(0.082, 0.108, 0.098))});
-  b.tip("head_top", head_part, Vec3(0, 1.833, 0.012) + d);
-  for (int s = 0; s < 2; ++s) {
-    std::string suf = s == 0 ? "_l" : "_r";
-    b.limb("upper_arm" + suf, shoulder[s], elbow[s], 0.05, 0.056, 0.04);
-    b.limb("forearm" + suf, elbow[s], wrist[s], 0.04, 0.046, 0.032);
-    int hand = b.limb("hand" + suf, wrist[s], hand_end[s], 0.032, 0.045, 0.028, 0.4);
-    b.limb_tip("hand" + suf + "_tip", hand);
-  }
+  humanoid_neck_and_head(b, neck, head, d);
+  for (int s = 0; s < 2; ++s) humanoid_arm_limbs(b, arm[s], s);
   quadruped_tail_and_leg_limbs(b, rig, tail, tail_mid, tail_end, legs);
   rig.h_max = std::min(rig.gap / kSqrt3, 0.028 / 1.3);
 }
