@@ -15,6 +15,8 @@
 // boundaries only (SegmentParams::constrictions = false).
 //
 // --out DIR writes DIR/<id>_default.seg and DIR/<id>_nearest.seg.
+// --levels also prints, per mesh, the 1-RI of every level ("| levels | id | k:segments:1-RI ... |"),
+// the data behind the choice of default_level().
 
 #include <algorithm>
 #include <chrono>
@@ -120,7 +122,7 @@ void print_detail(Mesh& mesh, const SegmentationResult& r) {
 int main(int argc, char** argv) {
   std::string psb = "../shared/data/psb", out_dir, seg_dir;
   int only = -1;
-  bool detail = false;
+  bool detail = false, all_levels = false;
   SegmentParams params;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -129,10 +131,11 @@ int main(int argc, char** argv) {
     else if (a == "--seg-dir" && i + 1 < argc) seg_dir = argv[++i];
     else if (a == "--only" && i + 1 < argc) only = std::stoi(argv[++i]);
     else if (a == "--detail") detail = true;
+    else if (a == "--levels") all_levels = true;
     else if (a == "--no-constrictions") params.constrictions = false;
     else {
       std::fprintf(stderr, "usage: bench_segmentation_eval [--psb DIR] [--out DIR] [--seg-dir DIR] [--only ID] "
-                           "[--detail] [--no-constrictions]\n");
+                           "[--detail] [--levels] [--no-constrictions]\n");
       return 2;
     }
   }
@@ -147,8 +150,8 @@ int main(int argc, char** argv) {
   std::sort(ids.begin(), ids.end());
   if (!out_dir.empty()) fs::create_directories(out_dir);
 
-  std::map<std::string, Sums> cat_default, cat_nearest, cat_human, cat_external;
-  Sums all_default, all_nearest, all_human, all_external;
+  std::map<std::string, Sums> cat_default, cat_nearest, cat_human, cat_external, cat_coarsest, cat_finest;
+  Sums all_default, all_nearest, all_human, all_external, all_coarsest, all_finest;
   double total_time = 0;
   std::printf("| id | category | faces | features | levels (segments) | human mode | default | nearest | 1-RI default | 1-RI nearest | seconds |\n"
               "|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -234,12 +237,28 @@ int main(int argc, char** argv) {
     all_default.add(md);
     cat_nearest[cat].add(mn);
     all_nearest.add(mn);
+    const int last = static_cast<int>(r.levels.size()) - 1;
+    const auto mc = def == 0 ? md : nearest == 0 ? mn : evaluate_segmentation(ev, r.levels[0].face_labels, humans).mean;
+    const auto mf = def == last ? md : nearest == last ? mn : evaluate_segmentation(ev, r.levels[last].face_labels, humans).mean;
+    cat_coarsest[cat].add(mc);
+    all_coarsest.add(mc);
+    cat_finest[cat].add(mf);
+    all_finest.add(mf);
     std::string counts;
     for (const auto& L : r.levels) counts += (counts.empty() ? "" : " ") + std::to_string(L.segments);
     std::printf("| %d | %s | %zu | %d | %s | %d | %d | %d | %.3f | %.3f | %.2f |\n", id, cat.c_str(),
                 mesh.n_faces(), r.features, counts.c_str(), mode, r.levels[def].segments,
                 r.levels[nearest].segments, md.rand_index, mn.rand_index, secs);
     if (detail) print_detail(mesh, r);
+    if (all_levels) {
+      std::printf("| levels | %d |", id);
+      for (int k = 0; k <= last; ++k) {
+        const double ri = k == 0 ? mc.rand_index : k == last ? mf.rand_index
+                                                 : evaluate_segmentation(ev, r.levels[k].face_labels, humans).mean.rand_index;
+        std::printf(" %d:%d:%.3f", k, r.levels[k].segments, ri);
+      }
+      std::printf(" |\n");
+    }
     std::fflush(stdout);
     if (!out_dir.empty()) {
       write_seg(out_dir + "/" + std::to_string(id) + "_default.seg", r.levels[def].face_labels);
@@ -251,6 +270,8 @@ int main(int argc, char** argv) {
   } else {
     print_table("(a) default level", cat_default, all_default);
     print_table("(b) level nearest to the most common human count", cat_nearest, all_nearest);
+    print_table("(c) coarsest level", cat_coarsest, all_coarsest);
+    print_table("(d) finest level", cat_finest, all_finest);
     std::printf("\nsegmentation time: %.2f s total over %d meshes\n", total_time, all_default.n);
   }
   print_table("human vs human (each human against the other humans of the model)", cat_human, all_human);

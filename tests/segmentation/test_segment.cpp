@@ -189,6 +189,18 @@ bool same_partition(const std::vector<int>& a, const std::vector<int>& b) {
   return true;
 }
 
+/// Faces of `a` whose label differs from the label of b most of their a-segment maps to.
+int mismatched_faces(const std::vector<int>& a, const std::vector<int>& b) {
+  std::map<std::pair<int, int>, int> n;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) ++n[{a[i], b[i]}];
+  std::map<int, std::pair<int, int>> best;  // a label -> (count, b label)
+  for (const auto& [ab, k] : n)
+    if (k > best[ab.first].first) best[ab.first] = {k, ab.second};
+  int bad = 0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) bad += b[i] != best[a[i]].second;
+  return bad;
+}
+
 }  // namespace
 
 /// Segments lopsided() and a copy rotated by `degrees` about (1,2,3) and scaled
@@ -211,7 +223,8 @@ void check_similarity(double degrees, double scale) {
                    << ra.nodes.size() << " / " << rb.nodes.size());
   REQUIRE(ra.levels.size() == rb.levels.size());
   for (std::size_t k = 0; k < ra.levels.size(); ++k) {
-    INFO("level " << k);
+    INFO("level " << k << ": " << mismatched_faces(ra.levels[k].face_labels, rb.levels[k].face_labels) << " of "
+                    << a.n_faces() << " faces differ");
     CHECK(ra.levels[k].segments == rb.levels[k].segments);
     CHECK(same_partition(ra.levels[k].face_labels, rb.levels[k].face_labels));
   }
@@ -223,12 +236,39 @@ TEST_CASE("segment: invariant under scaling", "[segmentation][segment][robustnes
   check_similarity(0, 0.3);
 }
 
-// KNOWN DEFECT (docs/segmentation.md, Robustness): a rotation changes the
-// rounding of f_δκ, hence the rank of some vertices near the boundary
-// polygons; faces are assigned to pieces by rank, so the pieces (35 vs 38) and
-// the face-connected segments (coarsest 7 vs 11) differ although features,
-// boundaries and constrictions are the same. On the generated characters of
-// bench_segmentation_robustness the same rotation changes nothing.
-TEST_CASE("segment: invariant under a rotation", "[segmentation][segment][robustness][!mayfail]") {
+// A rotation changes the rounding of f_δκ, hence the sweep rank of vertices
+// whose f values (nearly) tie. Faces crossed by a boundary are assigned by the
+// area of their pieces on each side of it (exact charts), not by rank, so the
+// partition must not change. (It did while faces were assigned by rank: 35 vs
+// 38 pieces, coarsest 7 vs 11 segments.)
+TEST_CASE("segment: invariant under a rotation", "[segmentation][segment][robustness]") {
   check_similarity(40, 1);
+  check_similarity(-115, 1);
+}
+
+TEST_CASE("segment: one piece per boundary-delimited class, default level is the finest",
+          "[segmentation][segment]") {
+  // Genus 0: the Reeb graph is a tree with 2S + 2 nodes (S saddles, S + 2
+  // extrema), hence 2S + 1 arcs; C constrictions cut their arcs once more, so
+  // the boundaries delimit at most 2S + 1 + C classes (fewer when arcs between
+  // saddles of equal f have no area). A piece count above that means a sliver
+  // of faces split off along a boundary. Every extremity arc, the minimum's arc
+  // and each constriction's upper side have area: at least F + 1 + C pieces.
+  for (double deg : {0.0, 40.0}) {
+    Mesh m = lopsided();
+    const Vec3 axis = Vec3(1, 2, 3).normalized();
+    const double a = deg * M_PI / 180.0;
+    for (auto v : m.vertices()) {
+      const Vec3 p = m.point(v);
+      m.set_point(v, p * std::cos(a) + (axis % p) * std::sin(a) + axis * ((axis | p) * (1 - std::cos(a))));
+    }
+    const auto r = segment_mesh(m);
+    int saddles = 0;
+    for (const auto& b : r.boundaries) saddles += b.topological ? 1 : 0;
+    INFO("rotation " << deg << ": saddles " << saddles << ", constrictions " << r.constrictions);
+    CHECK(saddles >= 5);
+    CHECK(r.fine_nodes <= 2 * saddles + 1 + r.constrictions);
+    CHECK(r.fine_nodes >= r.features + 1 + r.constrictions);
+    CHECK(default_level(r) == static_cast<int>(r.levels.size()) - 1);
+  }
 }

@@ -1,6 +1,8 @@
 #include "reeb/segmentation/metric.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -35,10 +37,27 @@ std::vector<double> curvature_edge_weights(const Mesh& mesh, const std::vector<d
   if (ne == 0 || !(sum_len > 0)) throw InvalidInputError("curvature metric: the mesh has no edge of non-zero length");
   const double mean_len = sum_len / ne;
   const double mean_dk = sum_dk / ne;
+  // Weights are rounded to multiples of 2^-24 (6e-8 of the mean edge) plus a
+  // perturbation of at most 2^-24 that depends only on the edge index (a
+  // multiplicative hash, in units of 2^-40). The values then have 40
+  // fractional bits, so sums along Dijkstra paths are exact (while a path stays
+  // below 2^12 mean edges): a rigid copy of the mesh gets the same f_I bit for
+  // bit (the coordinates' rounding no longer decides ties), and the index
+  // perturbation makes distances along different paths generically distinct,
+  // so symmetric meshes get simple saddles (simulation of simplicity) instead
+  // of exact ties.
+  constexpr double grid = 16777216.0;  // 2^24
+  constexpr double fine = 1099511627776.0;  // 2^40
   std::vector<double> w(ne);
   for (std::size_t i = 0; i < ne; ++i) {
-    w[i] = length[i] / mean_len;
-    if (concave[i] && mean_dk > 0) w[i] += params.omega0 * dk[i] / mean_dk;
+    double x = length[i] / mean_len;
+    if (concave[i] && mean_dk > 0) x += params.omega0 * dk[i] / mean_dk;
+    if (!(x > 0)) {
+      w[i] = 0;
+      continue;
+    }
+    const std::uint32_t h = static_cast<std::uint32_t>(i) * 2654435761u;
+    w[i] = std::max(std::round(x * grid), 1.0) / grid + static_cast<double>(h >> 16) / fine;
   }
   return w;
 }

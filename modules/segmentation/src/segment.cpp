@@ -1,6 +1,7 @@
 #include "reeb/segmentation/segment.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <limits>
 #include <cmath>
@@ -11,6 +12,7 @@
 #include "reeb/mesh/attributes.h"
 #include "reeb/mesh/curvature.h"
 #include "reeb/mesh/errors.h"
+#include "reeb/reebgraph/reeb_charts.h"
 
 namespace reeb::segmentation {
 
@@ -73,6 +75,116 @@ std::vector<std::vector<int>> components_within(const Graph& g, const std::vecto
   return out;
 }
 
+
+/// Area of the part of the planar convex polygon P (n corners, f linear with
+/// corner values F) where lo <= f <= hi (Sutherland-Hodgman, two half-planes).
+double clipped_area(const Vec3* P, const double* F, int n, double lo, double hi) {
+  Vec3 a[8], b[8];
+  double fa[8], fb[8];
+  int na = n;
+  for (int i = 0; i < n; ++i) {
+    a[i] = P[i];
+    fa[i] = F[i];
+  }
+  auto clip = [&](double level, double sign) {
+    int k = 0;
+    for (int i = 0; i < na && k < 7; ++i) {
+      const int j = (i + 1) % na;
+      const double di = sign * (fa[i] - level), dj = sign * (fa[j] - level);
+      if (di >= 0) {
+        b[k] = a[i];
+        fb[k++] = fa[i];
+      }
+      if ((di >= 0) != (dj >= 0) && k < 8) {
+        const double u = di / (di - dj);
+        b[k] = a[i] + u * (a[j] - a[i]);
+        fb[k++] = fa[i] + u * (fa[j] - fa[i]);
+      }
+    }
+    na = k;
+    for (int i = 0; i < na; ++i) {
+      a[i] = b[i];
+      fa[i] = fb[i];
+    }
+  };
+  if (std::isfinite(lo)) clip(lo, 1.0);
+  if (na >= 3 && std::isfinite(hi)) clip(hi, -1.0);
+  if (na < 3) return 0;
+  Vec3 sum(0, 0, 0);
+  for (int i = 1; i + 1 < na; ++i) sum += (a[i] - a[0]) % (a[i + 1] - a[0]);
+  return 0.5 * sum.norm();
+}
+
+/// Makes every class of `face_class` (values 0 .. nclasses-1) edge-connected:
+/// a class in several edge-connected groups of faces keeps its largest group;
+/// the faces of the others take the class of the neighbouring faces (outside
+/// the group) they share most edges with. Repeated until every class is one
+/// group (a group that joins a class may itself be a smaller group of it).
+/// O(F) per round; the rounds stop when nothing changes.
+void merge_class_slivers(const Mesh& mesh, std::vector<int>& face_class, int nclasses) {
+  const int nf = static_cast<int>(face_class.size());
+  std::vector<int> group(nf), stack, best_group(nclasses), best_size(nclasses);
+  std::vector<std::vector<int>> members;
+  for (int round = 0; round < 64; ++round) {
+    std::fill(group.begin(), group.end(), -1);
+    members.clear();
+    for (int s = 0; s < nf; ++s) {
+      if (group[s] >= 0) continue;
+      const int id = static_cast<int>(members.size());
+      members.emplace_back();
+      group[s] = id;
+      stack.push_back(s);
+      while (!stack.empty()) {
+        const int t = stack.back();
+        stack.pop_back();
+        members[id].push_back(t);
+        for (auto h : mesh.fh_range(FaceHandle(t))) {
+          const FaceHandle g = mesh.opposite_face_handle(h);
+          if (g.is_valid() && group[g.idx()] < 0 && face_class[g.idx()] == face_class[t]) {
+            group[g.idx()] = id;
+            stack.push_back(g.idx());
+          }
+        }
+      }
+    }
+    std::fill(best_group.begin(), best_group.end(), -1);
+    std::fill(best_size.begin(), best_size.end(), 0);
+    for (std::size_t g = 0; g < members.size(); ++g) {
+      const int c = face_class[members[g].front()];
+      if (static_cast<int>(members[g].size()) > best_size[c]) {
+        best_size[c] = static_cast<int>(members[g].size());
+        best_group[c] = static_cast<int>(g);
+      }
+    }
+    bool changed = false;
+    std::vector<std::pair<int, int>> count;  // (class, shared edges)
+    for (std::size_t g = 0; g < members.size(); ++g) {
+      const int c = face_class[members[g].front()];
+      if (best_group[c] == static_cast<int>(g)) continue;
+      count.clear();
+      for (int t : members[g])
+        for (auto h : mesh.fh_range(FaceHandle(t))) {
+          const FaceHandle o = mesh.opposite_face_handle(h);
+          if (o.is_valid() && group[o.idx()] != static_cast<int>(g)) count.push_back({face_class[o.idx()], 1});
+        }
+      if (count.empty()) continue;  // a whole component of the mesh
+      std::sort(count.begin(), count.end());
+      int to = -1, most = 0;
+      for (std::size_t i = 0; i < count.size();) {
+        std::size_t j = i;
+        while (j < count.size() && count[j].first == count[i].first) ++j;
+        if (static_cast<int>(j - i) > most) {
+          most = static_cast<int>(j - i);
+          to = count[i].first;
+        }
+        i = j;
+      }
+      for (int t : members[g]) face_class[t] = to;
+      changed = true;
+    }
+    if (!changed) return;
+  }
+}
 }  // namespace
 
 const char* to_string(NodeKind kind) {
@@ -84,7 +196,7 @@ const char* to_string(NodeKind kind) {
   return "?";
 }
 
-int default_level(const SegmentationResult& result) { return result.levels.empty() ? -1 : 0; }
+int default_level(const SegmentationResult& result) { return static_cast<int>(result.levels.size()) - 1; }
 
 std::string level_attribute_name(int k) { return "segmentation:level_" + std::to_string(k); }
 
@@ -167,16 +279,19 @@ SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params) {
   }
   res.timings.boundaries = clock.lap();
 
-  // 5. Pieces. Cutting the faces along the boundary polygons leaves slivers
-  // where a polygon touches itself (18 pieces instead of 9 on PSB model 1),
-  // so faces are assigned by rank instead, which is the same partition up to
-  // the triangles the polygons cross: a face (a, b, c), ranks a < b < c,
-  // belongs to the Reeb chart (arc) of the level-set curve that holds it just
-  // before b is swept (reebgraph's chart rule), and within that arc to the
-  // interval between consecutive constrictions that holds rank(b) (a face is
-  // above the constriction at vertex v when rank(b) >= rank(v), which puts the
-  // triangles cut by contour(v) above its polygon). Each (arc, interval) class
-  // is then split into edge-connected pieces.
+  // 5. Pieces. A class is an (arc, interval between consecutive constrictions
+  // of the arc) pair: the part of the arc's chart between two boundaries, an
+  // annulus (or a disk at an extremity), hence connected. Faces crossed by a
+  // boundary are assigned by geometry, not by sweep rank (ranks change with
+  // the rounding of f under a rotation): each face is cut into pieces along
+  // the critical contours (reebgraph::compute_reeb_charts, exact charts) and
+  // along the constriction levels f = f(v) of the piece's arc, and takes the
+  // class holding the largest area of it. Cutting the faces along the edge
+  // polygons instead leaves slivers where a polygon touches itself (18 pieces
+  // instead of 9 on PSB model 1). Each class is then split into edge-connected
+  // pieces; a class in several pieces (its faces along a boundary form a strip
+  // of single faces cut off from the rest) keeps its largest one and the
+  // others join the neighbouring class they share most edges with.
   report_progress(params.progress, "segmentation: graph", 0);
   if (static_cast<int>(rg.face_chart.size()) != nf) throw ComputationError("segmentation: Reeb graph has no charts");
   const int na = static_cast<int>(rg.arcs.size());
@@ -188,24 +303,84 @@ SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params) {
     if (a >= 0) arc_cuts[a].push_back({mr.order[B.vertex], b});
   }
   std::vector<int> arc_offset(na + 1, 0);
+  std::vector<std::vector<double>> arc_levels(na);  // f of the constrictions of each arc, increasing
   for (int a = 0; a < na; ++a) {
     std::sort(arc_cuts[a].begin(), arc_cuts[a].end());
+    for (const auto& c : arc_cuts[a]) arc_levels[a].push_back(mr.f[res.boundaries[c.second].vertex]);
     arc_offset[a + 1] = arc_offset[a] + static_cast<int>(arc_cuts[a].size()) + 1;
   }
+  const reebgraph::ReebCharts charts = reebgraph::compute_reeb_charts(mesh, mr.f, rg);
   std::vector<int> face_class(nf);
-  for (auto f : mesh.faces()) {
-    int r[3], k = 0;
-    for (auto v : mesh.fv_range(f))
-      if (k < 3) r[k++] = mr.order[v.idx()];
-    std::sort(r, r + 3);
-    const int a = rg.face_chart[f.idx()];
-    if (a < 0 || a >= na) throw ComputationError("segmentation: face without a Reeb chart");
-    const auto& cuts = arc_cuts[a];
-    const int below = static_cast<int>(
-        std::upper_bound(cuts.begin(), cuts.end(), std::make_pair(r[1], std::numeric_limits<int>::max())) -
-        cuts.begin());
-    face_class[f.idx()] = arc_offset[a] + below;
+  {
+    std::vector<Vec3> pts;
+    pts.reserve(8);
+    std::vector<std::pair<int, double>> votes;  // (class, area)
+    for (auto f : mesh.faces()) {
+      const int t = f.idx();
+      votes.clear();
+      for (int j = 0; j < charts.pieces(t); ++j) {
+        const int a = charts.piece_chart[charts.face_offset[t] + j];
+        if (a < 0 || a >= na) throw ComputationError("segmentation: face piece without a Reeb chart");
+        const reebgraph::PiecePolygon poly = reebgraph::piece_polygon(mesh, mr.f, charts, t, j);
+        Vec3 corner[3];
+        double fc[3];
+        for (int c = 0; c < 3; ++c) {
+          corner[c] = mesh.point(VertexHandle(poly.vertex[c]));
+          fc[c] = mr.f[poly.vertex[c]];
+        }
+        std::array<Vec3, 5> P;
+        std::array<double, 5> F;
+        for (int k = 0; k < poly.size; ++k) {
+          P[k] = Vec3(0, 0, 0);
+          F[k] = 0;
+          for (int c = 0; c < 3; ++c) {
+            P[k] += poly.weight[k][c] * corner[c];
+            F[k] += poly.weight[k][c] * fc[c];
+          }
+        }
+        const auto& lv = arc_levels[a];
+        const double fmin = *std::min_element(F.begin(), F.begin() + poly.size);
+        const double fmax = *std::max_element(F.begin(), F.begin() + poly.size);
+        // Intervals of the arc overlapping [fmin, fmax]: interval k lies between lv[k-1] and lv[k].
+        const int k0 = static_cast<int>(std::upper_bound(lv.begin(), lv.end(), fmin) - lv.begin());
+        const int k1 = static_cast<int>(std::upper_bound(lv.begin(), lv.end(), fmax) - lv.begin());
+        for (int k = k0; k <= k1; ++k) {
+          const double lo = k > 0 ? lv[k - 1] : -std::numeric_limits<double>::infinity();
+          const double hi = k < static_cast<int>(lv.size()) ? lv[k] : std::numeric_limits<double>::infinity();
+          const double area = clipped_area(P.data(), F.data(), poly.size, lo, hi);
+          votes.push_back({arc_offset[a] + k, area});
+        }
+      }
+      int best = -1;
+      double best_area = 0;
+      std::sort(votes.begin(), votes.end());
+      for (std::size_t i = 0; i < votes.size();) {
+        double sum = 0;
+        std::size_t j = i;
+        for (; j < votes.size() && votes[j].first == votes[i].first; ++j) sum += votes[j].second;
+        if (sum > best_area) {
+          best_area = sum;
+          best = votes[i].first;
+        }
+        i = j;
+      }
+      if (best < 0) {
+        // Zero-area face: the class of its middle vertex by rank (reebgraph's chart rule).
+        int r[3], k = 0;
+        for (auto v : mesh.fv_range(f))
+          if (k < 3) r[k++] = mr.order[v.idx()];
+        std::sort(r, r + 3);
+        const int a = rg.face_chart[t];
+        if (a < 0 || a >= na) throw ComputationError("segmentation: face without a Reeb chart");
+        const auto& cuts = arc_cuts[a];
+        best = arc_offset[a] + static_cast<int>(std::upper_bound(cuts.begin(), cuts.end(),
+                                                                 std::make_pair(r[1], std::numeric_limits<int>::max())) -
+                                                cuts.begin());
+      }
+      face_class[t] = best;
+    }
   }
+  merge_class_slivers(mesh, face_class, arc_offset[na]);
   // Boundaries below and above each class: constrictions, or the contour of the arc's end node.
   std::vector<int> class_lower(arc_offset[na], -1), class_upper(arc_offset[na], -1);
   for (int a = 0; a < na; ++a) {

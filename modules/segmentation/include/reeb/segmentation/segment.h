@@ -103,9 +103,11 @@ struct SegmentationResult {
 /// Throws InvalidInputError for meshes the Reeb graph rejects (boundary, non-manifold).
 SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params = {});
 
-/// The level reebtool uses when none is asked for: the coarsest level (core
-/// plus one segment per protrusion), the level closest to the part counts of
-/// human segmentations of articulated shapes (docs/segmentation.md).
+/// The level reebtool uses when none is asked for: the finest level (one
+/// segment per node of the simplified abstract graph), the decomposition the
+/// thesis calls the result of §8.2.2 and shows in its experiments (Fig. 8.5,
+/// 8.8). On the 38 PSB meshes it is also the better of the two ends of the
+/// hierarchy (docs/segmentation.md, "Default level"). O(1).
 int default_level(const SegmentationResult& result);
 
 /// Name of the face property holding the labels of hierarchy level k ("segmentation:level_<k>").
