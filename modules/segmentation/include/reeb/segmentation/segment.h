@@ -89,8 +89,11 @@ struct SegmentationResult {
 /// f_δκ = compute_morse_function with the eq. 8.1 metric for f_I, the Reeb
 /// graph of f_δκ, boundaries = contours of every saddle vertex (extract_contour)
 /// and of every constriction joint of skeleton::compute_skeleton run on f_δκ's
-/// graph (when params.constrictions), connected pieces of
-/// faces cut along the boundary edges, the abstract graph, the core (junction
+/// graph (when params.constrictions), pieces = the parts of the Reeb charts
+/// between boundaries (each face goes to the part holding most of its area,
+/// from reebgraph::compute_reeb_charts cut at the constriction levels; stray
+/// groups of faces join their neighbours, so each part is one connected
+/// piece), the abstract graph, the core (junction
 /// area holding each component's minimum; the minimum's piece when it is no
 /// junction), the two merging rules iterated until stable, and the hierarchy:
 /// coarsest = each core plus each connected remainder; a segment is then split
@@ -99,7 +102,8 @@ struct SegmentationResult {
 /// Publishes the morse, reebgraph and skeleton properties (of f_δκ), attr::segment_node,
 /// attr::segment_coarsest, attr::segment_finest and one face property per
 /// level named level_attribute_name(k). Complexity: O(N log N) plus the
-/// contour sizes; the graph steps are linear in the number of pieces.
+/// contour sizes (O(N + K) for the charts, K = size of the critical contours);
+/// the graph steps are linear in the number of pieces.
 /// Throws InvalidInputError for meshes the Reeb graph rejects (boundary, non-manifold).
 SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params = {});
 
