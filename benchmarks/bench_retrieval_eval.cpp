@@ -8,6 +8,7 @@
 //  D. partial-matching benchmark with graded relevance on reeb::shapes
 //     (NDCG curves, gain of eq. 7.21 over D2) when reeb::shapes exists.
 // Usage: bench_retrieval_eval [--data DIR] [--jobs N] [--collection N] [--skip-check] [--json FILE]
+//                             [--area exact|piece_bins|face_bins] [--alpha A] [--confusion]
 #include <unistd.h>
 
 #include <algorithm>
@@ -36,6 +37,7 @@
 #include "reeb/retrieval/signature.h"
 #if __has_include("reeb/shapes/shapes.h")
 #include "reeb/shapes/shapes.h"
+#include "retrieval_collection.h"
 #define REEB_HAVE_SHAPES 1
 #endif
 
@@ -51,6 +53,16 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 
 // PSB ids by category (MANIFEST.md): 1-20 human, 21-40 cup, ... (20 per class, 261-280 absent).
 int psb_class(int id) { return (id - 1) / 20; }
+const char* const kPsbClassNames[] = {"human", "cup",   "glasses", "airplane", "ant",       "chair", "octopus",
+                                      "table", "teddy", "hand",    "plier",    "fish",      "bird",  "spring",
+                                      "armadillo", "bust", "mech",  "bearing",  "vase",      "fourleg"};
+
+ChartArea parse_area(const std::string& s) {
+  if (s == "exact") return ChartArea::exact;
+  if (s == "piece_bins") return ChartArea::piece_bins;
+  if (s == "face_bins") return ChartArea::face_bins;
+  throw std::runtime_error("--area: exact, piece_bins or face_bins, not " + s);
+}
 
 json check_eq73(const std::string& data) {
   std::vector<std::string> files;
@@ -116,51 +128,14 @@ json measures_json(const ClassifiedMeasures& m) {
           {"dcg", m.dcg}, {"queries", m.queries}};
 }
 
-#ifdef REEB_HAVE_SHAPES
-struct Generated {
-  shapes::Kind kind;
-  ShapeSignature sig;
-  bool ok = false;
-};
-
-// Signatures of `count` generated shapes cycling through `kinds`, random poses, on `jobs` threads.
-std::vector<Generated> generate_collection(const std::vector<shapes::Kind>& kinds, int count, std::uint64_t seed0,
-                                           int jobs, double* seconds) {
-  std::vector<Generated> out(static_cast<std::size_t>(count));
-  std::atomic<int> next{0};
-  auto t0 = Clock::now();
-  auto work = [&] {
-    for (int i; (i = next++) < count;) {
-      auto& g = out[static_cast<std::size_t>(i)];
-      g.kind = kinds[static_cast<std::size_t>(i) % kinds.size()];
-      try {
-        shapes::ShapeParams p;
-        p.kind = g.kind;
-        p.random_pose = seed0 + static_cast<std::uint64_t>(i);
-        p.seed = seed0 + static_cast<std::uint64_t>(i);
-        p.resolution = std::max(shapes::min_resolution(p), shapes::default_resolution(p.kind) / 2);
-        auto shape = shapes::generate_shape(p);
-        g.sig = compute_signature(shape.mesh);
-        g.ok = true;
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "shape %d failed: %s\n", i, e.what());
-      }
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int j = 0; j < jobs; ++j) threads.emplace_back(work);
-  for (auto& t : threads) t.join();
-  *seconds = seconds_since(t0);
-  return out;
-}
-#endif
-
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string data = "../shared/data", json_out;
   int jobs = 2, collection = 400;
-  bool skip_check = false;
+  bool skip_check = false, confusion = false;
+  SignatureParams sig_params;
+  SimilarityParams sim_params;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -172,13 +147,17 @@ int main(int argc, char** argv) {
     else if (a == "--collection") collection = std::stoi(value());
     else if (a == "--json") json_out = value();
     else if (a == "--skip-check") skip_check = true;
+    else if (a == "--confusion") confusion = true;
+    else if (a == "--alpha") sim_params.alpha = std::stod(value());
+    else if (a == "--area") sig_params.area = parse_area(value());
     else {
-      std::fprintf(stderr, "usage: %s [--data DIR] [--jobs N] [--collection N] [--skip-check] [--json FILE]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--data DIR] [--jobs N] [--collection N] [--skip-check] [--json FILE] [--area exact|piece_bins|face_bins] [--alpha A] [--confusion]\n", argv[0]);
       return 2;
     }
   }
   json report;
   report["jobs"] = jobs;
+  report["area"] = sig_params.area == ChartArea::exact ? "exact" : sig_params.area == ChartArea::piece_bins ? "piece_bins" : "face_bins";
 
   // A. eq. 7.3
   if (!skip_check) report["eq_7_3"] = check_eq73(data);
@@ -198,7 +177,7 @@ int main(int argc, char** argv) {
         IndexParams params;
         params.jobs = jobs;
         params.format_version = kSignatureFormatVersion;
-        params.signature = [](const std::string& p) { return serialize(compute_signature_file(p)); };
+        params.signature = [&sig_params](const std::string& p) { return serialize(compute_signature_file(p, sig_params)); };
         rep = index_files(index, collect_mesh_files({psb}), params);
         loaded = load_signatures(index);
       }
@@ -216,10 +195,26 @@ int main(int argc, char** argv) {
                   jobs, static_cast<double>(rep.files) / rep.seconds, rep.failed);
       for (int variant = 0; variant < 3; ++variant) {
         Method method = variant == 2 ? Method::d2 : Method::reeb;
-        SimilarityParams sp;
+        SimilarityParams sp = sim_params;
         sp.restart = variant == 0;
         auto t0 = Clock::now();
-        auto m = classified_measures(leave_one_out(loaded.signatures, method, sp), labels);
+        const auto rankings = leave_one_out(loaded.signatures, method, sp);
+        auto m = classified_measures(rankings, labels);
+        if (confusion && variant != 1) {  // per query: the class of its nearest neighbour, rank of its class mate
+          for (std::size_t q = 0; q < rankings.size(); ++q) {
+            const auto& r = rankings[q];
+            std::size_t mate = 0;
+            while (mate < r.size() && labels[static_cast<std::size_t>(r[mate])] != labels[q]) ++mate;
+            const int nn = r.empty() ? -1 : r.front();
+            const auto& sq = loaded.signatures[q];
+            std::printf("  %-5s %-9s %4s -> NN %-9s %s (class mate at rank %2zu)  features %2d loops %d charts %2zu patterns %2zu\n",
+                        method == Method::reeb ? "reeb" : "d2", kPsbClassNames[labels[q]],
+                        fs::path(loaded.paths[q]).stem().c_str(),
+                        nn < 0 ? "-" : kPsbClassNames[labels[static_cast<std::size_t>(nn)]],
+                        nn >= 0 && labels[static_cast<std::size_t>(nn)] == labels[q] ? "ok  " : "MISS", mate + 1, sq.features,
+                        sq.loops, sq.charts.size(), sq.patterns.size());
+          }
+        }
         const char* name = variant == 0 ? "reeb" : variant == 1 ? "reeb_norestart" : "d2";
         psbj[name] = measures_json(m);
         psbj[name]["seconds"] = seconds_since(t0);
@@ -236,8 +231,10 @@ int main(int argc, char** argv) {
   if (collection > 0) {
     using shapes::Kind;
     const std::vector<Kind> kinds = {Kind::humanoid, Kind::hand, Kind::quadruped, Kind::star, Kind::torus};
-    double gen_seconds = 0;
-    auto coll = generate_collection(kinds, collection, 1000, jobs, &gen_seconds);
+    auto t_gen = Clock::now();
+    auto coll = bench::make_items(kinds, collection / static_cast<int>(kinds.size()), 1000);
+    bench::compute_items(coll, jobs, sig_params);
+    const double gen_seconds = seconds_since(t_gen);
     std::vector<ShapeSignature> sigs;
     std::vector<Kind> sig_kind;
     for (auto& g : coll)
@@ -245,38 +242,30 @@ int main(int argc, char** argv) {
         sigs.push_back(g.sig);
         sig_kind.push_back(g.kind);
       }
+    const int generated = static_cast<int>(coll.size());
     json cj;
-    cj["generated"] = collection;
+    cj["generated"] = generated;
     cj["signatures"] = sigs.size();
     cj["signature_seconds"] = gen_seconds;
-    cj["shapes_per_second"] = collection / gen_seconds;
-    std::printf("shapes: %zu/%d signatures in %.1f s on %d threads (%.2f shapes/s)\n", sigs.size(), collection,
-                gen_seconds, jobs, collection / gen_seconds);
-    // Queries: a hand, a quadruped, a humanoid in new random poses.
+    cj["shapes_per_second"] = generated / gen_seconds;
+    std::printf("shapes: %zu/%d signatures in %.1f s on %d threads (%.2f shapes/s)\n", sigs.size(), generated,
+                gen_seconds, jobs, generated / gen_seconds);
+    // Queries: a hand, a quadruped, a humanoid in new random poses (graded as in bench_retrieval_partial).
     const std::vector<Kind> query_kinds = {Kind::hand, Kind::quadruped, Kind::humanoid};
-    double qsec = 0;
-    auto queries = generate_collection(query_kinds, 9, 900000, jobs, &qsec);
-    // Graded relevance: highly = same kind; marginally = shares a part.
-    auto grade = [](Kind q, Kind t) {
-      if (q == t) return kHighlyRelevant;
-      auto shares = [](Kind a, Kind b) {
-        return (a == Kind::hand && b == Kind::humanoid) || (a == Kind::humanoid && b == Kind::hand) ||
-               (a == Kind::humanoid && b == Kind::quadruped) || (a == Kind::quadruped && b == Kind::humanoid);
-      };
-      return shares(q, t) ? kMarginallyRelevant : kNotRelevant;
-    };
+    auto t_q = Clock::now();
+    auto queries = bench::make_items(query_kinds, 3, 900000);
+    bench::compute_items(queries, jobs, sig_params);
+    const double qsec = seconds_since(t_q);
     std::map<std::string, std::vector<std::vector<double>>> curves;
     std::vector<double> match_times;
     for (auto& q : queries) {
       if (!q.ok) continue;
       for (auto method : {Method::reeb, Method::d2}) {
-        auto t0 = Clock::now();
-        auto ranked = rank(q.sig, sigs, method);
-        double t = seconds_since(t0);
-        if (method == Method::reeb) match_times.push_back(t);
-        std::vector<int> grades;
-        for (auto& r : ranked) grades.push_back(grade(q.kind, sig_kind[r.index]));
-        curves[method == Method::reeb ? "reeb" : "d2"].push_back(ndcg(grades));
+        const auto r = bench::graded_ranking(
+            sigs.size(), [&](std::size_t i) { return score_pair(q.sig, sigs[i], method).score; },
+            [&](std::size_t i) { return bench::partial_grade(q.kind, sig_kind[i]); });
+        if (method == Method::reeb) match_times.push_back(r.seconds);
+        curves[method == Method::reeb ? "reeb" : "d2"].push_back(r.ndcg);
       }
     }
     std::sort(match_times.begin(), match_times.end());

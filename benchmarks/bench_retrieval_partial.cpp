@@ -9,8 +9,10 @@
 //  - per query kind: mean NDCG for Reeb pattern unfolding, its variants and D2,
 //    and what the top 10 results are made of;
 //  - per kind: chart / pattern counts (the spread of the dual graphs).
-// Signatures are cached in --cache FILE (delete it after changing the signature code).
-// Usage: bench_retrieval_partial [--per-kind N] [--queries Q] [--jobs J] [--cache FILE] [--json FILE] [--profile]
+// Signatures are cached in --cache FILE (tagged with the signature format and
+// --area; delete it after changing the signature code within one format).
+// Usage: bench_retrieval_partial [--per-kind N] [--queries Q] [--jobs J] [--cache FILE] [--json FILE]
+//                                [--area exact|piece_bins|face_bins] [--profile]
 // --profile: time the signature stages on one shape per kind and exit.
 #include <time.h>
 
@@ -37,6 +39,7 @@
 #include "reeb/retrieval/query.h"
 #include "reeb/retrieval/signature.h"
 #include "reeb/shapes/shapes.h"
+#include "retrieval_collection.h"
 
 using namespace reeb;
 using namespace reeb::retrieval;
@@ -48,102 +51,9 @@ namespace {
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-struct Item {
-  Kind kind = Kind::sphere;
-  std::uint64_t seed = 0;
-  bool ok = false;
-  std::vector<std::uint8_t> blob;
-  ShapeSignature sig;
-  double seconds = 0;
-};
-
-std::vector<Item> make_items(const std::vector<Kind>& kinds, int per_kind, std::uint64_t seed0) {
-  std::vector<Item> out;
-  for (int i = 0; i < per_kind; ++i)
-    for (std::size_t k = 0; k < kinds.size(); ++k) {
-      Item it;
-      it.kind = kinds[k];
-      it.seed = seed0 + out.size();
-      out.push_back(it);
-    }
-  return out;
-}
-
-void compute(std::vector<Item>& items, int jobs) {
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t i; (i = next++) < items.size();) {
-      auto& it = items[i];
-      if (it.ok) continue;
-      try {
-        auto t0 = Clock::now();
-        shapes::ShapeParams p;
-        p.kind = it.kind;
-        p.random_pose = it.seed;
-        p.seed = it.seed;
-        p.resolution = std::max(shapes::min_resolution(p), shapes::default_resolution(p.kind) / 2);
-        auto shape = shapes::generate_shape(p);
-        it.sig = compute_signature(shape.mesh);
-        it.blob = serialize(it.sig);
-        it.seconds = seconds_since(t0);
-        it.ok = true;
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "%s seed %llu failed: %s\n", shapes::kind_name(it.kind).c_str(),
-                     static_cast<unsigned long long>(it.seed), e.what());
-      }
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int j = 0; j < jobs; ++j) threads.emplace_back(work);
-  for (auto& t : threads) t.join();
-}
-
-// Cache: per item "kind seed size\n" + blob bytes.
-void load_cache(const std::string& path, std::vector<Item>& items) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return;
-  std::map<std::pair<int, std::uint64_t>, std::vector<std::uint8_t>> blobs;
-  int kind;
-  unsigned long long seed;
-  std::size_t size;
-  while (in >> kind >> seed >> size) {
-    in.get();
-    std::vector<std::uint8_t> b(size);
-    in.read(reinterpret_cast<char*>(b.data()), static_cast<std::streamsize>(size));
-    if (!in) break;
-    blobs[{kind, seed}] = std::move(b);
-  }
-  for (auto& it : items) {
-    auto f = blobs.find({static_cast<int>(it.kind), it.seed});
-    if (f == blobs.end()) continue;
-    try {
-      it.sig = deserialize(f->second);
-      it.blob = f->second;
-      it.ok = true;
-    } catch (const std::exception&) {
-    }
-  }
-}
-
-void save_cache(const std::string& path, const std::vector<Item>& a, const std::vector<Item>& b) {
-  std::ofstream out(path, std::ios::binary);
-  for (auto* v : {&a, &b})
-    for (auto& it : *v)
-      if (it.ok) {
-        out << static_cast<int>(it.kind) << " " << it.seed << " " << it.blob.size() << "\n";
-        out.write(reinterpret_cast<const char*>(it.blob.data()), static_cast<std::streamsize>(it.blob.size()));
-      }
-}
-
-int grade(Kind q, Kind t) {
-  if (q == t) return kHighlyRelevant;
-  auto shares = [](Kind a, Kind b) {
-    return (a == Kind::hand && b == Kind::humanoid) || (a == Kind::humanoid && b == Kind::hand) ||
-           (a == Kind::humanoid && b == Kind::quadruped) || (a == Kind::quadruped && b == Kind::humanoid) ||
-           (a == Kind::centaur && (b == Kind::humanoid || b == Kind::quadruped));
-  };
-  return shares(q, t) ? kMarginallyRelevant : kNotRelevant;
-}
+using bench::RetrievalItem;
+using bench::make_items;
+using bench::partial_grade;
 
 // Variant rankings used for the diagnosis.
 using Scorer = std::function<double(const ShapeSignature&, const ShapeSignature&)>;
@@ -178,7 +88,7 @@ double thread_cpu() {
 
 // Where the signature time goes: one shape per kind, stage by stage, in CPU
 // seconds of this thread (the Morse stages as reported by MorseTimings).
-void profile(const std::vector<Kind>& kinds) {
+void profile(const std::vector<Kind>& kinds, const SignatureParams& sp) {
   std::printf("%-10s %7s %8s %8s %8s %8s %8s %8s %8s %8s\n", "kind", "verts", "generate", "m.diam", "m.extr",
               "m.init", "m.flood", "m.total", "reeb", "sig+d2");
   for (Kind k : kinds) {
@@ -198,7 +108,7 @@ void profile(const std::vector<Kind>& kinds) {
     auto graph = reebgraph::compute_reeb_graph(shape.mesh, rp);
     double reeb_s = thread_cpu() - t0;
     t0 = thread_cpu();
-    auto sig = signature_from_graph(shape.mesh, graph);
+    auto sig = signature_from_graph(shape.mesh, graph, sp);
     sig.d2 = compute_d2(shape.mesh);
     double sig_s = thread_cpu() - t0;
     const auto& t = mr.timings;
@@ -215,6 +125,7 @@ int main(int argc, char** argv) {
   std::string cache, json_out;
   bool profile_only = false;
   std::string dump;  // kind whose charts are printed (diagnosis)
+  SignatureParams sig_params;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -228,8 +139,15 @@ int main(int argc, char** argv) {
     else if (a == "--json") json_out = value();
     else if (a == "--profile") profile_only = true;
     else if (a == "--dump") dump = value();
+    else if (a == "--area") {
+      const std::string v = value();
+      if (v == "exact") sig_params.area = ChartArea::exact;
+      else if (v == "piece_bins") sig_params.area = ChartArea::piece_bins;
+      else if (v == "face_bins") sig_params.area = ChartArea::face_bins;
+      else throw std::runtime_error("--area: exact, piece_bins or face_bins");
+    }
     else {
-      std::fprintf(stderr, "usage: %s [--per-kind N] [--queries Q] [--jobs J] [--cache FILE] [--json FILE] [--profile]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--per-kind N] [--queries Q] [--jobs J] [--cache FILE] [--json FILE] [--area exact|piece_bins|face_bins] [--profile]\n", argv[0]);
       return 2;
     }
   }
@@ -238,22 +156,22 @@ int main(int argc, char** argv) {
   if (profile_only) {
     auto k = kinds;
     k.push_back(Kind::centaur);
-    profile(k);
+    profile(k, sig_params);
     return 0;
   }
   auto coll = make_items(kinds, per_kind, 1000);
   auto qs = make_items(query_kinds, queries_per_kind, 900000);
   if (!cache.empty()) {
-    load_cache(cache, coll);
-    load_cache(cache, qs);
+    bench::load_cache(cache, sig_params, coll);
+    bench::load_cache(cache, sig_params, qs);
   }
   std::size_t cached = 0;
   for (auto& it : coll) cached += it.ok;
   auto t0 = Clock::now();
-  compute(coll, jobs);
+  bench::compute_items(coll, jobs, sig_params);
   double coll_seconds = seconds_since(t0);
-  compute(qs, jobs);
-  if (!cache.empty()) save_cache(cache, coll, qs);
+  bench::compute_items(qs, jobs, sig_params);
+  if (!cache.empty()) bench::save_cache(cache, sig_params, {&coll, &qs});
   json report;
   std::size_t computed = 0;
   double sig_seconds = 0;
@@ -373,18 +291,14 @@ int main(int argc, char** argv) {
     if (!q.ok) continue;
     std::string qk = shapes::kind_name(q.kind);
     for (auto& [name, scorer] : methods) {
-      auto t1 = Clock::now();
-      std::vector<std::pair<double, std::size_t>> scored(sigs.size());
-      for (std::size_t i = 0; i < sigs.size(); ++i) scored[i] = {scorer(q.sig, sigs[i]), i};
-      std::stable_sort(scored.begin(), scored.end(), [](auto& l, auto& r) { return l.first > r.first; });
-      if (name == "reeb") times.push_back(seconds_since(t1));
-      std::vector<int> grades;
-      for (auto& [s, i] : scored) grades.push_back(grade(q.kind, sig_kind[i]));
-      auto c = ndcg(grades);
-      curves[name][qk].push_back(c);
-      curves[name]["all"].push_back(c);
-      for (std::size_t r = 0; r < std::min<std::size_t>(10, scored.size()); ++r)
-        top10[name][qk][shapes::kind_name(sig_kind[scored[r].second])]++;
+      const auto r = bench::graded_ranking(
+          sigs.size(), [&, &scorer = scorer](std::size_t i) { return scorer(q.sig, sigs[i]); },
+          [&](std::size_t i) { return partial_grade(q.kind, sig_kind[i]); });
+      if (name == "reeb") times.push_back(r.seconds);
+      curves[name][qk].push_back(r.ndcg);
+      curves[name]["all"].push_back(r.ndcg);
+      for (std::size_t k = 0; k < std::min<std::size_t>(10, r.order.size()); ++k)
+        top10[name][qk][shapes::kind_name(sig_kind[r.order[k]])]++;
     }
   }
   auto mean = [](const std::vector<double>& v) {

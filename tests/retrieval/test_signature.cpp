@@ -125,6 +125,32 @@ TEST_CASE("stretching signature of a sphere matches eq. 7.1 analytically", "[ret
   const auto charts = reebgraph::compute_reeb_charts(m, fvals, g);
   auto sig2 = signature_from_graph(m, g, charts, params);
   for (int k = 0; k < 16; ++k) CHECK(sig2.charts[0].stretch[static_cast<std::size_t>(k)] == st[static_cast<std::size_t>(k)]);
+  // The binned measures of A(ρ) (pieces / whole faces counted in the bin of
+  // their mean ρ) approach the same curve; they differ from the exact one by
+  // the area of the faces a level crosses, so they are not identical to it.
+  for (ChartArea mode : {ChartArea::piece_bins, ChartArea::face_bins}) {
+    SignatureParams bp = params;
+    bp.area = mode;
+    auto sb = signature_from_graph(m, g, charts, bp);
+    REQUIRE(sb.charts.size() == 1);
+    CHECK(sb.charts[0].area == Approx(sig.charts[0].area).epsilon(1e-9));
+    double diff = 0;
+    for (int k = 3; k < 16; ++k) {
+      double rho = (k + 1) / 16.0;
+      double expected = 2 * (1 - std::cos(M_PI * rho)) / (M_PI * M_PI * rho * rho);
+      CHECK(sb.charts[0].stretch[static_cast<std::size_t>(k)] == Approx(expected).epsilon(0.05));
+      diff += std::abs(sb.charts[0].stretch[static_cast<std::size_t>(k)] - st[static_cast<std::size_t>(k)]);
+    }
+    CHECK(diff > 0);
+  }
+  {  // whole faces need the Reeb graph's face labels
+    reebgraph::ReebParams rp;
+    rp.charts = false;
+    auto bare_graph = reebgraph::compute_reeb_graph(m, fvals, rp);
+    SignatureParams bp = params;
+    bp.area = ChartArea::face_bins;
+    CHECK_THROWS_AS(signature_from_graph(m, bare_graph, charts, bp), InvalidInputError);
+  }
 
   // Scale invariance: the same sphere scaled by 3 has the same signature.
   for (auto v : m.vertices()) m.point(v) *= 3.0;

@@ -230,9 +230,31 @@ ShapeSignature signature_from_graph(Mesh& mesh, const reebgraph::ReebGraph& grap
   // |f_I - f_ref| <= ρ_k Δf_I (f_I linear on each piece; ρ clamped to 1).
   // cum[C*K + k] accumulates pieces partly inside; full[] the first k from
   // which a piece is wholly inside (prefix-summed below).
+  // The binned modes put every piece / face wholly into full[] at the bin of its mean ρ.
   std::vector<double> hist(na * static_cast<std::size_t>(K), 0.0), full(na * static_cast<std::size_t>(K) + 1, 0.0);
+  auto bin_of = [K](double rho) { return static_cast<std::size_t>(std::clamp(static_cast<int>(std::ceil(rho * K)), 1, K) - 1); };
+  if (params.area == ChartArea::face_bins) {
+    if (graph.face_chart.size() != nf)
+      throw InvalidInputError("signature: whole-face charts need a Reeb graph computed with charts");
+    for (std::size_t f = 0; f < nf; ++f) {
+      const int ci = graph.face_chart[f];
+      auto [a, b, c] = tri[f];
+      if (ci < 0 || a < 0 || b < 0 || c < 0) continue;
+      const Vec3 &pa = pos[static_cast<std::size_t>(a)], &pb = pos[static_cast<std::size_t>(b)],
+                 &pc = pos[static_cast<std::size_t>(c)];
+      const double area = 0.5 * ((pb - pa) % (pc - pa)).norm();
+      if (!(area > 0) || !std::isfinite(area)) continue;
+      auto C = static_cast<std::size_t>(ci);
+      sig.charts[C].area += area;
+      sig.charts[C].faces += 1;
+      if (!(delta[C] > 0)) continue;
+      double rho = 0;
+      for (int v : tri[f]) rho += std::min(1.0, std::abs(fI[static_cast<std::size_t>(v)] - f_ref[C]) / delta[C]);
+      full[C * static_cast<std::size_t>(K) + bin_of(rho / 3)] += area;
+    }
+  }
   const std::vector<double> f_morse = morse_f_of(mesh);
-  for (std::size_t f = 0; f < nf; ++f) {
+  for (std::size_t f = 0; f < nf && params.area != ChartArea::face_bins; ++f) {
     const int np = rc.pieces(static_cast<int>(f));
     for (int j = 0; j < np; ++j) {
       const std::size_t piece = static_cast<std::size_t>(rc.face_offset[f] + j);
@@ -255,6 +277,12 @@ ShapeSignature signature_from_graph(Mesh& mesh, const reebgraph::ReebGraph& grap
       }
       double gmin = *std::min_element(g, g + poly.size), gmax = *std::max_element(g, g + poly.size);
       dmin = (gmin <= f_ref[C] && f_ref[C] <= gmax) ? 0.0 : std::min(std::abs(gmin - f_ref[C]), std::abs(gmax - f_ref[C]));
+      if (params.area == ChartArea::piece_bins) {
+        double rho = 0;
+        for (int i = 0; i < poly.size; ++i) rho += std::min(1.0, std::abs(g[i] - f_ref[C]) / delta[C]);
+        full[C * static_cast<std::size_t>(K) + bin_of(rho / poly.size)] += area;
+        continue;
+      }
       // First k (0-based, ρ = (k+1)/K) with the piece wholly inside; the last sample takes everything.
       // In double before the cast: a sliver chart (tiny Δf_I) makes the ratio exceed int.
       const double kd = std::ceil(dmax / delta[C] * K) - 1;
@@ -339,7 +367,7 @@ ShapeSignature compute_signature(Mesh& mesh, const SignatureParams& params) {
   mp.progress = params.progress;
   auto morse_result = morse::compute_morse_function(mesh, mp);
   reebgraph::ReebParams rp;
-  rp.charts = false;  // the signature uses the exact charts, not the whole-face labels
+  rp.charts = params.area == ChartArea::face_bins;  // whole-face labels only for that mode
   rp.progress = params.progress;
   auto graph = reebgraph::compute_reeb_graph(mesh, rp);
   reebgraph::ChartParams cp;

@@ -54,9 +54,17 @@ struct ShapeSignature {
   int vertices = 0, faces = 0, components = 0, loops = 0, features = 0;
 };
 
+/// How A(ρ) (the chart area where ρ <= ρ_k, eq. 7.1-7.2) is measured.
+enum class ChartArea {
+  exact,        ///< exact charts, every piece clipped to the ρ slab (exact A(ρ))
+  piece_bins,   ///< exact charts, every piece counted whole in the bin of its mean corner ρ
+  face_bins,    ///< whole faces of ReebGraph::face_chart (graph computed with charts), bin of the mean vertex ρ
+};
+
 /// Parameters of compute_signature().
 struct SignatureParams {
   int samples = 16;            ///< ρ values per stretching signature (ρ_k = k / samples)
+  ChartArea area = ChartArea::exact;  ///< A(ρ) measure (ablation in docs/retrieval.md; the index stores `exact`)
   bool d2 = true;              ///< also compute the D2 histogram (default D2Params)
   ProgressCallback progress;   ///< stages of the morse / reeb graph computations
 };
