@@ -77,7 +77,8 @@ struct SignatureParams {
 /// Charts are the exact Reeb charts (reebgraph::compute_reeb_charts, computed
 /// here from attr::morse_f): chart areas are exact, and A(ρ) is the exact area
 /// of the chart where ρ <= ρ_k (f_I linear on every piece; each piece clipped
-/// to the ρ slab); ChartSignature::faces counts the chart's pieces.
+/// to the ρ slab; params.area selects the binned variants instead);
+/// ChartSignature::faces counts the chart's pieces (whole faces for face_bins).
 /// O(V + F + K + pieces · samples + sum of pattern sizes), K = contour size of the refinement.
 ShapeSignature signature_from_graph(Mesh& mesh, const reebgraph::ReebGraph& graph, const SignatureParams& params = {});
 
