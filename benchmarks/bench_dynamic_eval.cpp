@@ -1,7 +1,8 @@
 // bench_dynamic_eval: motion segmentation (thesis §8.3) against ground truth (issue 9).
 //
 //   bench_dynamic_eval [--poses N] [--frames F] [--kinds hand,humanoid,quadruped] [--resolution R]
-//                      [--min-relative X] [--merge-ratio M] [--delta D] [--cutoff C] [--data DIR] [--skip-generated]
+//                      [--min-relative X] [--merge-ratio M] [--delta D] [--cutoff C] [--band B] [--end-drop E]
+//                      [--barycenter] [--no-fit] [--data DIR] [--skip-generated]
 //                      [--skip-cylinder] [--skip-speed] [--repeats K] [--verbose] [--json out.json]
 //
 // Item 1 (generated animations, reeb::shapes::generate_animation: rest pose ->
@@ -167,8 +168,10 @@ struct Tally {
 json run_generated(const Options& o) {
   std::printf("## Item 1: generated animations (%d random poses per kind, %d frames, rest -> pose)\n\n", o.poses,
               o.frames);
-  std::printf("parameters: f_tau %.3g, Delta %.3g, min_relative %.3g, merge_ratio %.3g, epsilon %.3g\n\n",
-              o.motion.cutoff, o.motion.delta, o.motion.min_relative, o.motion.merge_ratio, o.motion.epsilon);
+  std::printf("parameters: f_tau %.3g, Delta %.3g, min_relative %.3g, merge_ratio %.3g, epsilon %.3g, position %s%s, "
+              "band %.3g, end_drop %.3g\n\n",
+              o.motion.cutoff, o.motion.delta, o.motion.min_relative, o.motion.merge_ratio, o.motion.epsilon,
+              o.motion.weighted_position ? "weighted" : "barycenter", o.motion.joint_fit ? " + joint fit" : "", o.motion.band, o.motion.end_drop);
   json out = json::object();
   std::printf("| kind | triangles | joints > 15 deg | matched | reachable: matched | mean error / diag | max | mean |dy| / height | max | elastic nodes | unmatched elastic | analysis s |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -258,7 +261,9 @@ json run_generated(const Options& o) {
           for (int j = 0; j < nj; ++j)
             if ((jp[j] - n.position).norm() < dn) dn = (jp[j] - n.position).norm(), nearest = j;
           s << "    elastic node " << n.id << " g " << n.measure << " nearest " << truth0.joints[nearest].name
-            << " (bend " << bend[nearest] << ") at " << dn / box.diagonal() << " diag\n";
+            << " (bend " << bend[nearest] << ") at " << dn / box.diagonal() << " diag"
+            << (n.arc_end ? " [arc end]" : "") << ", its contour barycenter at "
+            << (jp[nearest] - n.contour_barycenter).norm() / box.diagonal() << " diag\n";
         }
         detail.push_back(s.str());
       }
@@ -577,6 +582,10 @@ int main(int argc, char** argv) {
     else if (a == "--delta") o.motion.delta = std::stod(next());
     else if (a == "--cutoff") o.motion.cutoff = std::stod(next());
     else if (a == "--epsilon") o.motion.epsilon = std::stod(next());
+    else if (a == "--band") o.motion.band = std::stod(next());
+    else if (a == "--end-drop") o.motion.end_drop = std::stod(next());
+    else if (a == "--barycenter") o.motion.weighted_position = false;
+    else if (a == "--no-fit") o.motion.joint_fit = false;
     else if (a == "--skip-generated") o.generated = false;
     else if (a == "--skip-cylinder") o.cylinder = false;
     else if (a == "--skip-speed") o.speed = false;

@@ -32,6 +32,7 @@ struct Options {
   std::vector<double> view, up;
   int size = 800;
   bool times = false;
+  bool barycenter = false;
 };
 
 json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, const Options& o) {
@@ -42,6 +43,9 @@ json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, con
   j["capped_loops"] = anim.cap.loops_capped;
   j["parameters"] = {{"cutoff", o.motion.cutoff}, {"delta", o.motion.delta}, {"min_relative", o.motion.min_relative},
                      {"merge_ratio", o.motion.merge_ratio},
+                     {"position", o.motion.weighted_position ? "weighted" : "barycenter"},
+                     {"band", o.motion.band},
+                     {"end_drop", o.motion.end_drop},
                      {"epsilon", o.motion.epsilon}};
   j["L_d"] = {{"min", m.deviation_min}, {"max", m.deviation_max}};
   j["counts"] = {{"critical", m.count(dy::NodeType::critical)},
@@ -53,7 +57,9 @@ json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, con
     json x = {{"id", n.id}, {"type", dy::node_type_name(n.type)}, {"position", reebtool::to_json(n.position)},
               {"f_initial", n.f_initial}, {"component", n.component}};
     if (n.type == dy::NodeType::critical) x["critical"] = n.critical;
-    else x["measure"] = n.measure, x["arc"] = n.arc;
+    else
+      x["measure"] = n.measure, x["arc"] = n.arc, x["arc_end"] = n.arc_end,
+      x["contour_barycenter"] = reebtool::to_json(n.contour_barycenter);
     nodes.push_back(x);
   }
   j["nodes"] = nodes;
@@ -169,6 +175,12 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
   sub.add_option("--merge-ratio", o->motion.merge_ratio,
                  "Merge consecutive maxima of one arc into one elastic contour when the measure between them stays "
                  "above this fraction of the smaller (0 = every maximum)")->capture_default_str();
+  sub.add_option("--band", o->motion.band, "f_I half-width of the band whose L_d centroid places an elastic node")
+      ->capture_default_str();
+  sub.add_option("--end-drop", o->motion.end_drop,
+                 "Saddle-end maxima of the measure count when it falls to this fraction within delta (0 = off)")
+      ->capture_default_str();
+  sub.add_flag("--barycenter", o->barycenter, "Elastic nodes at their contour's barycenter (thesis) instead of the L_d centroid");
   sub.add_option("--epsilon", o->motion.epsilon, "Feature-vertex radius of the Morse function (eq. 5.5)")->capture_default_str();
   sub.add_option("--view", o->view, "PNG: direction from the object towards the camera (x y z)")->expected(3);
   sub.add_option("--up", o->up, "PNG: world direction shown upwards (x y z)")->expected(3);
@@ -193,6 +205,7 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
     o->motion.progress = reebtool::make_progress();
     dy::MotionSegmentation m;
     try {
+      o->motion.weighted_position = !o->barycenter;
       m = dy::analyze_motion(anim, o->motion);
     } catch (const reeb::Error& e) {
       throw reeb::ComputationError(what + ": " + e.what());

@@ -6,9 +6,12 @@
 #include <numeric>
 #include <string>
 
+#include <Eigen/Dense>
+
 #include "reeb/mesh/attributes.h"
 #include "reeb/mesh/errors.h"
 #include "reeb/morse/morse.h"
+#include "reeb/reebgraph/reeb_charts.h"
 
 namespace reeb::dynamic {
 
@@ -71,6 +74,7 @@ std::vector<double> edge_length_deviation(const Mesh& mesh, const std::vector<st
 
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -154,6 +158,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       node.component = n.component;
       node.f_initial = fi[n.vertex];
       node.position = graph.contour_barycenter[n.vertex];
+      node.contour_barycenter = node.position;
       node.critical = n.type == reebgraph::NodeType::minimum   ? "minimum"
                       : n.type == reebgraph::NodeType::maximum ? "maximum"
                                                                : "saddle";
@@ -190,13 +195,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       run = std::max(run, fi[v]);
       mono[ai][i] = run;
     }
-    const double lo = *std::min_element(pos.begin(), pos.end()), hi = *std::max_element(pos.begin(), pos.end());
-    auto samples = static_cast<std::size_t>(std::lround((hi - lo) * params.samples_per_unit));
-    samples = std::clamp<std::size_t>(samples, 1, m);
-    std::size_t pow2 = 1;  // few distinct FFTW plans
-    while (pow2 < samples) pow2 <<= 1;
-    samples = samples >= 3 ? pow2 : samples;
-    sig.g = skeleton::resample_uniform(pos, val, samples);
+    sig.g = skeleton::resample_arc(pos, val, params.samples_per_unit);
     sig.g_hat = filter.apply(sig.g, params.cutoff);
     if (static_cast<int>(m) >= params.min_arc_vertices)
       for (double x : sig.g_hat.values)
@@ -209,14 +208,128 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
   const double floor = 1e-20 * mean_edge * mean_edge;
   const double thr = std::max(params.min_relative * gmax, floor);
 
-  // Elastic maxima: interior maxima of g_hat above thr are the negative minima of thr - g_hat.
+  // Flat first-frame data for the weighted node positions: CSR adjacency, positions, vertex areas.
+  const std::vector<Vec3>& p0 = anim.frames.front();
+  std::vector<int> adj_off, adj;
+  std::vector<double> varea;
+  if (params.weighted_position || params.joint_fit) {
+    adj_off.assign(nv + 1, 0);
+    for (auto e : mesh.edges()) ++adj_off[e.v0().idx() + 1], ++adj_off[e.v1().idx() + 1];
+    for (std::size_t v = 0; v < nv; ++v) adj_off[v + 1] += adj_off[v];
+    adj.resize(adj_off[nv]);
+    std::vector<int> fill(adj_off.begin(), adj_off.end() - 1);
+    for (auto e : mesh.edges()) {
+      const int x = e.v0().idx(), y = e.v1().idx();
+      adj[fill[x]++] = y;
+      adj[fill[y]++] = x;
+    }
+    varea.assign(nv, 0.0);
+    for (auto fh : mesh.faces()) {
+      int c[3], k = 0;
+      for (auto v : mesh.fv_range(fh)) c[k++] = v.idx();
+      const double ar = cross(p0[c[1]] - p0[c[0]], p0[c[2]] - p0[c[0]]).norm() / 6.0;
+      for (int i : c) varea[i] += ar;
+    }
+  }
+  const bool need_band = params.weighted_position || params.joint_fit;
+  std::vector<int> seen(need_band ? nv : 0, -1);
+  std::vector<int> queue, side[2];
+  int stamp = 0;
+  const std::size_t n_frames = anim.frames.size();
+  // Rigid motion (frame 0 -> frame t) of the vertex set `vs`, least squares (Kabsch).
+  auto rigid_fit = [&](const std::vector<int>& vs, std::size_t t, Eigen::Matrix3d& rot, Eigen::Vector3d& tr) {
+    const std::vector<Vec3>& pt = anim.frames[t];
+    Eigen::Vector3d c0 = Eigen::Vector3d::Zero(), ct = Eigen::Vector3d::Zero();
+    for (int u : vs) c0 += Eigen::Vector3d(p0[u][0], p0[u][1], p0[u][2]), ct += Eigen::Vector3d(pt[u][0], pt[u][1], pt[u][2]);
+    c0 /= static_cast<double>(vs.size());
+    ct /= static_cast<double>(vs.size());
+    Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+    for (int u : vs)
+      h += (Eigen::Vector3d(p0[u][0], p0[u][1], p0[u][2]) - c0) * (Eigen::Vector3d(pt[u][0], pt[u][1], pt[u][2]) - ct).transpose();
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+    d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
+    rot = svd.matrixV() * d * svd.matrixU().transpose();
+    tr = ct - rot * c0;
+  };
+  // Position of the elastic node of v's contour, f_I band [flo, fhi] (the elastic band), grown over the
+  // surface from the contour through vertices within `radius` of the contour barycenter:
+  // - weighted_position: the L_d * area centroid of the band (the barycenter when that mass is 0);
+  // - joint_fit: the point that both sides of the band (f_I within `band` below flo / above fhi) carry
+  //   along in every frame, i.e. argmin_p sum_t |(R_t^A - R_t^B) p + t_t^A - t_t^B|^2 + lambda |p - prior|^2
+  //   with the rigid fits of each side and the centroid above as prior (a hinge's axis is not determined:
+  //   the point of the axis nearest the prior).
+  auto place_node = [&](int v, double flo, double fhi, double radius) -> Vec3 {
+    const Vec3 c0 = graph.contour_barycenter[v];
+    const reebgraph::Contour c = reebgraph::extract_contour(mesh, f, VertexHandle(v));
+    ++stamp;
+    queue.clear();
+    side[0].clear();
+    side[1].clear();
+    for (int u : c.vertices)
+      if (seen[u] != stamp) seen[u] = stamp, queue.push_back(u);
+    if (queue.empty()) queue.push_back(v), seen[v] = stamp;
+    const double glo = params.joint_fit ? flo - params.band : flo, ghi = params.joint_fit ? fhi + params.band : fhi;
+    Vec3 acc(0, 0, 0);
+    double mass = 0;
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      const int u = queue[q];
+      if (fi[u] < flo) side[0].push_back(u);
+      else if (fi[u] > fhi) side[1].push_back(u);
+      else {
+        const double w = res.deviation[u] * varea[u];
+        acc += p0[u] * w;
+        mass += w;
+      }
+      for (int k = adj_off[u]; k < adj_off[u + 1]; ++k) {
+        const int x = adj[k];
+        if (seen[x] == stamp || fi[x] < glo || fi[x] > ghi || (p0[x] - c0).norm() > radius) continue;
+        seen[x] = stamp;
+        queue.push_back(x);
+      }
+    }
+    const Vec3 prior = params.weighted_position && mass > 0 ? Vec3(acc / mass) : c0;
+    if (!params.joint_fit || side[0].size() < 4 || side[1].size() < 4) return prior;
+    Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d ra, rb;
+    Eigen::Vector3d ta, tb;
+    for (std::size_t t = 1; t < n_frames; ++t) {
+      rigid_fit(side[0], t, ra, ta);
+      rigid_fit(side[1], t, rb, tb);
+      const Eigen::Matrix3d m3 = ra - rb;
+      ata += m3.transpose() * m3;
+      atb += m3.transpose() * (tb - ta);
+    }
+    const double lambda = 1e-3 * std::max(ata.trace(), 1e-300);
+    const Eigen::Vector3d pr(prior[0], prior[1], prior[2]);
+    const Eigen::Vector3d x = (ata + lambda * Eigen::Matrix3d::Identity()).ldlt().solve(atb + lambda * pr);
+    if (!x.allFinite() || (Vec3(x[0], x[1], x[2]) - c0).norm() > radius) return prior;
+    return Vec3(x[0], x[1], x[2]);
+  };
+  auto is_saddle = [&](int node) {
+    return gnodes[node].type == reebgraph::NodeType::split_saddle || gnodes[node].type == reebgraph::NodeType::merge_saddle;
+  };
+
+  // Elastic maxima: interior maxima of g_hat above thr are the negative minima of thr - g_hat;
+  // with end_drop > 0, also maxima at a saddle end of the arc.
+  struct Candidate {
+    int idx;          // arc vertex index of the elastic contour
+    std::size_t k;    // grid index of the measure
+    double flo, fhi;  // f_I band of the weighted position
+    bool end;
+    int crit;         // end: the saddle's critical node
+  };
   std::vector<std::vector<int>> cuts(n_arcs);  // arc vertex indices of the elastic contours, increasing
+  std::vector<Candidate> cand;
+  std::vector<std::pair<int, int>> end_nodes;  // (critical node, elastic node) of the arc-end elastic nodes
   for (int ai = 0; ai < n_arcs; ++ai) {
     report_progress(params.progress, "elastic contours", 0.5 + 0.5 * ai / std::max(1, n_arcs));
     const auto& a = arcs[ai];
     ElasticSignal& sig = res.signals[ai];
     const std::size_t m = a.vertices.size();
     if (gmax <= floor || static_cast<int>(m) < params.min_arc_vertices || sig.g_hat.values.size() < 3) continue;
+    const std::vector<double>& gh = sig.g_hat.values;
     skeleton::UniformSignal inv = sig.g_hat;
     for (double& x : inv.values) x = std::isfinite(x) ? thr - x : 0.0;
     // Consecutive maxima with no deep dip between them bound one elastic band: merged at their midpoint.
@@ -224,35 +337,85 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     std::vector<std::pair<std::size_t, std::size_t>> groups;  // first and last peak of each band
     for (std::size_t k : peaks) {
       if (!groups.empty() && params.merge_ratio > 0) {
-        const std::size_t a = groups.back().second;
+        const std::size_t g0 = groups.back().second;
         double dip = INFINITY;
-        for (std::size_t i = a; i <= k; ++i) dip = std::min(dip, sig.g_hat.values[i]);
-        if (dip >= params.merge_ratio * std::min(sig.g_hat.values[a], sig.g_hat.values[k])) {
+        for (std::size_t i = g0; i <= k; ++i) dip = std::min(dip, gh[i]);
+        if (dip >= params.merge_ratio * std::min(gh[g0], gh[k])) {
           groups.back().second = k;
           continue;
         }
       }
       groups.push_back({k, k});
     }
+    cand.clear();
+    auto index_at = [&](double x) {
+      auto idx = static_cast<std::size_t>(std::lower_bound(mono[ai].begin(), mono[ai].end(), x) - mono[ai].begin());
+      return static_cast<int>(std::min(idx, m - 1));
+    };
     for (const auto& [k0, k1] : groups) {
-      const double x = 0.5 * (sig.g_hat.position(k0) + sig.g_hat.position(k1));
+      const double x0 = sig.g_hat.position(k0), x1 = sig.g_hat.position(k1);
       std::size_t k = k0;
       for (std::size_t i = k0; i <= k1; ++i)
-        if (sig.g_hat.values[i] > sig.g_hat.values[k]) k = i;
-      auto idx = static_cast<std::size_t>(std::lower_bound(mono[ai].begin(), mono[ai].end(), x) - mono[ai].begin());
-      idx = std::min(idx, m - 1);
-      if (idx == 0 || (!cuts[ai].empty() && static_cast<int>(idx) <= cuts[ai].back())) continue;
-      cuts[ai].push_back(static_cast<int>(idx));
-      sig.maxima.push_back(k);
+        if (gh[i] > gh[k]) k = i;
+      cand.push_back({index_at(0.5 * (x0 + x1)), k, x0 - params.band, x1 + params.band, false, -1});
+    }
+    // Saddle ends: the end sample is the largest within delta, above thr, and falls by end_drop within delta.
+    if (params.end_drop > 0 && sig.g_hat.step > 0) {
+      const std::size_t n = gh.size();
+      const std::size_t w = std::min(n - 1, static_cast<std::size_t>(std::lround(params.delta / sig.g_hat.step)));
+      for (int end = 0; end < 2; ++end) {
+        const int node = end == 0 ? a.from : a.to;
+        if (!is_saddle(node) || w < 1) continue;
+        const std::size_t ke = end == 0 ? 0 : n - 1, kf = end == 0 ? w : n - 1 - w;
+        if (!std::isfinite(gh[ke]) || gh[ke] < thr || !(gh[kf] <= params.end_drop * gh[ke])) continue;
+        bool top = true, near_peak = false;
+        for (std::size_t i = std::min(ke, kf); i <= std::max(ke, kf); ++i) top = top && !(gh[i] > gh[ke]);
+        for (const auto& [k0, k1] : groups)
+          near_peak = near_peak || std::abs(sig.g_hat.position(end == 0 ? k0 : k1) - sig.g_hat.position(ke)) < params.delta;
+        if (!top || near_peak) continue;
+        const double fe = fi[gnodes[node].vertex];
+        cand.push_back({end == 0 ? 1 : static_cast<int>(m) - 1, ke, fe - params.band, fe + params.band, true, node_of[node]});
+      }
+    }
+    std::sort(cand.begin(), cand.end(), [](const Candidate& x, const Candidate& y) { return x.idx < y.idx; });
+    for (const Candidate& c : cand) {
+      if (c.idx <= 0 || (!cuts[ai].empty() && c.idx <= cuts[ai].back())) continue;
       Node node;
+      node.vertex = a.vertices[c.idx];
+      node.contour_barycenter = graph.contour_barycenter[node.vertex];
+      node.position = node.contour_barycenter;
+      if (need_band) {
+        const double radius = 3.0 * graph.contour_perimeter[node.vertex] / (2.0 * kPi);
+        node.position = place_node(node.vertex, c.flo, c.fhi, radius);
+      }
+      if (c.end) {
+        // One arc-end node per joint: arcs meeting at a saddle whose arc-end nodes fall within the
+        // smaller contour radius of each other are one joint (kept: the larger measure).
+        const int crit = c.crit;
+        const double r = graph.contour_perimeter[node.vertex] / (2.0 * kPi);
+        bool dup = false;
+        for (auto& [cn, en] : end_nodes) {
+          if (cn != crit) continue;
+          Node& o = res.nodes[en];
+          const double ro = graph.contour_perimeter[o.vertex] / (2.0 * kPi);
+          if ((o.position - node.position).norm() < std::min(r, ro)) {
+            if (gh[c.k] > o.measure) o.position = node.position, o.measure = gh[c.k];
+            dup = true;
+            break;
+          }
+        }
+        if (dup) continue;
+        end_nodes.push_back({crit, static_cast<int>(res.nodes.size())});
+      }
+      cuts[ai].push_back(c.idx);
+      sig.maxima.push_back(c.k);
       node.id = static_cast<int>(res.nodes.size());
       node.type = NodeType::elastic;
-      node.vertex = a.vertices[idx];
       node.arc = ai;
+      node.arc_end = c.end;
       node.component = gnodes[a.from].component;
       node.f_initial = fi[node.vertex];
-      node.measure = sig.g_hat.values[k];
-      node.position = graph.contour_barycenter[node.vertex];
+      node.measure = gh[c.k];
       node.critical = "elastic";
       res.nodes.push_back(node);
     }
@@ -306,12 +469,20 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     const int ra = find(fuf, a), rb = find(fuf, b);
     if (ra != rb) fuf[ra] = rb;
   }
+  reebgraph::ReebCharts charts;
+  if (params.exact_charts) charts = reebgraph::compute_reeb_charts(mesh, f, graph);
   // The arc piece of each face: its chart arc (the curve holding it just before its
   // middle vertex is swept) and that vertex's level against the arc's cuts.
   std::vector<int> face_piece(nf, -1);
   for (auto fh : mesh.faces()) {
     const int fid = fh.idx();
-    const int ai = fid < static_cast<int>(graph.face_chart.size()) ? graph.face_chart[fid] : -1;
+    int ai = fid < static_cast<int>(graph.face_chart.size()) ? graph.face_chart[fid] : -1;
+    if (!charts.face_offset.empty()) {  // exact charts: the chart of the face's largest piece
+      int best = charts.face_offset[fid];
+      for (int q = best + 1; q < charts.face_offset[fid + 1]; ++q)
+        if (charts.piece_area[q] > charts.piece_area[best]) best = q;
+      ai = charts.piece_chart[best];
+    }
     if (ai < 0 || ai >= n_arcs || piece_base[ai] < 0) continue;
     double fv[3];
     int k = 0;

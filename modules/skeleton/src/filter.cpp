@@ -63,6 +63,18 @@ UniformSignal resample_uniform(const std::vector<double>& positions, const std::
   return out;
 }
 
+UniformSignal resample_arc(const std::vector<double>& positions, const std::vector<double>& values,
+                           double samples_per_unit) {
+  if (!(samples_per_unit > 0)) throw InvalidInputError("resample_arc: samples_per_unit must be > 0");
+  if (positions.empty()) return resample_uniform(positions, values, 1);
+  const auto mm = std::minmax_element(positions.begin(), positions.end());
+  auto samples = static_cast<std::size_t>(std::lround((*mm.second - *mm.first) * samples_per_unit));
+  samples = std::clamp<std::size_t>(samples, 1, positions.size());
+  std::size_t pow2 = 1;
+  while (pow2 < samples) pow2 <<= 1;
+  return resample_uniform(positions, values, samples >= 3 ? pow2 : samples);
+}
+
 struct LowPassFilter::Plans {
   std::size_t n;
   double* in;

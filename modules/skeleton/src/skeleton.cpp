@@ -167,13 +167,7 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
     std::vector<std::size_t> cuts;  // arc vertex indices where a constriction joint starts a new segment
     if (m > 0) {
       double lo = *std::min_element(pos.begin(), pos.end()), hi = *std::max_element(pos.begin(), pos.end());
-      auto samples = static_cast<std::size_t>(std::lround((hi - lo) * params.samples_per_unit));
-      samples = std::clamp<std::size_t>(samples, 1, m);
-      // Round up to a power of two: few distinct FFTW plans (planning dominates on small arcs).
-      std::size_t pow2 = 1;
-      while (pow2 < samples) pow2 <<= 1;
-      samples = samples >= 3 ? pow2 : samples;
-      sig.g = resample_uniform(pos, val, samples);
+      sig.g = resample_arc(pos, val, params.samples_per_unit);
       sig.g_hat = filter.apply(sig.g, params.cutoff);
       if (params.min_depth > 0) sig.g_smooth = filter.apply_gaussian(sig.g, params.cutoff);
       if (static_cast<int>(m) >= params.min_arc_vertices && !sig.g_hat.values.empty()) {

@@ -41,6 +41,27 @@ struct MotionParams {
   /// midpoint (in f_I). 0 = every maximum is an elastic contour (thesis literal). Not in the thesis:
   /// linear blend skinning deforms most at both ends of the blend zone (docs/dynamic.md).
   double merge_ratio = 0.1;
+  /// Node position: false = barycenter of the elastic contour (thesis); true = centroid of L_d
+  /// (times vertex area) over the band of f_I within `band` of the elastic contour(s), grown over the
+  /// surface from the contour and kept within 3 contour radii of its barycenter (not in the thesis:
+  /// contours pass through mesh vertices only, and a joint deep inside the body is on no contour's
+  /// axis; see docs/dynamic.md).
+  bool weighted_position = true;
+  /// Node position refined by the motion itself: the point that the two sides of the elastic band
+  /// (f_I within `band` below / above it, same surface neighbourhood) both carry along in every frame,
+  /// from a rigid (Kabsch) fit of each side per frame, least squares over the frames (a hinge's axis:
+  /// the point nearest the position above). Not in the thesis (docs/dynamic.md); falls back to the
+  /// position above when a side has fewer than 4 vertices or the fit leaves the neighbourhood.
+  bool joint_fit = true;
+  double band = 0.05;             ///< f_I half-width of that band beyond the elastic contour(s)
+  /// Maxima of the filtered measure at the saddle end of an arc (where the arc's band is cut by the
+  /// topological boundary, so no interior maximum exists) are elastic contours too: the end value must be
+  /// at least the threshold, the largest within `delta` of the end, and at least 1 / end_drop times the
+  /// value `delta` away (not in the thesis: limb-body joints, docs/dynamic.md). 0 = off.
+  double end_drop = 0.5;
+  /// Face labels from the exact Reeb charts (reebgraph::compute_reeb_charts: a face takes the arc of
+  /// its largest piece) instead of the whole-face rule of ReebGraph::face_chart.
+  bool exact_charts = true;
   int min_arc_vertices = 8;       ///< arcs with fewer regular vertices get no elastic contour
   double samples_per_unit = 512;  ///< resampling density of the measure on the f_I grid
   ProgressCallback progress;      ///< optional progress report of every stage
@@ -59,12 +80,14 @@ const char* node_type_name(NodeType type);
 struct Node {
   int id = -1;
   NodeType type = NodeType::critical;
-  Vec3 position{0, 0, 0};   ///< contour barycenter in the first frame
+  Vec3 position{0, 0, 0};   ///< first frame: contour barycenter, or the L_d centroid (MotionParams::weighted_position)
   int vertex = -1;          ///< vertex of `Animation::mesh` whose contour defines the node
   int arc = -1;             ///< elastic: its Reeb arc; critical: -1
   int component = 0;        ///< mesh component
   double f_initial = 0;     ///< f_I at the node (position along the graph)
   double measure = 0;       ///< elastic: filtered length-weighted mean of L_d on the contour; critical: 0
+  bool arc_end = false;     ///< elastic: found at the saddle end of its arc (MotionParams::end_drop)
+  Vec3 contour_barycenter{0, 0, 0};  ///< barycenter of the node's contour (= position unless weighted)
   /// critical: "minimum", "maximum", "saddle" (an unfolded degenerate saddle is one node); elastic: "elastic".
   std::string critical;
 };

@@ -33,6 +33,16 @@ struct UniformSignal {
 UniformSignal resample_uniform(const std::vector<double>& positions, const std::vector<double>& values,
                                std::size_t samples);
 
+/// resample_uniform of an arc's contour measure at a density of `samples_per_unit`
+/// samples per unit of position: round((max - min position) * samples_per_unit)
+/// samples, clamped to [1, positions.size()], rounded up to a power of two when
+/// at least 3 (few distinct FFTW plans: planning dominates on small arcs). The
+/// grid used by the skeleton's constrictions and the motion module's elastic
+/// contours. O(n + samples). Throws as resample_uniform; InvalidInputError
+/// when samples_per_unit is not > 0.
+UniformSignal resample_arc(const std::vector<double>& positions, const std::vector<double>& values,
+                           double samples_per_unit);
+
 /// The ideal low-pass filter of thesis eq. 6.5-6.6: keeps the frequencies
 /// <= cutoff, in cycles per unit of position (f_I units, so the cut-off
 /// means the same on every arc whatever its length), removes the others.
