@@ -259,7 +259,9 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
   //   along in every frame, i.e. argmin_p sum_t |(R_t^A - R_t^B) p + t_t^A - t_t^B|^2 + lambda |p - prior|^2
   //   with the rigid fits of each side and the centroid above as prior (a hinge's axis is not determined:
   //   the point of the axis nearest the prior).
-  auto place_node = [&](int v, double flo, double fhi, double radius) -> Vec3 {
+  // Sides flagged in `own` (bit 0: below, bit 1: above) only take vertices of arc `ai` (so that a
+  // side does not run from one limb across the body into its neighbour).
+  auto place_node = [&](int v, double flo, double fhi, double radius, int ai, int own) -> Vec3 {
     const Vec3 c0 = graph.contour_barycenter[v];
     const reebgraph::Contour c = reebgraph::extract_contour(mesh, f, VertexHandle(v));
     ++stamp;
@@ -284,6 +286,8 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       for (int k = adj_off[u]; k < adj_off[u + 1]; ++k) {
         const int x = adj[k];
         if (seen[x] == stamp || fi[x] < glo || fi[x] > ghi || (p0[x] - c0).norm() > radius) continue;
+        if (((own & 1) && fi[x] < flo) || ((own & 2) && fi[x] > fhi))
+          if (graph.vertex_arc[x] != ai) continue;
         seen[x] = stamp;
         queue.push_back(x);
       }
@@ -378,34 +382,54 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       }
     }
     std::sort(cand.begin(), cand.end(), [](const Candidate& x, const Candidate& y) { return x.idx < y.idx; });
+    // Positions, then consecutive nodes of the arc that fit the same point (within the smaller contour
+    // radius: the two deformation peaks of one blend zone) become one node, cut midway between them.
+    struct Placed {
+      Candidate c;
+      Vec3 position;
+      double r;
+    };
+    std::vector<Placed> placed;
     for (const Candidate& c : cand) {
+      if (c.idx <= 0 || (!placed.empty() && c.idx <= placed.back().c.idx)) continue;
+      const int v = a.vertices[c.idx];
+      const double r = graph.contour_perimeter[v] / (2.0 * kPi);
+      Vec3 pos = graph.contour_barycenter[v];
+      if (need_band) pos = place_node(v, c.flo, c.fhi, 3.0 * r, ai, !c.end ? 3 : (c.idx == 1 ? 2 : 1));
+      if (params.joint_fit && !placed.empty() && !c.end && !placed.back().c.end &&
+          (placed.back().position - pos).norm() < std::min(r, placed.back().r)) {
+        Placed& q = placed.back();
+        q.position = 0.5 * (q.position + pos);
+        q.c.idx = (q.c.idx + c.idx) / 2;
+        if (gh[c.k] > gh[q.c.k]) q.c.k = c.k;
+        q.r = graph.contour_perimeter[a.vertices[q.c.idx]] / (2.0 * kPi);
+        continue;
+      }
+      placed.push_back({c, pos, r});
+    }
+    for (const Placed& pl : placed) {
+      const Candidate& c = pl.c;
       if (c.idx <= 0 || (!cuts[ai].empty() && c.idx <= cuts[ai].back())) continue;
       Node node;
       node.vertex = a.vertices[c.idx];
       node.contour_barycenter = graph.contour_barycenter[node.vertex];
-      node.position = node.contour_barycenter;
-      if (need_band) {
-        const double radius = 3.0 * graph.contour_perimeter[node.vertex] / (2.0 * kPi);
-        node.position = place_node(node.vertex, c.flo, c.fhi, radius);
-      }
+      node.position = pl.position;
       if (c.end) {
         // One arc-end node per joint: arcs meeting at a saddle whose arc-end nodes fall within the
         // smaller contour radius of each other are one joint (kept: the larger measure).
-        const int crit = c.crit;
-        const double r = graph.contour_perimeter[node.vertex] / (2.0 * kPi);
         bool dup = false;
         for (auto& [cn, en] : end_nodes) {
-          if (cn != crit) continue;
+          if (cn != c.crit) continue;
           Node& o = res.nodes[en];
           const double ro = graph.contour_perimeter[o.vertex] / (2.0 * kPi);
-          if ((o.position - node.position).norm() < std::min(r, ro)) {
+          if ((o.position - node.position).norm() < std::min(pl.r, ro)) {
             if (gh[c.k] > o.measure) o.position = node.position, o.measure = gh[c.k];
             dup = true;
             break;
           }
         }
         if (dup) continue;
-        end_nodes.push_back({crit, static_cast<int>(res.nodes.size())});
+        end_nodes.push_back({c.crit, static_cast<int>(res.nodes.size())});
       }
       cuts[ai].push_back(c.idx);
       sig.maxima.push_back(c.k);
