@@ -240,6 +240,61 @@ TEST_CASE("generated humanoid bending one elbow: an elastic node near the elbow"
 }
 #endif
 
+TEST_CASE("tube bent at one joint: the joint fit lands on the joint, the contour barycenter does not", "[dynamic]") {
+  // Rings every 4 / 120 along x: a contour barycenter can be off the joint by the ring spacing and
+  // by the bend; the rigid fit of both sides recovers the rotation centre itself.
+  const Mesh rest = tube(121, 20, 4.0, 0.3);
+  const double x_joint = 1.0 + 0.5 * 4.0 / 120;  // midway between two rings
+  const Vec3 joint(x_joint, 0, 0);
+  auto nearest = [&](const MotionSegmentation& m, bool& at_end) {
+    double best = 1e9;
+    for (const auto& n : m.nodes)
+      if (n.type == NodeType::elastic && (n.position - joint).norm() < best)
+        best = (n.position - joint).norm(), at_end = n.arc_end;
+    return best;
+  };
+  Animation anim = animation_from_meshes(bend_frames(rest, x_joint, 0.12, 70.0, 8));
+  bool end = false;
+  const double fit = nearest(analyze_motion(anim), end);
+  MotionParams bary;
+  bary.weighted_position = false;
+  bary.joint_fit = false;
+  Animation anim2 = animation_from_meshes(bend_frames(rest, x_joint, 0.12, 70.0, 8));
+  const double plain = nearest(analyze_motion(anim2, bary), end);
+  INFO("joint fit " << fit << ", contour barycenter " << plain);
+  CHECK(fit < 0.03);  // tube length 4.6: 0.65 % of it
+  CHECK(fit < plain);
+}
+
+#ifdef TEST_HAS_SHAPES
+TEST_CASE("generated humanoid raising one shoulder: a saddle-end elastic node near the shoulder", "[dynamic]") {
+  // The shoulder sits where the arm's arc ends at a saddle: no interior maximum of the measure.
+  shapes::ShapeParams sp;
+  sp.kind = shapes::Kind::humanoid;
+  sp.pose["shoulder_l"] = Vec3(0, 0, 60);
+  auto shapes_frames = shapes::generate_animation(sp, 6);
+  Vec3 shoulder(0, 0, 0);
+  for (const auto& j : shapes_frames.front().truth.joints)
+    if (j.name == "shoulder_l") shoulder = j.position;
+  std::vector<Mesh> meshes;
+  for (auto& s : shapes_frames) meshes.push_back(std::move(s.mesh));
+  Animation anim = animation_from_meshes(meshes);
+  const MotionSegmentation m = analyze_motion(anim);
+  Vec3 lo(1e9, 1e9, 1e9), hi(-1e9, -1e9, -1e9);
+  for (const auto& p : anim.frames[0])
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  const double diag = (hi - lo).norm();
+  double best = 1e9;
+  bool at_end = false;
+  for (const auto& n : m.nodes)
+    if (n.type == NodeType::elastic && (n.position - shoulder).norm() < best)
+      best = (n.position - shoulder).norm(), at_end = n.arc_end;
+  INFO("nearest elastic node to the shoulder: " << best / diag << " of the diagonal, arc end " << at_end);
+  CHECK(best < 0.03 * diag);
+  CHECK(at_end);
+}
+#endif
+
 TEST_CASE("reebtool motion: JSON, PLY, usage and bad input", "[dynamic][cli]") {
   const std::string dir = test::scratch_dir("dynamic_cli");
   const Mesh rest = tube(81, 16, 4.0, 0.3);

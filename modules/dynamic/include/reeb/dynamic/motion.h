@@ -53,7 +53,7 @@ struct MotionParams {
   /// the point nearest the position above). Not in the thesis (docs/dynamic.md); falls back to the
   /// position above when a side has fewer than 4 vertices or the fit leaves the neighbourhood.
   bool joint_fit = true;
-  double band = 0.05;             ///< f_I half-width of that band beyond the elastic contour(s)
+  double band = 0.03;             ///< f_I half-width of that band beyond the elastic contour(s)
   /// Maxima of the filtered measure at the saddle end of an arc (where the arc's band is cut by the
   /// topological boundary, so no interior maximum exists) are elastic contours too: the end value must be
   /// at least the threshold, the largest within `delta` of the end, and at least 1 / end_drop times the
