@@ -43,7 +43,7 @@ json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, con
   j["capped_loops"] = anim.cap.loops_capped;
   j["parameters"] = {{"cutoff", o.motion.cutoff}, {"delta", o.motion.delta}, {"min_relative", o.motion.min_relative},
                      {"merge_ratio", o.motion.merge_ratio},
-                     {"position", o.motion.weighted_position ? "weighted" : "barycenter"},
+                     {"position", o.motion.joint_fit ? "joint_fit" : o.motion.weighted_position ? "weighted" : "barycenter"},
                      {"band", o.motion.band},
                      {"end_drop", o.motion.end_drop},
                      {"epsilon", o.motion.epsilon}};
@@ -180,7 +180,7 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
   sub.add_option("--end-drop", o->motion.end_drop,
                  "Saddle-end maxima of the measure count when it falls to this fraction within delta (0 = off)")
       ->capture_default_str();
-  sub.add_flag("--barycenter", o->barycenter, "Elastic nodes at their contour's barycenter (thesis) instead of the L_d centroid");
+  sub.add_flag("--barycenter", o->barycenter, "Elastic nodes at their contour's barycenter (thesis) instead of the joint fit");
   sub.add_option("--epsilon", o->motion.epsilon, "Feature-vertex radius of the Morse function (eq. 5.5)")->capture_default_str();
   sub.add_option("--view", o->view, "PNG: direction from the object towards the camera (x y z)")->expected(3);
   sub.add_option("--up", o->up, "PNG: world direction shown upwards (x y z)")->expected(3);
@@ -205,7 +205,7 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
     o->motion.progress = reebtool::make_progress();
     dy::MotionSegmentation m;
     try {
-      o->motion.weighted_position = !o->barycenter;
+      o->motion.weighted_position = o->motion.joint_fit = !o->barycenter;
       m = dy::analyze_motion(anim, o->motion);
     } catch (const reeb::Error& e) {
       throw reeb::ComputationError(what + ": " + e.what());

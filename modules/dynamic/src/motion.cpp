@@ -271,7 +271,13 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     for (int u : c.vertices)
       if (seen[u] != stamp) seen[u] = stamp, queue.push_back(u);
     if (queue.empty()) queue.push_back(v), seen[v] = stamp;
-    const double glo = params.joint_fit ? flo - params.band : flo, ghi = params.joint_fit ? fhi + params.band : fhi;
+    // Side width: `band`, and at least two edge spans of f_I at the contour (coarse meshes: a side
+    // must hold a ring of vertices).
+    double span = 0;
+    for (int u : queue)
+      for (int k = adj_off[u]; k < adj_off[u + 1]; ++k) span = std::max(span, std::abs(fi[adj[k]] - fi[u]));
+    const double side_w = std::max(params.band, 2.0 * span);
+    const double glo = params.joint_fit ? flo - side_w : flo, ghi = params.joint_fit ? fhi + side_w : fhi;
     Vec3 acc(0, 0, 0);
     double mass = 0;
     for (std::size_t q = 0; q < queue.size(); ++q) {

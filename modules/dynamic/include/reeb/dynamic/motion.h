@@ -137,7 +137,10 @@ struct MotionSegmentation {
 ///    on v's contour (eq. 6.4 with L_d for the curvature index). Computed once.
 /// 3. Elastic boundaries: per arc, g on a uniform f_I grid, low-pass filtered
 ///    (skeleton::LowPassFilter, f_tau), and its interior local maxima at least
-///    `delta` apart and at least `min_relative` of the largest filtered value.
+///    `delta` apart and at least `min_relative` of the largest filtered value;
+///    with end_drop > 0 also maxima at a saddle end of an arc (limb-body joints).
+///    Node positions: contour barycenter, L_d centroid of the band, or the
+///    rigid-fit joint centre of the band's two sides (weighted_position, joint_fit).
 /// 4. Topological boundaries: the contours of the saddles.
 /// 5. Segments: the faces are split along the boundary contours (their polygon
 ///    edges) into connected regions; each region is the piece of one arc
@@ -146,7 +149,7 @@ struct MotionSegmentation {
 ///    critical contours, elastic nodes at the barycenters of the elastic ones).
 /// Publishes on anim.mesh attr::morse_* (Morse function), attr::reeb_* (graph),
 /// attr::motion_deviation and attr::motion_segment (cap faces: -1).
-/// O(V * T + V log V). Throws InvalidInputError on an animation with fewer
+/// O(V * T + V log V) (+ O(band vertices * T) per elastic node for the joint fit). Throws InvalidInputError on an animation with fewer
 /// than 2 frames, inconsistent frame sizes or bad parameters.
 MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params = {});
 
