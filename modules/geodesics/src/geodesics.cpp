@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
+#include <exception>
 #include <functional>
+#include <future>
 #include <string>
+#include <thread>
 
 #include "reeb/mesh/errors.h"
 
@@ -11,6 +15,15 @@ namespace reeb::geodesics {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Below this many vertices a component's sweeps stay on one thread (a thread
+// start costs ~50 us, a search on 2000 vertices about as much).
+constexpr std::size_t kConcurrentMinVertices = 2000;
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 using HeapItem = std::pair<double, int>;
 
@@ -53,12 +66,53 @@ inline HeapItem heap_pop(std::vector<HeapItem>& heap) {
   return top;
 }
 
+// Update of vertex c from the frozen vertices a, b of triangle (a, b, c).
+// Point-source form (Novotni & Klein 2002; the planar-wave update of Kimmel &
+// Sethian 1998 measured 1.3 % error on a grid, see docs/geodesics.md): unfold the
+// triangle in its plane, place the virtual source s on the far side of ab with
+// |sa| = da, |sb| = db, and take |sc| when the straight path s -> c crosses
+// the edge ab. Exact on flat meshes, first order on curved ones. Returns +inf
+// when the path would not cross ab (obtuse angle at c, or an inconsistent
+// pair da, db): the edge updates cover that case.
+inline double triangle_update(const double* pos, int c, int a, int b, double da, double db) {
+  const double* pc = &pos[3 * c];
+  const double* pa = &pos[3 * a];
+  const double* pb = &pos[3 * b];
+  const double ax = pa[0] - pc[0], ay = pa[1] - pc[1], az = pa[2] - pc[2];
+  const double bx = pb[0] - pc[0], by = pb[1] - pc[1], bz = pb[2] - pc[2];
+  const double aa = ax * ax + ay * ay + az * az;
+  const double bb = bx * bx + by * by + bz * bz;
+  const double ab = ax * bx + ay * by + az * bz;
+  const double det = aa * bb - ab * ab;
+  if (!(det > 1e-12 * aa * bb)) return kInf;  // degenerate triangle
+  // Local frame: a at the origin, b on the x axis, c above it.
+  const double ll = aa + bb - 2 * ab;  // |b - a|^2
+  const double l = std::sqrt(ll);
+  const double cx = (aa - ab) / l;      // (c - a).(b - a) / |b - a|
+  const double cy = std::sqrt(det) / l; // twice the area / |b - a|
+  const double sx = (da * da - db * db + ll) / (2 * l);
+  const double sy2 = da * da - sx * sx;
+  if (sy2 < 0) return kInf;
+  const double sy = -std::sqrt(sy2);
+  // Where the segment s -> c crosses the x axis.
+  const double x = sx + (cx - sx) * (-sy) / (cy - sy);
+  if (x < 0 || x > l) return kInf;
+  return std::sqrt((cx - sx) * (cx - sx) + (cy - sy) * (cy - sy));
+}
+
 }  // namespace
 
 GeodesicSolver::GeodesicSolver(const Mesh& mesh, const GeodesicParams& params)
     : method_(params.edge_length ? Method::dijkstra : params.method), radius_(params.radius) {
   if (std::isnan(radius_) || radius_ < 0)
     throw InvalidInputError("geodesics: radius must be >= 0 (got " + std::to_string(radius_) + ")");
+  auto adj = std::make_shared<Adjacency>();
+  auto& pos_ = adj->pos;
+  auto& offset_ = adj->offset;
+  auto& nbr_ = adj->nbr;
+  auto& left_ = adj->left;
+  auto& right_ = adj->right;
+  auto& len_ = adj->len;
   const int nv = static_cast<int>(mesh.n_vertices());
   pos_.resize(3 * static_cast<std::size_t>(nv));
   for (auto v : mesh.vertices()) {
@@ -106,6 +160,7 @@ GeodesicSolver::GeodesicSolver(const Mesh& mesh, const GeodesicParams& params)
       ++k;
     }
   }
+  adj_ = std::move(adj);
   dist_.assign(nv, kInf);
   source_.assign(nv, -1);
   frozen_.assign(nv, 0);
@@ -153,6 +208,9 @@ void GeodesicSolver::solve(const std::vector<int>& sources, double radius) {
 }
 
 void GeodesicSolver::dijkstra(const std::vector<int>&, double radius) {
+  const int* offset_ = adj_->offset.data();
+  const int* nbr_ = adj_->nbr.data();
+  const double* len_ = adj_->len.data();
   while (!heap_.empty()) {
     const auto [d, v] = heap_pop(heap_);
     if (frozen_[v] || d > dist_[v]) continue;
@@ -173,42 +231,13 @@ void GeodesicSolver::dijkstra(const std::vector<int>&, double radius) {
   }
 }
 
-// Update of vertex c from the frozen vertices a, b of triangle (a, b, c).
-// Point-source form (Novotni & Klein 2002; the planar-wave update of Kimmel &
-// Sethian 1998 measured 1.3 % error on a grid, see docs/geodesics.md): unfold the
-// triangle in its plane, place the virtual source s on the far side of ab with
-// |sa| = da, |sb| = db, and take |sc| when the straight path s -> c crosses
-// the edge ab. Exact on flat meshes, first order on curved ones. Returns +inf
-// when the path would not cross ab (obtuse angle at c, or an inconsistent
-// pair da, db): the edge updates cover that case.
-double GeodesicSolver::triangle_update(int c, int a, int b) const {
-  const double* pc = &pos_[3 * c];
-  const double* pa = &pos_[3 * a];
-  const double* pb = &pos_[3 * b];
-  const double ax = pa[0] - pc[0], ay = pa[1] - pc[1], az = pa[2] - pc[2];
-  const double bx = pb[0] - pc[0], by = pb[1] - pc[1], bz = pb[2] - pc[2];
-  const double aa = ax * ax + ay * ay + az * az;
-  const double bb = bx * bx + by * by + bz * bz;
-  const double ab = ax * bx + ay * by + az * bz;
-  const double det = aa * bb - ab * ab;
-  if (!(det > 1e-12 * aa * bb)) return kInf;  // degenerate triangle
-  const double da = dist_[a], db = dist_[b];
-  // Local frame: a at the origin, b on the x axis, c above it.
-  const double ll = aa + bb - 2 * ab;  // |b - a|^2
-  const double l = std::sqrt(ll);
-  const double cx = (aa - ab) / l;      // (c - a).(b - a) / |b - a|
-  const double cy = std::sqrt(det) / l; // twice the area / |b - a|
-  const double sx = (da * da - db * db + ll) / (2 * l);
-  const double sy2 = da * da - sx * sx;
-  if (sy2 < 0) return kInf;
-  const double sy = -std::sqrt(sy2);
-  // Where the segment s -> c crosses the x axis.
-  const double x = sx + (cx - sx) * (-sy) / (cy - sy);
-  if (x < 0 || x > l) return kInf;
-  return std::sqrt((cx - sx) * (cx - sx) + (cy - sy) * (cy - sy));
-}
-
 void GeodesicSolver::fast_marching(const std::vector<int>&, double radius) {
+  const double* pos = adj_->pos.data();
+  const int* offset_ = adj_->offset.data();
+  const int* nbr_ = adj_->nbr.data();
+  const int* left_ = adj_->left.data();
+  const int* right_ = adj_->right.data();
+  const double* len_ = adj_->len.data();
   while (!heap_.empty()) {
     const auto [d, v] = heap_pop(heap_);
     if (frozen_[v] || d > dist_[v]) continue;
@@ -224,7 +253,7 @@ void GeodesicSolver::fast_marching(const std::vector<int>&, double radius) {
         // Two fronts of different sources are never combined in one triangle:
         // their virtual sources differ, and mixing them underestimates.
         if (w < 0 || !frozen_[w] || source_[w] != source_[v]) continue;
-        const double t = triangle_update(n, v, w);
+        const double t = triangle_update(pos, n, v, w, d, dist_[w]);
         if (t < nd) nd = t;
       }
       if (nd < dist_[n]) {
@@ -251,7 +280,7 @@ DistanceField geodesic_distance(const Mesh& mesh, const std::vector<VertexHandle
   return solver.field();
 }
 
-DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver) {
+DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver, int threads) {
   const int nv = solver.num_vertices();
   if (nv != static_cast<int>(mesh.n_vertices()))
     throw InvalidInputError("approximate_diameters: the solver was built for another mesh");
@@ -295,13 +324,13 @@ DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver) {
     weighted[comp] += ar * (pa + pb + pc) / 3.0;
     area[comp] += ar;
   }
-  auto argmax = [&](const std::vector<int>& verts) {
-    const auto& dist = solver.distances();
+  auto argmax_of = [](const std::vector<double>& dist, const std::vector<int>& verts) {
     int best = verts.front();
     for (int v : verts)
       if (dist[v] > dist[best]) best = v;
     return best;
   };
+  std::unique_ptr<GeodesicSolver> helper;  // second solver for the concurrent sweep (shares the adjacency)
   for (std::size_t c = 0; c < nc; ++c) {
     Diameter& d = r.components[c];
     Vec3 centroid(0, 0, 0);
@@ -312,49 +341,102 @@ DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver) {
       centroid /= static_cast<double>(d.vertices.size());
     }
     double best = kInf;
+    // The vertex farthest (Euclidean) from the centroid starts the second
+    // double sweep (see below).
+    int far = -1;
+    double far_e = -1;
     for (int v : d.vertices) {
       const double e = (mesh.point(VertexHandle(v)) - centroid).sqrnorm();
       if (e < best) {
         best = e;
         d.v0 = v;
       }
-    }
-    // Double sweep from v0 (thesis eq. 5.1-5.3).
-    solver.solve({d.v0}, kInf);
-    d.v1 = argmax(d.vertices);
-    solver.solve({d.v1}, kInf);
-    d.v2 = argmax(d.vertices);
-    d.length = solver.distances()[d.v2];
-    for (int v : d.vertices) r.f1[v] = solver.distances()[v];
-    solver.solve({d.v2}, kInf);
-    for (int v : d.vertices) r.f2[v] = solver.distances()[v];
-    // Second double sweep, from the vertex farthest (Euclidean) from the
-    // centroid, when that vertex is not already near v1 or v2: the sweep from
-    // v0 can stop at a local optimum (on an ellipsoid v0 is an end of the
-    // shortest axis, and the sweep never leaves that axis). The longer of the
-    // two diameters is kept.
-    int far = d.v0;
-    double far_e = -1;
-    for (int v : d.vertices) {
-      const double e = (mesh.point(VertexHandle(v)) - centroid).sqrnorm();
       if (e > far_e) {
         far_e = e;
         far = v;
       }
     }
+    // Second double sweep, from `far`, when that vertex is not already near
+    // v1 or v2: the sweep from v0 can stop at a local optimum (on an ellipsoid
+    // v0 is an end of the shortest axis, and the sweep never leaves that
+    // axis). The longer of the two diameters is kept. `second` runs its first
+    // two searches; when `need_f2` it also runs the third (f2 from b2).
+    struct Second {
+      int b1 = -1, b2 = -1;
+      double length = -1;
+      std::vector<double> f1, f2;  // per position in d.vertices
+      bool has_f2 = false;
+    } sb;
+    auto second_sweep = [&](GeodesicSolver& s, const std::function<bool(double)>& need_f2) {
+      s.solve({far}, kInf);
+      sb.b1 = argmax_of(s.distances(), d.vertices);
+      s.solve({sb.b1}, kInf);
+      sb.b2 = argmax_of(s.distances(), d.vertices);
+      sb.length = s.distances()[sb.b2];
+      sb.f1.resize(d.vertices.size());
+      for (std::size_t i = 0; i < d.vertices.size(); ++i) sb.f1[i] = s.distances()[d.vertices[i]];
+      if (!need_f2(sb.length)) return;
+      s.solve({sb.b2}, kInf);
+      sb.f2.resize(d.vertices.size());
+      for (std::size_t i = 0; i < d.vertices.size(); ++i) sb.f2[i] = s.distances()[d.vertices[i]];
+      sb.has_f2 = true;
+    };
+    const bool concurrent = threads >= 2 && d.vertices.size() >= kConcurrentMinVertices;
+    // Concurrent form: the second sweep runs speculatively on a helper thread
+    // while this one runs the first; its third search starts only when its
+    // diameter beats the first one's (known after the first's second search).
+    // The decision below is the sequential one, so the result is the same.
+    std::promise<double> first_length;
+    std::thread worker;
+    std::exception_ptr worker_error;
+    if (concurrent) {
+      if (!helper) helper = std::make_unique<GeodesicSolver>(solver);
+      std::shared_future<double> first = first_length.get_future().share();
+      worker = std::thread([&, first] {
+        const double start = thread_cpu_seconds();
+        try {
+          second_sweep(*helper, [&](double lb) { return lb > first.get(); });
+        } catch (...) {
+          worker_error = std::current_exception();
+        }
+        r.helper_cpu_seconds += thread_cpu_seconds() - start;
+      });
+    }
+    // Double sweep from v0 (thesis eq. 5.1-5.3).
+    bool length_sent = false;
+    try {
+      solver.solve({d.v0}, kInf);
+      d.v1 = argmax_of(solver.distances(), d.vertices);
+      solver.solve({d.v1}, kInf);
+      d.v2 = argmax_of(solver.distances(), d.vertices);
+      d.length = solver.distances()[d.v2];
+      if (concurrent) first_length.set_value(d.length);
+      length_sent = true;
+      for (int v : d.vertices) r.f1[v] = solver.distances()[v];
+      solver.solve({d.v2}, kInf);
+      for (int v : d.vertices) r.f2[v] = solver.distances()[v];
+    } catch (...) {
+      if (concurrent) {
+        if (!length_sent) first_length.set_value(kInf);  // lets the worker finish
+        worker.join();
+      }
+      throw;
+    }
+    if (concurrent) {
+      worker.join();
+      if (worker_error) std::rethrow_exception(worker_error);
+    }
     const double near = 0.05 * d.length;
     if (r.f1[far] > near && r.f2[far] > near) {
-      solver.solve({far}, kInf);
-      const int b1 = argmax(d.vertices);
-      solver.solve({b1}, kInf);
-      const int b2 = argmax(d.vertices);
-      if (solver.distances()[b2] > d.length) {
-        d.v1 = b1;
-        d.v2 = b2;
-        d.length = solver.distances()[b2];
-        for (int v : d.vertices) r.f1[v] = solver.distances()[v];
-        solver.solve({d.v2}, kInf);
-        for (int v : d.vertices) r.f2[v] = solver.distances()[v];
+      if (!concurrent) second_sweep(solver, [&](double lb) { return lb > d.length; });
+      if (sb.length > d.length) {
+        d.v1 = sb.b1;
+        d.v2 = sb.b2;
+        d.length = sb.length;
+        for (std::size_t i = 0; i < d.vertices.size(); ++i) {
+          r.f1[d.vertices[i]] = sb.f1[i];
+          r.f2[d.vertices[i]] = sb.f2[i];
+        }
       }
     }
   }

@@ -1,12 +1,15 @@
 #include "reeb/morse/morse.h"
 
 #include <algorithm>
+#include <chrono>
 #include <ctime>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <numeric>
 #include <string>
+#include <thread>
 
 #include "reeb/mesh/attributes.h"
 #include "reeb/mesh/errors.h"
@@ -16,26 +19,38 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// CPU time of the calling thread: the computation is single-threaded, and
-// unlike wall-clock time this does not count time lost to other processes.
+// CPU time of the calling thread (helper threads measure their own and add
+// it): unlike wall-clock time this does not count time lost to other processes.
 double thread_seconds() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+double wall_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+struct Lap {
+  double cpu = 0, wall = 0;
+};
+
 class Stopwatch {
  public:
-  double lap() {
-    const double now = thread_seconds();
-    const double s = now - last_;
-    last_ = now;
-    return s;
+  Lap lap() {
+    const double cpu = thread_seconds(), wall = wall_seconds();
+    const Lap l{cpu - cpu_, wall - wall_};
+    cpu_ = cpu;
+    wall_ = wall;
+    return l;
   }
 
  private:
-  double last_ = thread_seconds();
+  double cpu_ = thread_seconds(), wall_ = wall_seconds();
 };
+
+// Below this many vertices a component's extrema stay on one thread.
+constexpr std::size_t kConcurrentMinVertices = 2000;
 
 int find(std::vector<int>& parent, int x) {
   while (parent[x] != x) {
@@ -154,11 +169,20 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
     initial_solver = std::make_unique<geodesics::GeodesicSolver>(mesh, ip);
   }
   geodesics::GeodesicSolver& fi_solver = initial_solver ? *initial_solver : solver;
-  res.timings.setup = clock.lap();
+  int threads = std::max(1, params.threads);
+  const unsigned hw = std::thread::hardware_concurrency();
+  if (hw > 0) threads = std::min(threads, static_cast<int>(hw));
+  threads = std::min(threads, 2);
+  auto record = [&res](double MorseTimings::*step, const Lap& l) {
+    res.timings.*step += l.cpu;
+    res.wall.*step += l.wall;
+  };
+  record(&MorseTimings::setup, clock.lap());
 
   report_progress(params.progress, "morse: diameter", 0);
-  geodesics::DiameterResult dr = geodesics::approximate_diameters(mesh, solver);
-  res.timings.diameter = clock.lap();
+  geodesics::DiameterResult dr = geodesics::approximate_diameters(mesh, solver, threads);
+  record(&MorseTimings::diameter, clock.lap());
+  res.timings.diameter += dr.helper_cpu_seconds;
 
   res.f_initial.assign(nv, 0.0);
   std::vector<char> near1(nv, 0), near2(nv, 0), blocked(nv, 0);
@@ -177,13 +201,42 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
     std::vector<int> F[2], W[2];  // candidates (persistent extrema) and witnesses
     int found[2] = {0, 0};
     const std::vector<double>* fields[2] = {&dr.f1, &dr.f2};
-    for (int i = 0; i < 2; ++i) {
-      std::vector<Extremum> ext;
+    std::vector<Extremum> ext[2];
+    auto extrema = [&](int i) {
       const std::vector<int> ascending = ascending_order(*fields[i], verts, local);
-      sweep(solver, *fields[i], verts, local, ascending, true, ext);
-      sweep(solver, *fields[i], verts, local, ascending, false, ext);
-      found[i] = static_cast<int>(ext.size());
-      for (const auto& e : ext) {
+      sweep(solver, *fields[i], verts, local, ascending, true, ext[i]);
+      sweep(solver, *fields[i], verts, local, ascending, false, ext[i]);
+    };
+    if (threads >= 2 && verts.size() >= kConcurrentMinVertices) {
+      // f1 and f2 are independent: f2's extrema on a helper thread (sweep()
+      // only reads the shared adjacency, `local` and the fields).
+      double helper_cpu = 0;
+      std::exception_ptr error;
+      std::thread worker([&] {
+        const double start = thread_seconds();
+        try {
+          extrema(1);
+        } catch (...) {
+          error = std::current_exception();
+        }
+        helper_cpu = thread_seconds() - start;
+      });
+      try {
+        extrema(0);
+      } catch (...) {
+        worker.join();
+        throw;
+      }
+      worker.join();
+      if (error) std::rethrow_exception(error);
+      res.timings.extrema += helper_cpu;
+    } else {
+      extrema(0);
+      extrema(1);
+    }
+    for (int i = 0; i < 2; ++i) {
+      found[i] = static_cast<int>(ext[i].size());
+      for (const auto& e : ext[i]) {
         if (params.persistence == 0 || e.persistence > params.persistence * diam) F[i].push_back(e.vertex);
         if (params.persistence == 0 || e.persistence > params.witness * params.persistence * diam)
           W[i].push_back(e.vertex);
@@ -193,7 +246,7 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
     cm.f2_extrema = found[1];
     cm.f1_kept = static_cast<int>(F[0].size());
     cm.f2_kept = static_cast<int>(F[1].size());
-    res.timings.extrema += step.lap();
+    record(&MorseTimings::extrema, step.lap());
 
     // F1 ∩ε F2 (eq. 5.5) with three kinds of bounded-radius searches.
     const double r = params.epsilon * diam;
@@ -231,14 +284,14 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
     if (cm.diameter.v2 != cm.diameter.v1) accept(cm.diameter.v2);  // always a feature, even within ε of v1
     for (int v : candidates)
       if (!blocked[v]) accept(v);
-    res.timings.intersection += step.lap();
+    record(&MorseTimings::intersection, step.lap());
 
     // f_I = 1 - δ_n(·, nearest feature) (eq. 5.6-5.7), normalized by the component's maximum.
     fi_solver.solve(cm.features, kInf);
     double dmax = 0;
     for (int v : verts) dmax = std::max(dmax, fi_solver.distances()[v]);
     for (int v : verts) res.f_initial[v] = dmax > 0 ? 1.0 - fi_solver.distances()[v] / dmax : 1.0;
-    res.timings.initial += step.lap();
+    record(&MorseTimings::initial, step.lap());
 
     for (int v : cm.features) res.features.push_back(VertexHandle(v));
     res.diameter = std::max(res.diameter, diam);
@@ -282,10 +335,10 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
       if (res.order[v] < 0) res.order[v] = rank++;
     for (int v = 0; v < nv; ++v) res.f[v] = static_cast<double>(res.order[v]) / nv;
   }
-  res.timings.flood = clock.lap();
+  record(&MorseTimings::flood, clock.lap());
 
   res.critical = classify_critical(solver, res.f);
-  res.timings.classify = clock.lap();
+  record(&MorseTimings::classify, clock.lap());
 
   auto p_fi = publish(mesh, attr::morse_f_initial);
   auto p_f = publish(mesh, attr::morse_f);

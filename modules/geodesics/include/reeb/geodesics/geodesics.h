@@ -8,6 +8,7 @@
 
 #include <functional>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "reeb/mesh/mesh.h"
@@ -47,6 +48,9 @@ struct DistanceField {
 /// first calls (only the vertices touched by the previous search are reset),
 /// which makes many small bounded-radius searches cheap.
 /// The mesh must not change while the solver is used.
+/// Copies share the (immutable) adjacency and own their search state, so two
+/// copies may search concurrently from two threads (one copy per thread);
+/// a single solver must not be used from two threads at once.
 class GeodesicSolver {
  public:
   /// Precomputes adjacency and edge lengths. O(V + E). Throws InvalidInputError
@@ -69,28 +73,32 @@ class GeodesicSolver {
 
   /// Method actually used (Dijkstra when a custom edge length is set).
   Method method() const { return method_; }
-  int num_vertices() const { return static_cast<int>(offset_.size()) - 1; }
+  int num_vertices() const { return static_cast<int>(adj_->offset.size()) - 1; }
   /// Flat adjacency: neighbours of v are neighbor(k) for k in [begin(v), end(v)).
-  int begin(int v) const { return offset_[v]; }
-  int end(int v) const { return offset_[v + 1]; }
-  int neighbor(int k) const { return nbr_[k]; }
+  int begin(int v) const { return adj_->offset[v]; }
+  int end(int v) const { return adj_->offset[v + 1]; }
+  int neighbor(int k) const { return adj_->nbr[k]; }
   /// Length of the k-th adjacency slot's edge under the solver's metric.
-  double edge_length(int k) const { return len_[k]; }
+  double edge_length(int k) const { return adj_->len[k]; }
   /// Third vertex of the face on the left (resp. right) of slot k's edge, -1 when absent (boundary).
-  int left_vertex(int k) const { return left_[k]; }
-  int right_vertex(int k) const { return right_[k]; }
+  int left_vertex(int k) const { return adj_->left[k]; }
+  int right_vertex(int k) const { return adj_->right[k]; }
 
  private:
+  // Immutable after construction; shared by copies of the solver.
+  struct Adjacency {
+    std::vector<double> pos;                // 3 * #V
+    std::vector<int> offset, nbr, left, right;
+    std::vector<double> len;
+  };
+
   void reset();
   void dijkstra(const std::vector<int>& sources, double radius);
   void fast_marching(const std::vector<int>& sources, double radius);
-  double triangle_update(int c, int a, int b) const;
 
   Method method_;
   double radius_;
-  std::vector<double> pos_;                 // 3 * #V
-  std::vector<int> offset_, nbr_, left_, right_;
-  std::vector<double> len_;
+  std::shared_ptr<const Adjacency> adj_;
   std::vector<double> dist_;
   std::vector<int> source_;
   std::vector<char> frozen_;
@@ -120,6 +128,7 @@ struct DiameterResult {
   std::vector<Diameter> components; ///< one per component
   std::vector<double> f1;           ///< #V: δ(·, v1) of the vertex's component (+inf for isolated vertices)
   std::vector<double> f2;           ///< #V: δ(·, v2) of the vertex's component
+  double helper_cpu_seconds = 0;    ///< CPU time spent on the helper thread (threads >= 2), for benchmarks
 };
 
 /// Computes v0, v1, v2 and the approximate diameter δ(v1, v2) of every
@@ -130,6 +139,11 @@ struct DiameterResult {
 /// then come from it; v0 stays the thesis' vertex): the sweep from v0 can stop
 /// at a local optimum, e.g. on the short axis of an ellipsoid. Up to six
 /// searches. O(V log V). Thesis §5.2.1.
-DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver);
+/// With `threads` >= 2 the second sweep runs speculatively on a helper thread
+/// (a copy of `solver`) while the first runs, for components of at least 2000
+/// vertices: wall time ~3 searches instead of up to 6, CPU time up to one
+/// search more when the second sweep turns out not to be needed. The result
+/// is the same for every value of `threads`.
+DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver, int threads = 1);
 
 }  // namespace reeb::geodesics

@@ -83,6 +83,10 @@ struct MorseParams {
   /// eq. 8.1 that the segmentation uses for f_δκ (§8.2.2); features are still found with
   /// `method`. Empty = f_I uses the same geodesics as the other steps.
   geodesics::EdgeLength initial_edge_length;
+  /// Threads for the independent steps (the two double sweeps of the diameter, the extrema of f1
+  /// and f2): 1 = sequential, 2 = the most the algorithm can use (capped by the hardware). The
+  /// result is the same for every value (tested); only wall time changes.
+  int threads = 2;
   /// Progress callback (stage name, fraction).
   ProgressCallback progress;
 };
@@ -98,7 +102,8 @@ struct ComponentMorse {
   int f2_kept = 0;
 };
 
-/// CPU seconds of the calling thread spent in each step of compute_morse_function().
+/// Seconds spent in each step of compute_morse_function(): MorseResult::timings holds the CPU time of
+/// all threads of the step (calling thread + helpers), MorseResult::wall the elapsed time.
 struct MorseTimings {
   double setup = 0;         ///< adjacency, components
   double diameter = 0;      ///< f0, f1, f2 searches
@@ -118,7 +123,8 @@ struct MorseResult {
   std::vector<double> f_initial;             ///< #V: f_I in [0, 1] per component
   std::vector<double> f;                     ///< #V: rank / #V
   std::vector<int> order;                    ///< #V: flood rank of each vertex
-  MorseTimings timings;
+  MorseTimings timings;                      ///< CPU seconds per step, all threads
+  MorseTimings wall;                         ///< wall-clock seconds per step
 };
 
 /// Computes the Morse function of thesis Algorithm 2 on every connected
