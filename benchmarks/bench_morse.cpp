@@ -1,7 +1,7 @@
 // bench_morse: per-step timings of the Morse function (features + f),
-// single thread, median of repeated runs, on generated meshes of growing size
+// CPU (all threads) and wall time, median of repeated runs, on generated meshes of growing size
 // and on any mesh files given on the command line.
-//   bench_morse [--repeats N] [--dijkstra] [mesh files...]
+//   bench_morse [--repeats N] [--threads T] [--dijkstra] [--small] [mesh files...]
 
 #include <algorithm>
 #include <array>
@@ -22,22 +22,45 @@ using namespace reeb;
 
 namespace {
 
+int g_threads = 2;
+
 void run(const std::string& name, Mesh& mesh, int repeats, geodesics::Method method) {
   morse::MorseParams p;
   p.method = method;
-  std::vector<std::vector<double>> t(8);
+  p.threads = g_threads;
+  // Per step: CPU of all threads (MorseResult::timings), then wall (MorseResult::wall).
+  std::vector<std::vector<double>> t(9), w(9);
   morse::MorseResult r;
   for (int i = 0; i < repeats; ++i) {
     const double start = bench::thread_cpu_seconds();
+    const double wall_start = bench::wall_seconds();
     r = morse::compute_morse_function(mesh, p);
-    const double total = bench::thread_cpu_seconds() - start;  // includes publishing the properties
+    const double wall = bench::wall_seconds() - wall_start;  // includes publishing the properties
+    const double caller = bench::thread_cpu_seconds() - start;
     const auto& s = r.timings;
-    const double steps[8] = {s.setup, s.diameter, s.extrema, s.intersection, s.initial, s.flood, s.classify, total};
-    for (int k = 0; k < 8; ++k) t[k].push_back(1e3 * steps[k]);
+    const auto& ws = r.wall;
+    const double steps[7] = {s.setup, s.diameter, s.extrema, s.intersection, s.initial, s.flood, s.classify};
+    const double wsteps[7] = {ws.setup, ws.diameter, ws.extrema, ws.intersection, ws.initial, ws.flood, ws.classify};
+    double cpu_sum = 0;
+    for (int k = 0; k < 7; ++k) {
+      t[k].push_back(1e3 * steps[k]);
+      w[k].push_back(1e3 * wsteps[k]);
+      cpu_sum += steps[k];
+    }
+    t[7].push_back(1e3 * cpu_sum);
+    t[8].push_back(1e3 * caller);
+    w[7].push_back(1e3 * wall);
   }
-  std::printf("%-28s %9zu %9zu %4zu | %7.1f %8.1f %7.1f %7.1f %7.1f %7.1f %7.1f | %8.1f\n", name.c_str(),
-              mesh.n_vertices(), mesh.n_faces(), r.features.size(), bench::median(t[0]), bench::median(t[1]), bench::median(t[2]),
-              bench::median(t[3]), bench::median(t[4]), bench::median(t[5]), bench::median(t[6]), bench::median(t[7]));
+  auto row = [&](const char* what, const std::vector<std::vector<double>>& v, double total) {
+    std::printf("%-28s %4s %9zu %9zu %4zu | %7.1f %8.1f %7.1f %7.1f %7.1f %7.1f %7.1f | %8.1f\n", name.c_str(), what,
+                mesh.n_vertices(), mesh.n_faces(), r.features.size(), bench::median(v[0]), bench::median(v[1]),
+                bench::median(v[2]), bench::median(v[3]), bench::median(v[4]), bench::median(v[5]),
+                bench::median(v[6]), total);
+  };
+  row("cpu", t, bench::median(t[7]));
+  row("wall", w, bench::median(w[7]));
+  std::printf("%-28s calling thread CPU %.1f ms (all threads %.1f ms), wall %.1f ms\n", "", bench::median(t[8]),
+              bench::median(t[7]), bench::median(w[7]));
   std::fflush(stdout);
 }
 
@@ -53,14 +76,16 @@ int main(int argc, char** argv) {
       repeats = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--dijkstra"))
       method = geodesics::Method::dijkstra;
+    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc)
+      g_threads = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--small"))
       big = false;
     else
       files.push_back(argv[i]);
   }
-  std::printf("method %s, median of %d runs, CPU milliseconds of the thread, single thread\n",
-              method == geodesics::Method::dijkstra ? "dijkstra" : "fast marching", repeats);
-  std::printf("%-28s %9s %9s %4s | %7s %8s %7s %7s %7s %7s %7s | %8s\n", "mesh", "vertices", "faces", "feat",
+  std::printf("method %s, %d thread(s), median of %d runs, milliseconds: CPU of all threads, then wall\n",
+              method == geodesics::Method::dijkstra ? "dijkstra" : "fast marching", g_threads, repeats);
+  std::printf("%-28s %4s %9s %9s %4s | %7s %8s %7s %7s %7s %7s %7s | %8s\n", "mesh", "", "vertices", "faces", "feat",
               "setup", "diameter", "extrema", "inters", "f_I", "flood", "classif", "total");
   try {
     if (files.empty()) {
