@@ -8,7 +8,7 @@
 //  D. partial-matching benchmark with graded relevance on reeb::shapes
 //     (NDCG curves, gain of eq. 7.21 over D2) when reeb::shapes exists.
 // Usage: bench_retrieval_eval [--data DIR] [--jobs N] [--collection N] [--skip-check] [--json FILE]
-//                             [--area exact|piece_bins|face_bins] [--alpha A] [--confusion]
+//                             [--area exact|piece_bins|face_bins] [--alpha A] [--confusion] [--second-sweep]
 #include <unistd.h>
 
 #include <algorithm>
@@ -150,13 +150,15 @@ int main(int argc, char** argv) {
     else if (a == "--confusion") confusion = true;
     else if (a == "--alpha") sim_params.alpha = std::stod(value());
     else if (a == "--area") sig_params.area = parse_area(value());
+    else if (a == "--second-sweep") sig_params.second_diameter_sweep = true;
     else {
-      std::fprintf(stderr, "usage: %s [--data DIR] [--jobs N] [--collection N] [--skip-check] [--json FILE] [--area exact|piece_bins|face_bins] [--alpha A] [--confusion]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--data DIR] [--jobs N] [--collection N] [--skip-check] [--json FILE] [--area exact|piece_bins|face_bins] [--alpha A] [--confusion] [--second-sweep]\n", argv[0]);
       return 2;
     }
   }
   json report;
   report["jobs"] = jobs;
+  report["second_diameter_sweep"] = sig_params.second_diameter_sweep;
   report["area"] = sig_params.area == ChartArea::exact ? "exact" : sig_params.area == ChartArea::piece_bins ? "piece_bins" : "face_bins";
 
   // A. eq. 7.3

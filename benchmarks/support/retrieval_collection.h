@@ -82,11 +82,12 @@ inline void compute_items(std::vector<RetrievalItem>& items, int jobs, const ret
   for (auto& t : threads) t.join();
 }
 
-/// Cache tag: the signature format and the A(ρ) measure; a cache written with
+/// Cache tag: the signature format, the A(ρ) measure and the diameter sweep; a cache written with
 /// another tag is ignored (recomputed), so a stale file cannot be measured.
 inline std::string cache_tag(const retrieval::SignatureParams& sp) {
   return "reebcache " + std::to_string(retrieval::kSignatureFormatVersion) + " " +
-         std::to_string(static_cast<int>(sp.area)) + " " + std::to_string(sp.samples);
+         std::to_string(static_cast<int>(sp.area)) + " " + std::to_string(sp.samples) +
+         (sp.second_diameter_sweep ? " sweep2" : "");
 }
 
 /// Loads cached blobs (file: tag line, then per item "kind seed size\n" + bytes) into the matching items.

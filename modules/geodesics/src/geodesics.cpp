@@ -280,7 +280,7 @@ DistanceField geodesic_distance(const Mesh& mesh, const std::vector<VertexHandle
   return solver.field();
 }
 
-DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver, int threads) {
+DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver, int threads, bool refine) {
   const int nv = solver.num_vertices();
   if (nv != static_cast<int>(mesh.n_vertices()))
     throw InvalidInputError("approximate_diameters: the solver was built for another mesh");
@@ -381,7 +381,7 @@ DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver, i
       for (std::size_t i = 0; i < d.vertices.size(); ++i) sb.f2[i] = s.distances()[d.vertices[i]];
       sb.has_f2 = true;
     };
-    const bool concurrent = threads >= 2 && d.vertices.size() >= kConcurrentMinVertices;
+    const bool concurrent = refine && threads >= 2 && d.vertices.size() >= kConcurrentMinVertices;
     // Concurrent form: the second sweep runs speculatively on a helper thread
     // while this one runs the first; its third search starts only when its
     // diameter beats the first one's (known after the first's second search).
@@ -427,7 +427,7 @@ DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver, i
       if (worker_error) std::rethrow_exception(worker_error);
     }
     const double near = 0.05 * d.length;
-    if (r.f1[far] > near && r.f2[far] > near) {
+    if (refine && r.f1[far] > near && r.f2[far] > near) {
       if (!concurrent) second_sweep(solver, [&](double lb) { return lb > d.length; });
       if (sb.length > d.length) {
         d.v1 = sb.b1;

@@ -180,7 +180,7 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
   record(&MorseTimings::setup, clock.lap());
 
   report_progress(params.progress, "morse: diameter", 0);
-  geodesics::DiameterResult dr = geodesics::approximate_diameters(mesh, solver, threads);
+  geodesics::DiameterResult dr = geodesics::approximate_diameters(mesh, solver, threads, params.second_diameter_sweep);
   record(&MorseTimings::diameter, clock.lap());
   res.timings.diameter += dr.helper_cpu_seconds;
 

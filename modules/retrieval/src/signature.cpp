@@ -364,6 +364,7 @@ ShapeSignature signature_from_graph(Mesh& mesh, const reebgraph::ReebGraph& grap
 
 ShapeSignature compute_signature(Mesh& mesh, const SignatureParams& params) {
   morse::MorseParams mp;
+  mp.second_diameter_sweep = params.second_diameter_sweep;
   mp.progress = params.progress;
   auto morse_result = morse::compute_morse_function(mesh, mp);
   reebgraph::ReebParams rp;

@@ -143,7 +143,8 @@ struct DiameterResult {
 /// (a copy of `solver`) while the first runs, for components of at least 2000
 /// vertices: wall time ~3 searches instead of up to 6, CPU time up to one
 /// search more when the second sweep turns out not to be needed. The result
-/// is the same for every value of `threads`.
-DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver, int threads = 1);
+/// is the same for every value of `threads`. `refine` = false skips the
+/// second sweep: the thesis' single double sweep, three searches.
+DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver, int threads = 1, bool refine = true);
 
 }  // namespace reeb::geodesics

@@ -87,6 +87,11 @@ struct MorseParams {
   /// and f2): 1 = sequential, 2 = the most the algorithm can use (capped by the hardware). The
   /// result is the same for every value (tested); only wall time changes.
   int threads = 2;
+  /// Second double sweep of the diameter (geodesics::approximate_diameters, `refine`): finds the long
+  /// axis where the thesis' sweep from the centroid stops on a short one (ellipsoids). false = the
+  /// thesis' single double sweep; the retrieval signature uses false (docs/retrieval.md: on near-isotropic
+  /// shapes the choice between the two diameters flips the features of similar shapes).
+  bool second_diameter_sweep = true;
   /// Progress callback (stage name, fraction).
   ProgressCallback progress;
 };

@@ -19,7 +19,7 @@
 namespace reeb::retrieval {
 
 /// Version of the serialised signature (the index's format_version).
-inline constexpr int kSignatureFormatVersion = 2;  // 2: exact Reeb charts (areas, A(ρ))
+inline constexpr int kSignatureFormatVersion = 3;  // 2: exact Reeb charts (areas, A(ρ)); 3: single diameter sweep
 
 /// One node of the dual Reeb graph: a Reeb chart (= one Reeb graph arc).
 struct ChartSignature {
@@ -66,6 +66,10 @@ struct SignatureParams {
   int samples = 16;            ///< ρ values per stretching signature (ρ_k = k / samples)
   ChartArea area = ChartArea::exact;  ///< A(ρ) measure (ablation in docs/retrieval.md; the index stores `exact`)
   bool d2 = true;              ///< also compute the D2 histogram (default D2Params)
+  /// compute_signature(): the Morse function's second diameter sweep (MorseParams::second_diameter_sweep).
+  /// false = the thesis' single double sweep: PSB leave-one-out NN 0.526 -> 0.579, DCG 0.741 -> 0.804
+  /// (docs/retrieval.md), because the longer-of-two-diameters choice flips on near-isotropic shapes.
+  bool second_diameter_sweep = false;
   ProgressCallback progress;   ///< stages of the morse / reeb graph computations
 };
 
