@@ -81,6 +81,8 @@ std::string counts_key(const ControlSkeleton& s) {
 int main(int argc, char** argv) {
   int poses = 10, resolution = 0, first = 1;
   double noise = 0.005;
+  bool diagnose = false;
+  SkeletonParams base;  // the evaluated setting (defaults unless --junction is given)  // print every miss and false joint, skip the parameter sweeps
   std::string json_out;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -90,8 +92,10 @@ int main(int argc, char** argv) {
     else if (a == "--noise") noise = std::stod(next());
     else if (a == "--resolution") resolution = std::stoi(next());
     else if (a == "--json") json_out = next();
+    else if (a == "--diagnose") diagnose = true;
+    else if (a == "--junction") base.junction_offset = std::stod(next());
     else {
-      std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json]\n");
+      std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json] [--diagnose]\n");
       return 2;
     }
   }
@@ -125,11 +129,26 @@ int main(int argc, char** argv) {
       acc[0] += k.count(JointType::constriction), acc[1] += m.found, acc[2] += m.truth, acc[3] += m.correct,
           acc[4] += m.joints;
     };
+    std::vector<SkeletonParams> variants;
+    for (double per : {0.0, 0.01, 0.02, 0.04})
+      for (double jo : {-1.0, 0.02})
+        for (double de : {0.1, 0.15}) {
+          SkeletonParams v = base;
+          v.min_persistence = per, v.junction_offset = jo, v.delta = de;
+          variants.push_back(v);
+        }
+    for (double md : {0.0, 0.08}) {
+      SkeletonParams v = base;
+      v.min_depth = md, v.min_persistence = 0.02;
+      variants.push_back(v);
+    }
+    std::vector<std::array<double, 4>> var_acc(variants.size(), {0, 0, 0, 0});
+    std::vector<std::map<std::string, int>> var_keys(variants.size());
     double seconds = 0;
     for (int s = first; s < first + poses; ++s) {
       auto t0 = std::chrono::steady_clock::now();
       Analysed a = analyse(kind, static_cast<std::uint64_t>(s), noise, resolution);
-      ControlSkeleton sk = compute_skeleton(a.shape.mesh, a.graph);
+      ControlSkeleton sk = compute_skeleton(a.shape.mesh, a.graph, base);
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       tris = a.shape.mesh.n_faces();
       const double radius = 0.05 * a.diag;
@@ -147,6 +166,46 @@ int main(int argc, char** argv) {
       InsideCheck ic = inside_check(a.shape.mesh, sk);
       j_in += ic.joints_inside, j_all += ic.joints, p_in += ic.points_inside, p_all += ic.points;
       ++key_count[counts_key(sk)];
+      if (diagnose) {
+        // Candidate settings: recall / precision and the counts of each (summarised after the poses).
+        for (std::size_t vi = 0; vi < variants.size(); ++vi) {
+          ControlSkeleton k = compute_skeleton(a.shape.mesh, a.graph, variants[vi]);
+          JointMatch m = match_joints(k, joint_positions(a.shape.truth), radius, a.shape.truth.tips);
+          auto& acc = var_acc[vi];
+          acc[0] += m.found, acc[1] += m.truth, acc[2] += m.correct, acc[3] += m.joints;
+          ++var_keys[vi][counts_key(k)];
+        }
+        std::printf("%s seed %d: counts %s\n", kname, s, counts_key(sk).c_str());
+        const auto& tj = a.shape.truth.joints;
+        for (std::size_t t = 0; t < tj.size(); ++t) {
+          if (jm.nearest[t] >= 0) continue;
+          int best = -1;
+          double bd = 1e300;
+          for (const auto& j : sk.joints)
+            if ((j.position - tj[t].position).norm() < bd) bd = (j.position - tj[t].position).norm(), best = j.id;
+          // Signed f_I offset of that joint from the skeleton point nearest to the true joint (> 0: toward the tip).
+          int pv = -1;
+          double pd = 1e300;
+          for (std::size_t v = 0; v < sk.vertex_point.size(); ++v)
+            if ((sk.vertex_point[v] - tj[t].position).norm() < pd) pd = (sk.vertex_point[v] - tj[t].position).norm(), pv = int(v);
+          auto fprop = require(a.shape.mesh, attr::morse_f_initial);
+          double df = best >= 0 && pv >= 0 ? sk.joints[best].f_initial - fprop[VertexHandle(pv)] : 0;
+          std::printf("  miss %-16s nearest %-12s at %.3f diag, df %+.3f; skeleton point at %.3f diag\n", tj[t].name.c_str(),
+                      best >= 0 ? joint_type_name(sk.joints[best].type) : "-", bd / a.diag, df, pd / a.diag);
+        }
+        for (const auto& j : sk.joints) {
+          double bd = 1e300;
+          std::string bn;
+          for (const auto& t : tj)
+            if ((j.position - t.position).norm() < bd) bd = (j.position - t.position).norm(), bn = t.name;
+          bool tip = false;
+          for (const auto& p : a.shape.truth.tips) tip = tip || (j.position - p).norm() <= radius;
+          if (bd <= radius || tip) continue;
+          std::printf("  false %-12s nearest %-16s at %.3f diag (g_hat %.3f)\n", joint_type_name(j.type), bn.c_str(),
+                      bd / a.diag, j.g_hat);
+        }
+        continue;
+      }
       for (std::size_t c = 0; c < cutoffs.size(); ++c) {
         SkeletonParams sp;
         sp.cutoff = cutoffs[c];
@@ -164,6 +223,16 @@ int main(int argc, char** argv) {
         sp.min_depth = margins[e];
         score(a, sp, v_mar[e]);
       }
+    }
+    for (std::size_t vi = 0; vi < variants.size() && diagnose; ++vi) {
+      int best = 0;
+      std::string bk;
+      for (auto& [k, n] : var_keys[vi])
+        if (n > best) best = n, bk = k;
+      std::printf("%s variant persistence %.3f junction %.3f delta %.2f min_depth %.2f: R %.1f %% P %.1f %% invariant %d/%d (%s)\n", kname,
+                  variants[vi].min_persistence, variants[vi].junction_offset, variants[vi].delta, variants[vi].min_depth,
+                  100 * var_acc[vi][0] / std::max(1.0, var_acc[vi][1]), 100 * var_acc[vi][2] / std::max(1.0, var_acc[vi][3]), best,
+                  poses, bk.c_str());
     }
     int mode = 0;
     std::string mode_key;

@@ -170,14 +170,14 @@ void strict_minima(const std::vector<double>& g, Keep&& keep) {
 }  // namespace
 
 std::vector<std::size_t> constriction_minima(const UniformSignal& filtered, const UniformSignal& smooth, double delta,
-                                             double min_depth, double window) {
+                                             double min_depth, double window, double min_persistence) {
   const auto& g = filtered.values;
   if (min_depth > 0 && smooth.values.size() != g.size())
     throw InvalidInputError("constriction_minima: the two signals have " + std::to_string(g.size()) + " and " +
                             std::to_string(smooth.values.size()) + " samples");
   std::vector<std::size_t> candidates;
   strict_minima(g, [&](std::size_t i, double tol) {
-    if (g[i] < -tol) candidates.push_back(i);
+    if (g[i] < -tol && (min_persistence <= 0 || dip_depth(filtered, i, window) >= min_persistence)) candidates.push_back(i);
   });
   if (min_depth > 0)
     strict_minima(smooth.values, [&](std::size_t i, double) {

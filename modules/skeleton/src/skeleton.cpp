@@ -63,7 +63,8 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
   if (graph.contour_field_sum.empty() || graph.contour_field_sum[0].size() != nv)
     fail("the Reeb graph has no contour field 0 (compute it with the curvature index as field 0)");
   if (!(params.cutoff >= 0) || !(params.delta >= 0) || !(params.end_margin >= 0) || !(params.tip_offset >= 0) ||
-      !(params.samples_per_unit > 0) || std::isnan(params.min_depth) || !(params.depth_window >= 0))
+      !(params.samples_per_unit > 0) || std::isnan(params.min_depth) || !(params.depth_window >= 0) ||
+      std::isnan(params.min_persistence) || std::isnan(params.junction_offset))
     fail("cutoff, delta, end_margin, tip_offset and depth_window must be >= 0, samples_per_unit > 0 and min_depth a number");
   auto f_prop = require(mesh, attr::morse_f_initial);
   std::vector<double> fi(nv);
@@ -177,7 +178,8 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
       sig.g_hat = filter.apply(sig.g, params.cutoff);
       if (params.min_depth > 0) sig.g_smooth = filter.apply_gaussian(sig.g, params.cutoff);
       if (static_cast<int>(m) >= params.min_arc_vertices && !sig.g_hat.values.empty()) {
-        std::vector<std::size_t> minima = constriction_minima(sig.g_hat, sig.g_smooth, params.delta, params.min_depth, params.depth_window);
+        std::vector<std::size_t> minima = constriction_minima(sig.g_hat, sig.g_smooth, params.delta, params.min_depth,
+                                                              params.depth_window, params.min_persistence);
         const double f_lo = std::min(fi[nodes[a.from].vertex], lo), f_hi = std::max(fi[nodes[a.to].vertex], hi);
         for (std::size_t k : minima) {
           double x = sig.g_hat.position(k);
@@ -213,6 +215,63 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
     segments.push_back({prev, jb, ai, start, m});
   }
   report_progress(params.progress, "skeleton: arcs", 1.0);
+
+  // First contour of segment `s`, walking from its end `end` (0: low f) at most half of it, that is at least
+  // `offset` (f_I) from `f0` and whose perimeter reaches half the segment's median perimeter (a full cross-section).
+  auto full_section = [&](const Segment& s, int end, double f0, double offset) -> std::size_t {
+    const auto& verts = arcs[s.arc].vertices;
+    std::size_t n = s.hi - s.lo, best = end == 0 ? s.lo : s.hi - 1;
+    std::vector<double> per;
+    per.reserve(n);
+    for (std::size_t i = s.lo; i < s.hi; ++i) per.push_back(graph.contour_perimeter[verts[i]]);
+    std::nth_element(per.begin(), per.begin() + per.size() / 2, per.end());
+    const double girth = 0.5 * per[per.size() / 2];
+    for (std::size_t k = 0; k < (n + 1) / 2; ++k) {
+      std::size_t idx = end == 0 ? s.lo + k : s.hi - 1 - k;
+      best = idx;
+      if (std::abs(fi[verts[idx]] - f0) >= offset && graph.contour_perimeter[verts[idx]] >= girth) break;
+    }
+    return best;
+  };
+  auto median_perimeter = [&](const Segment& s) {
+    const auto& verts = arcs[s.arc].vertices;
+    std::vector<double> per;
+    for (std::size_t i = s.lo; i < s.hi; ++i) per.push_back(graph.contour_perimeter[verts[i]]);
+    std::nth_element(per.begin(), per.begin() + per.size() / 2, per.end());
+    return per[per.size() / 2];
+  };
+
+  // --- beyond the thesis: a branch joint with one protrusion moves to the protrusion's base.
+  if (params.junction_offset >= 0) {
+    const int nj0 = static_cast<int>(sk.joints.size());
+    std::vector<std::vector<std::pair<int, int>>> incident(nj0);  // joint -> (segment, end of the segment at the joint)
+    for (int si = 0; si < static_cast<int>(segments.size()); ++si) {
+      const Segment& s = segments[si];
+      if (s.hi <= s.lo || s.a == s.b) continue;
+      incident[s.a].push_back({si, 0});
+      incident[s.b].push_back({si, 1});
+    }
+    std::vector<Vec3> moved(nj0);
+    std::vector<char> move(nj0, 0);
+    for (int j = 0; j < nj0; ++j) {
+      if (sk.joints[j].type != JointType::branch || incident[j].size() < 3) continue;
+      std::vector<double> width;
+      for (auto [si, end] : incident[j]) width.push_back(median_perimeter(segments[si]));
+      auto body = static_cast<std::size_t>(std::max_element(width.begin(), width.end()) - width.begin());
+      // The protrusion: the narrowest arc, when it is clearly narrower than every other one.
+      auto thin = static_cast<std::size_t>(std::min_element(width.begin(), width.end()) - width.begin());
+      bool unique = true;
+      for (std::size_t k = 0; k < width.size(); ++k)
+        if (k != thin && k != body && width[k] < 1.5 * width[thin]) unique = false;
+      if (!unique || thin == body) continue;
+      auto [si, end] = incident[j][thin];
+      std::size_t idx = full_section(segments[si], end, sk.joints[j].f_initial, params.junction_offset);
+      moved[j] = graph.contour_barycenter[arcs[segments[si].arc].vertices[idx]];
+      move[j] = 1;
+    }
+    for (int j = 0; j < nj0; ++j)
+      if (move[j]) sk.joints[j].position = moved[j];
+  }
 
   // --- extremity and root joints move inside the shape, tip_offset along their arc.
   {

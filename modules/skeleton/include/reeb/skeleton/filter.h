@@ -99,9 +99,12 @@ double dip_depth(const UniformSignal& signal, std::size_t i, double window);
 /// positive, see docs/skeleton.md; the ideal filter's ringing next to a deep
 /// dip would make false dips, hence the Gaussian). Both kinds are thinned
 /// together, lowest `filtered` value first, to be at least `delta` apart.
+/// Beyond the thesis, `min_persistence` > 0 also drops the negative minima
+/// of `filtered` whose dip_depth(filtered, ·, window) is below it (shallow
+/// noise ripples just under 0; 0 = every negative minimum, the thesis).
 /// Returned in increasing position. O(n log n + n window / step).
 /// Throws InvalidInputError when the two signals differ in length.
 std::vector<std::size_t> constriction_minima(const UniformSignal& filtered, const UniformSignal& smooth, double delta,
-                                             double min_depth, double window);
+                                             double min_depth, double window, double min_persistence = 0.0);
 
 }  // namespace reeb::skeleton

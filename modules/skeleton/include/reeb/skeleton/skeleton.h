@@ -67,12 +67,16 @@ struct SkeletonParams {
   double delta = 0.1;           ///< Delta: minimal f_I spacing of consecutive constrictions on an arc
   double min_depth = 0.05;      ///< beyond the thesis: a local minimum of the Gaussian-filtered g this far below its highest
                                 ///< value within depth_window on both sides is a constriction even when g_hat >= 0 (<= 0: thesis only)
-  double depth_window = 0.1;    ///< half-width (f_I) of the neighbourhood of min_depth
+  double depth_window = 0.1;    ///< half-width (f_I) of the neighbourhood of min_depth and min_persistence
+  double min_persistence = 0.0; ///< beyond the thesis: negative minima of g_hat less deep than this within depth_window are
+                                ///< dropped (shallow ripples just under 0; 0 = thesis)
   double end_margin = 0.0;      ///< constrictions closer than this (f_I) to an arc end node are dropped (0 = thesis)
   int min_arc_vertices = 8;     ///< arcs with fewer regular vertices get no constriction (too short to filter)
   double samples_per_unit = 512; ///< resampling density of g on the f_I grid (samples per unit of f_I, at most #arc vertices)
   double tip_offset = 0.02;     ///< extremity / root joints sit at least this far (f_I) inside their arc, at the first contour
                                 ///< whose perimeter reaches half the median of their bone (so that they lie inside the shape)
+  double junction_offset = -1;  ///< beyond the thesis (<0: off, thesis): a branch joint with exactly one protrusion (all incident
+                                ///< arcs but the widest) moves to that protrusion's first full cross-section this far (f_I) from the saddle
   int polyline_smoothing = 4;   ///< half-window (points) of the moving average applied to bone polylines (0 = raw barycenters)
   ProgressCallback progress;    ///< optional progress report
 };
