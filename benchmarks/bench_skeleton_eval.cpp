@@ -137,9 +137,9 @@ int main(int argc, char** argv) {
           v.min_persistence = per, v.junction_offset = jo, v.delta = de;
           variants.push_back(v);
         }
-    for (double md : {0.0, 0.08}) {
+    for (double ratio : {0.3, 0.5}) {
       SkeletonParams v = base;
-      v.min_depth = md, v.min_persistence = 0.02;
+      v.junction_offset = 0.02, v.junction_ratio = ratio;
       variants.push_back(v);
     }
     std::vector<std::array<double, 4>> var_acc(variants.size(), {0, 0, 0, 0});
@@ -229,7 +229,7 @@ int main(int argc, char** argv) {
       std::string bk;
       for (auto& [k, n] : var_keys[vi])
         if (n > best) best = n, bk = k;
-      std::printf("%s variant persistence %.3f junction %.3f delta %.2f min_depth %.2f: R %.1f %% P %.1f %% invariant %d/%d (%s)\n", kname,
+      std::printf("%s variant ratio %.2f persistence %.3f junction %.3f delta %.2f min_depth %.2f: R %.1f %% P %.1f %% invariant %d/%d (%s)\n", kname, variants[vi].junction_ratio,
                   variants[vi].min_persistence, variants[vi].junction_offset, variants[vi].delta, variants[vi].min_depth,
                   100 * var_acc[vi][0] / std::max(1.0, var_acc[vi][1]), 100 * var_acc[vi][2] / std::max(1.0, var_acc[vi][3]), best,
                   poses, bk.c_str());

@@ -152,6 +152,9 @@ TEST_CASE("constriction minima: positive dips count when deep enough (min_depth)
   // Negative minima are kept whatever their depth, as in the thesis.
   auto neg = sample(1.0, 401, [](double x) { return 0.01 * std::cos(2 * M_PI * 2 * x) - 0.2; });
   CHECK(constriction_minima(neg, neg, 0.1, 0.05, 0.1).size() == 2);
+  // ... unless min_persistence asks for more depth: these dips are 0.01 (1 + cos(0.6 pi)) ~ 0.0069 deep.
+  CHECK(constriction_minima(neg, neg, 0.1, 0.0, 0.1, 0.005).size() == 2);
+  CHECK(constriction_minima(neg, neg, 0.1, 0.0, 0.1, 0.01).empty());
 }
 
 TEST_CASE("gaussian low-pass: no ringing next to a deep dip", "[skeleton][filter]") {

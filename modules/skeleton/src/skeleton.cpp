@@ -263,7 +263,7 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
       bool unique = true;
       for (std::size_t k = 0; k < width.size(); ++k)
         if (k != thin && k != body && width[k] < 1.5 * width[thin]) unique = false;
-      if (!unique || thin == body) continue;
+      if (!unique || thin == body || width[thin] > params.junction_ratio * width[body]) continue;
       auto [si, end] = incident[j][thin];
       std::size_t idx = full_section(segments[si], end, sk.joints[j].f_initial, params.junction_offset);
       moved[j] = graph.contour_barycenter[arcs[segments[si].arc].vertices[idx]];

@@ -77,6 +77,7 @@ struct SkeletonParams {
                                 ///< whose perimeter reaches half the median of their bone (so that they lie inside the shape)
   double junction_offset = -1;  ///< beyond the thesis (<0: off, thesis): a branch joint with exactly one protrusion (all incident
                                 ///< arcs but the widest) moves to that protrusion's first full cross-section this far (f_I) from the saddle
+  double junction_ratio = 1.0;  ///< ... only when the protrusion's median perimeter is at most this fraction of the widest arc's
   int polyline_smoothing = 4;   ///< half-window (points) of the moving average applied to bone polylines (0 = raw barycenters)
   ProgressCallback progress;    ///< optional progress report
 };
