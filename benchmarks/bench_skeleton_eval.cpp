@@ -279,6 +279,7 @@ int main(int argc, char** argv) {
   std::printf("\ncounts are root/branch/extremity/constriction; pose-invariant = poses whose counts equal the most common ones\n");
   std::printf("\n## true joints found (within 5 %% of the diagonal), and how many of them as constrictions\n%s\n",
               names_section.c_str());
+  if (diagnose) return 0;  // the parameter sweeps were skipped
   std::printf("\n## mean number of constrictions vs f_tau (Delta = 0.1), like thesis Table 6.1\n\n| kind |");
   for (double c : cutoffs) std::printf(" f_tau = %g |", c);
   std::printf("\n|---|");
