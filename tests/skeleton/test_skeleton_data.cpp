@@ -25,9 +25,9 @@ TEST_CASE("skeleton data: CGAL hand (a fist) has one root, its extremities, join
   for (int b : sk.vertex_bone) CHECK(b >= 0);
 }
 
-// Not verified after the last joint-placement change (no time to run it):
-// [!mayfail] reports a miss without failing the suite.
-TEST_CASE("skeleton data: CGAL hand joints and polylines inside (winding number)", "[skeleton][data][!mayfail]") {
+// Issue 6 item 2 on a real mesh. Third session: 10/10 joints and 1186/1187 polyline
+// points inside (8/9 and 92.6 % at the end of the second session; not bisected which change fixed it).
+TEST_CASE("skeleton data: CGAL hand joints and polylines inside (winding number)", "[skeleton][data]") {
   REEB_REQUIRE_REEBGRAPH();
   REEB_REQUIRE_SHARED_DATA(data);
   Mesh m = load_mesh(data + "/cgal/hand.off");
