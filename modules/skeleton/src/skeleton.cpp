@@ -279,24 +279,10 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
         if ((j.type != JointType::extremity && j.type != JointType::root) || degree[jid] != 1) continue;
         const auto& verts = arcs[s.arc].vertices;
         if (s.hi <= s.lo) continue;
-        // Walk from the joint's end into the segment (at most half of it) to the
-        // first contour that is at least tip_offset away in f_I and whose
-        // perimeter reaches half the segment's median perimeter: a full
-        // cross-section, whose barycenter lies on the protrusion's axis rather
-        // than just under the surface (noise would push it outside).
-        std::size_t n = s.hi - s.lo, best = end == 0 ? s.lo : s.hi - 1;
-        std::vector<double> per;
-        per.reserve(n);
-        for (std::size_t i = s.lo; i < s.hi; ++i) per.push_back(graph.contour_perimeter[verts[i]]);
-        std::nth_element(per.begin(), per.begin() + per.size() / 2, per.end());
-        const double girth = 0.5 * per[per.size() / 2];
-        for (std::size_t k = 0; k < (n + 1) / 2; ++k) {
-          std::size_t idx = end == 0 ? s.lo + k : s.hi - 1 - k;
-          best = idx;
-          if (std::abs(fi[verts[idx]] - j.f_initial) >= params.tip_offset &&
-              graph.contour_perimeter[verts[idx]] >= girth)
-            break;
-        }
+        // The first full cross-section at least tip_offset from the joint: its
+        // barycenter lies on the protrusion's axis rather than just under the
+        // surface (noise would push it outside).
+        const std::size_t best = full_section(s, end, j.f_initial, params.tip_offset);
         j.position = graph.contour_barycenter[verts[best]];
       }
     }
