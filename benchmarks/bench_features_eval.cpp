@@ -12,7 +12,9 @@
 // the nearest persistent extrema of f1 and f2 (distance / diameter, persistence / diameter).
 // Families: spheres and ellipsoids (2 features expected), "bump stars" built
 // here (icosphere with k radial protrusions, tips known), and, when the shapes
-// module exists, its stars k = 2..12, hands, humanoids and quadrupeds.
+// module exists, its stars k = 2..12, hands, humanoids and quadrupeds, and the
+// hands, humanoids and quadrupeds of bench_skeleton_eval ("skel ..." families:
+// noise seed = pose seed, where the "shapes ..." families use seed 100 + pose).
 
 #include <algorithm>
 #include <array>
@@ -41,7 +43,19 @@ struct Case {
   Mesh mesh;
   std::vector<Vec3> tips;
   int pose = -1;  // shapes module pose (0-based), -1 for the families built here
+  std::vector<int> face_part;           // shapes module: part id per face (for --verbose)
+  std::vector<std::string> part_names;  // shapes module: part names
 };
+
+// Name of the generated part a vertex lies on (its first face's part), "" if unknown.
+std::string part_of(const Case& c, const Mesh& m, VertexHandle v) {
+  for (auto f : m.vf_range(v))
+    if (f.idx() < static_cast<int>(c.face_part.size())) {
+      const int part = c.face_part[f.idx()];
+      if (part >= 0 && part < static_cast<int>(c.part_names.size())) return c.part_names[part];
+    }
+  return "";
+}
 
 // Why a case failed: tips without a feature within 5 % of the diagonal, and
 // features without a tip, with the nearest persistent extrema of f1 and f2.
@@ -103,8 +117,27 @@ void explain(const Case& c, const morse::MorseResult& r, double diag) {
                   claimed[tip], nearest_extrema(m.point(f)).c_str());
     if (best <= 0.05 * diag) claimed[tip] = f.idx();
     if (best > 0.05 * diag)
-      std::printf("    extra feature %d (nearest tip %.3f diag); extrema near it:%s\n", f.idx(), best / diag,
-                  nearest_extrema(m.point(f)).c_str());
+      std::printf("    extra feature %d on part '%s' (nearest tip %.3f diag); extrema near it:%s\n", f.idx(),
+                  part_of(c, m, f).c_str(), best / diag, nearest_extrema(m.point(f)).c_str());
+  }
+}
+
+// Why f has other maxima than the features: each non-feature maximum of f with
+// its f_I, the feature nearest to it and that distance (diagonals), its part.
+void explain_maxima(const Case& c, const morse::MorseResult& r, double diag) {
+  const Mesh& m = c.mesh;
+  std::printf("  FAIL %s pose %d: f has %d maxima for %zu features\n", c.family.c_str(), c.pose, r.critical.maxima,
+              r.features.size());
+  std::vector<char> feature(m.n_vertices(), 0);
+  for (auto f : r.features) feature[f.idx()] = 1;
+  for (auto v : m.vertices()) {
+    if (r.critical.type[v.idx()] != morse::CriticalType::maximum || feature[v.idx()]) continue;
+    double best = 1e300;
+    int nearest = -1;
+    for (auto f : r.features)
+      if ((m.point(f) - m.point(v)).norm() < best) best = (m.point(f) - m.point(v)).norm(), nearest = f.idx();
+    std::printf("    maximum %d (no feature) on part '%s': f_I %.4f, nearest feature %d at %.4f diag\n", v.idx(),
+                part_of(c, m, v).c_str(), r.f_initial[v.idx()], nearest, best / diag);
   }
 }
 
@@ -169,7 +202,7 @@ Case ellipsoid(double a, double b, double cc, std::mt19937_64& rng) {
 }
 
 struct Score {
-  int cases = 0, count_ok = 0, position_ok = 0;
+  int cases = 0, count_ok = 0, position_ok = 0, maxima_ok = 0;
 };
 
 }  // namespace
@@ -216,14 +249,38 @@ int main(int argc, char** argv) {
         sp.random_pose = static_cast<std::uint64_t>(p + 1);
         sp.noise = 0.005;
         sp.seed = static_cast<std::uint64_t>(100 + p);
-        shapes::Shape s = shapes::generate_shape(sp);
         Case c;
         c.family = std::string("shapes ") + names[static_cast<int>(kind)] +
                    (kind == Kind::star ? " k=" + std::to_string(arms) : "");
         c.pose = p;
         if (!only.empty() && c.family.find(only) == std::string::npos) continue;
+        shapes::Shape s = shapes::generate_shape(sp);
         c.mesh = std::move(s.mesh);
         c.tips = s.truth.tips;
+        c.face_part = s.truth.face_part;
+        c.part_names = s.truth.part_names;
+        cases.push_back(std::move(c));
+      }
+    // The cases of bench_skeleton_eval (issue 6 item 3): same generator calls
+    // (random_pose = seed = pose number 1..10, default resolution, noise
+    // 0.005, arms unused by these kinds), so that the feature counts seen by the
+    // skeleton pipeline are evaluated here too. Family "skel <kind>".
+    for (Kind kind : {Kind::hand, Kind::humanoid, Kind::quadruped})
+      for (int p = first_pose; p <= last_pose; ++p) {
+        shapes::ShapeParams sp;
+        sp.kind = kind;
+        sp.random_pose = static_cast<std::uint64_t>(p + 1);
+        sp.noise = 0.005;
+        sp.seed = static_cast<std::uint64_t>(p + 1);
+        Case c;
+        c.family = std::string("skel ") + names[static_cast<int>(kind)];
+        c.pose = p;
+        if (!only.empty() && c.family.find(only) == std::string::npos) continue;
+        shapes::Shape s = shapes::generate_shape(sp);
+        c.mesh = std::move(s.mesh);
+        c.tips = s.truth.tips;
+        c.face_part = s.truth.face_part;
+        c.part_names = s.truth.part_names;
         cases.push_back(std::move(c));
       }
   }
@@ -250,12 +307,13 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   std::printf("method %s, %d poses per family, noise +-0.5%% of the bbox diagonal\n",
               method == geodesics::Method::dijkstra ? "dijkstra" : "fast marching", poses);
-  std::printf("cell = exact-count %% / count-and-positions-within-5%% %% (mean #features)\n");
+  std::printf("cell = exact-count %% / count-and-positions-within-5%% %% / maxima-of-f %% (mean #features, mean #maxima of f)\n");
+  std::printf("maxima-of-f = cases whose f has exactly the expected number of maxima (what the Reeb graph and the skeleton see)\n");
   std::printf("%-26s", "family");
-  for (auto s : settings) std::printf("  t=%.2f w=%.2f m=%.2f", s.tau, s.witness, s.match > 0 ? s.match : 0.05);
+  for (auto s : settings) std::printf("  t=%.2f w=%.2f m=%.2f          ", s.tau, s.witness, s.match > 0 ? s.match : 0.05);
   std::printf("\n");
   std::map<std::string, std::vector<Score>> table;
-  std::map<std::string, std::vector<double>> mean_features;
+  std::map<std::string, std::vector<double>> mean_features, mean_maxima;
   std::vector<std::string> order;
   std::vector<Score> total(settings.size());
   for (auto& c : cases) {
@@ -263,6 +321,7 @@ int main(int argc, char** argv) {
       order.push_back(c.family);
       table[c.family].resize(settings.size());
       mean_features[c.family].assign(settings.size(), 0.0);
+      mean_maxima[c.family].assign(settings.size(), 0.0);
     }
     const double diag = diagonal(c.mesh);
     const std::size_t expected = c.tips.empty() ? 2 : c.tips.size();
@@ -277,6 +336,8 @@ int main(int argc, char** argv) {
       ++sc.cases;
       ++total[s].cases;
       mean_features[c.family][s] += static_cast<double>(r.features.size());
+      mean_maxima[c.family][s] += r.critical.maxima;
+      const bool maxima_ok = static_cast<std::size_t>(r.critical.maxima) == expected;
       const bool count_ok = r.features.size() == expected;
       bool pos_ok = count_ok;
       if (count_ok && !c.tips.empty())
@@ -288,25 +349,29 @@ int main(int argc, char** argv) {
       if (verbose && !pos_ok && !c.tips.empty()) explain(c, r, diag);
       if (verbose && !count_ok && c.tips.empty())
         std::printf("  FAIL %s: %zu features\n", c.family.c_str(), r.features.size());
+      if (verbose && !maxima_ok) explain_maxima(c, r, diag);
       sc.count_ok += count_ok;
       sc.position_ok += pos_ok;
+      sc.maxima_ok += maxima_ok;
       total[s].count_ok += count_ok;
       total[s].position_ok += pos_ok;
+      total[s].maxima_ok += maxima_ok;
     }
   }
   for (auto& fam : order) {
     std::printf("%-26s", fam.c_str());
     for (std::size_t s = 0; s < settings.size(); ++s) {
       const Score& sc = table[fam][s];
-      std::printf("  %4.0f / %4.0f (%4.1f)", 100.0 * sc.count_ok / sc.cases, 100.0 * sc.position_ok / sc.cases,
-                  mean_features[fam][s] / sc.cases);
+      std::printf("  %4.0f / %4.0f / %4.0f (%4.1f, %4.1f)", 100.0 * sc.count_ok / sc.cases,
+                  100.0 * sc.position_ok / sc.cases, 100.0 * sc.maxima_ok / sc.cases, mean_features[fam][s] / sc.cases,
+                  mean_maxima[fam][s] / sc.cases);
     }
     std::printf("\n");
   }
   std::printf("%-26s", "ALL");
   for (std::size_t s = 0; s < settings.size(); ++s)
-    std::printf("  %4.1f / %4.1f       ", 100.0 * total[s].count_ok / total[s].cases,
-                100.0 * total[s].position_ok / total[s].cases);
+    std::printf("  %4.1f / %4.1f / %4.1f           ", 100.0 * total[s].count_ok / total[s].cases,
+                100.0 * total[s].position_ok / total[s].cases, 100.0 * total[s].maxima_ok / total[s].cases);
   std::printf("\n");
   return 0;
 }

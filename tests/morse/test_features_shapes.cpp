@@ -48,6 +48,71 @@ TEST_CASE("features: a coarse noisy 4-arm star (resolution 68) has 4 features at
   check_features(params(shapes::Kind::star, 4, 1, 68));
 }
 
+// Number of maxima of f that are not features.
+int non_feature_maxima(const morse::MorseResult& r) {
+  std::vector<char> feature(r.f.size(), 0);
+  for (auto f : r.features) feature[f.idx()] = 1;
+  int n = 0;
+  for (std::size_t v = 0; v < r.f.size(); ++v)
+    n += r.critical.type[v] == morse::CriticalType::maximum && !feature[v];
+  return n;
+}
+
+TEST_CASE("features: pits of the fast-marching distance are filled, so the maxima of f are the features",
+          "[morse][shapes]") {
+  // A coarse noisy humanoid (20k vertices) where the distance to the features
+  // has a local minimum next to a tip that is no feature: left alone it is a
+  // sixth maximum of f (an extra Reeb leaf and skeleton extremity).
+  shapes::ShapeParams sp;
+  sp.kind = shapes::Kind::humanoid;
+  sp.resolution = 91;
+  sp.random_pose = 4;
+  sp.seed = 4;
+  sp.noise = 0.005;
+  shapes::Shape s = shapes::generate_shape(sp);
+  morse::MorseParams raw;
+  raw.fill_pits = false;
+  const morse::MorseResult r0 = morse::compute_morse_function(s.mesh, raw);
+  const morse::MorseResult r = morse::compute_morse_function(s.mesh);
+  // The case must exercise the rule (if the generator changes, pick another pose).
+  REQUIRE(r0.features.size() == 5);
+  REQUIRE(non_feature_maxima(r0) >= 1);
+  CHECK(r0.components[0].filled_vertices == 0);
+  // Same features; f has exactly them as maxima, one minimum.
+  CHECK(r.features == r0.features);
+  CHECK(non_feature_maxima(r) == 0);
+  CHECK(r.critical.maxima == 5);
+  CHECK(r.critical.minima == 1);
+  CHECK(r.critical.minima - r.critical.saddles + r.critical.maxima == 2);
+  // Only the filled vertices change f_I, and only upwards in distance (down in f_I), by little.
+  const int filled = r.components[0].filled_vertices;
+  CHECK(filled >= 1);
+  int changed = 0;
+  for (std::size_t v = 0; v < r.f_initial.size(); ++v)
+    if (r.f_initial[v] != r0.f_initial[v]) {
+      ++changed;
+      CHECK(r.f_initial[v] < r0.f_initial[v]);
+      CHECK(r0.f_initial[v] - r.f_initial[v] < 0.05);
+    }
+  CHECK(changed == filled);
+}
+
+TEST_CASE("features: the cases of bench_skeleton_eval have one maximum of f per tip", "[morse][shapes][slow]") {
+  for (auto kind : {shapes::Kind::hand, shapes::Kind::humanoid, shapes::Kind::quadruped})
+    for (std::uint64_t pose = 1; pose <= 10; ++pose) {
+      shapes::ShapeParams sp;
+      sp.kind = kind;
+      sp.random_pose = pose;
+      sp.seed = pose;
+      sp.noise = 0.005;
+      shapes::Shape s = shapes::generate_shape(sp);
+      const morse::MorseResult r = morse::compute_morse_function(s.mesh);
+      INFO("kind " << static_cast<int>(kind) << " pose " << pose);
+      CHECK(r.features.size() == s.truth.tips.size());
+      CHECK(static_cast<std::size_t>(r.critical.maxima) == s.truth.tips.size());
+    }
+}
+
 TEST_CASE("features: stars, hands, humanoids, quadrupeds in random noisy poses", "[morse][shapes][slow]") {
   for (std::uint64_t pose = 1; pose <= 2; ++pose) {
     for (int k : {2, 3, 5, 8, 12}) check_features(params(shapes::Kind::star, k, pose));

@@ -52,6 +52,11 @@ class Stopwatch {
 // Below this many vertices a component's extrema stay on one thread.
 constexpr std::size_t kConcurrentMinVertices = 2000;
 
+// Slope given to a filled pit of the distance to the features, per vertex,
+// relative to the largest distance: far above rounding (1e-16), far below
+// any distance the later steps compare (f_I differences of 1e-3 and more).
+constexpr double kFillStep = 1e-9;
+
 int find(std::vector<int>& parent, int x) {
   while (parent[x] != x) {
     parent[x] = parent[parent[x]];
@@ -115,6 +120,127 @@ void sweep(const geodesics::GeodesicSolver& adj, const std::vector<double>& f, c
       parent[i] = root;
     }
   }
+}
+
+// True when some vertex of `verts` that is not a source has no neighbour
+// below it in (d, index) order: a local minimum of the distance d to the
+// sources other than a source. Exact geodesic distance has none; the fast
+// marching one has a few on rough (noisy) meshes, 0.5-1 % of the diagonal
+// from a source, and each would become a maximum of f that is no feature.
+bool has_spurious_minima(const geodesics::GeodesicSolver& adj, const std::vector<int>& verts,
+                         const std::vector<char>& source, const std::vector<double>& d) {
+  for (int v : verts) {
+    if (source[v]) continue;
+    bool lower = false;
+    for (int k = adj.begin(v); k < adj.end(v) && !lower; ++k) lower = below(d, adj.neighbor(k), v);
+    if (!lower) return true;
+  }
+  return false;
+}
+
+// Priority flood of d from the sources (ascending (d, index)): a vertex reached
+// from u with (d, index) not above u's is raised to d[u] + step, so every
+// non-source vertex ends with a neighbour strictly below it (pits are filled
+// to their spill level, with a slope of `step` per vertex). Vertices outside
+// any pit keep their value. Returns the number of raised vertices. O(V log V).
+int fill_spurious_minima(const geodesics::GeodesicSolver& adj, const std::vector<int>& sources,
+                         std::vector<char>& visited, std::vector<double>& d, double step) {
+  using Item = std::pair<double, int>;
+  std::vector<Item> heap;
+  for (int s : sources) {
+    visited[s] = 1;
+    heap.emplace_back(d[s], s);
+  }
+  std::make_heap(heap.begin(), heap.end(), std::greater<Item>());
+  int raised = 0;
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), std::greater<Item>());
+    const int u = heap.back().second;
+    heap.pop_back();
+    for (int k = adj.begin(u); k < adj.end(u); ++k) {
+      const int n = adj.neighbor(k);
+      if (visited[n]) continue;
+      visited[n] = 1;
+      if (!below(d, u, n)) {
+        d[n] = d[u] + step;
+        ++raised;
+      }
+      heap.emplace_back(d[n], n);
+      std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
+    }
+  }
+  return raised;
+}
+
+void reflood(const geodesics::GeodesicSolver& adj, const std::vector<int>& seeds, bool upward, int connected,
+             std::vector<int>& order) {
+  using Item = std::pair<int, int>;  // (key, vertex): key = rank (upward) or -rank (downward)
+  const int n = adj.num_vertices();
+  std::vector<Item> heap;
+  std::vector<char> queued(n, 0);
+  for (int s : seeds)
+    if (!queued[s]) {
+      queued[s] = 1;
+      heap.emplace_back(upward ? order[s] : -order[s], s);
+    }
+  std::make_heap(heap.begin(), heap.end(), std::greater<Item>());
+  std::vector<int> next(order);
+  int rank = upward ? 0 : connected - 1;
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), std::greater<Item>());
+    const int v = heap.back().second;
+    heap.pop_back();
+    next[v] = upward ? rank++ : rank--;
+    for (int k = adj.begin(v); k < adj.end(v); ++k) {
+      const int u = adj.neighbor(k);
+      if (queued[u]) continue;
+      queued[u] = 1;
+      heap.emplace_back(upward ? order[u] : -order[u], u);
+      std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
+    }
+  }
+  order.swap(next);
+}
+
+// Repair passes of the flood order at most (each pass is one downward and, if
+// needed, one upward flood; one pass sufficed on every measured mesh).
+constexpr int kRepairPasses = 4;
+
+// True when a vertex with neighbours that is not a feature has no neighbour above it in `order`.
+bool has_extra_maxima(const geodesics::GeodesicSolver& adj, const std::vector<int>& order,
+                      const std::vector<char>& feature) {
+  for (int v = 0; v < adj.num_vertices(); ++v) {
+    if (feature[v] || adj.begin(v) == adj.end(v)) continue;
+    bool upper = false;
+    for (int k = adj.begin(v); k < adj.end(v) && !upper; ++k) upper = order[adj.neighbor(k)] > order[v];
+    if (!upper) return true;
+  }
+  return false;
+}
+
+// True when `order` has more local minima (over vertices with neighbours) than `components`.
+bool has_extra_minima(const geodesics::GeodesicSolver& adj, const std::vector<int>& order, int components) {
+  int minima = 0;
+  for (int v = 0; v < adj.num_vertices(); ++v) {
+    if (adj.begin(v) == adj.end(v)) continue;
+    bool lower = false;
+    for (int k = adj.begin(v); k < adj.end(v) && !lower; ++k) lower = order[adj.neighbor(k)] < order[v];
+    if (!lower && ++minima > components) return true;
+  }
+  return false;
+}
+
+// Priority flood of `order` (a permutation; the first `connected` ranks are
+// the vertices with neighbours) from `seeds`: upward (lowest rank first,
+// new ranks 0, 1, ...) or downward (highest first, new ranks connected - 1,
+// connected - 2, ...). Every vertex but a seed gets a neighbour visited
+// before it, so the new order has no minima (upward) or maxima (downward)
+// other than seeds. Rewrites `order` in place. O(V log V).
+void reflood(const geodesics::GeodesicSolver& adj, const std::vector<VertexHandle>& seeds_h, bool upward,
+             int connected, std::vector<int>& order) {
+  std::vector<int> seeds;
+  for (auto v : seeds_h) seeds.push_back(v.idx());
+  reflood(adj, seeds, upward, connected, order);
 }
 
 }  // namespace
@@ -187,6 +313,8 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
   res.f_initial.assign(nv, 0.0);
   std::vector<char> near1(nv, 0), near2(nv, 0), blocked(nv, 0);
   std::vector<int> local(nv, -1);
+  std::vector<char> is_feature(nv, 0);
+  std::vector<double> filled;  // distance to the features with its pits filled (only when it has pits)
   const std::size_t nc = dr.components.size();
   for (std::size_t c = 0; c < nc; ++c) {
     report_progress(params.progress, "morse: features", static_cast<double>(c) / nc);
@@ -288,9 +416,21 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
 
     // f_I = 1 - δ_n(·, nearest feature) (eq. 5.6-5.7), normalized by the component's maximum.
     fi_solver.solve(cm.features, kInf);
+    const std::vector<double>* dist = &fi_solver.distances();
     double dmax = 0;
-    for (int v : verts) dmax = std::max(dmax, fi_solver.distances()[v]);
-    for (int v : verts) res.f_initial[v] = dmax > 0 ? 1.0 - fi_solver.distances()[v] / dmax : 1.0;
+    for (int v : verts) dmax = std::max(dmax, (*dist)[v]);
+    // Maxima of f must be the features (§5.2.2): fill the pits of the
+    // discrete distance first (they are rare, so the common case copies nothing).
+    for (int v : cm.features) is_feature[v] = 1;
+    if (params.fill_pits && dmax > 0 && has_spurious_minima(fi_solver, verts, is_feature, *dist)) {
+      filled = *dist;
+      std::vector<char> visited(nv, 0);
+      cm.filled_vertices = fill_spurious_minima(fi_solver, cm.features, visited, filled, kFillStep * dmax);
+      dist = &filled;
+      for (int v : verts) dmax = std::max(dmax, filled[v]);
+    }
+    for (int v : cm.features) is_feature[v] = 0;
+    for (int v : verts) res.f_initial[v] = dmax > 0 ? 1.0 - (*dist)[v] / dmax : 1.0;
     record(&MorseTimings::initial, step.lap());
 
     for (int v : cm.features) res.features.push_back(VertexHandle(v));
@@ -330,9 +470,36 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
         std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
       }
     }
+    const int connected = rank;
     // Isolated vertices (no face) come last, in index order.
     for (int v = 0; v < nv; ++v)
       if (res.order[v] < 0) res.order[v] = rank++;
+    // The flood leaves a few maxima that are no features on rough meshes (a
+    // vertex whose only upper neighbour in f_I was reached first, from its
+    // other side). Repair: a downward flood of the order from the features
+    // (every other vertex then has a higher neighbour), then an upward one
+    // from each component's lowest vertex (one minimum again), until both
+    // hold; the last pass is always upward. Local: the passes reorder only
+    // around the offending vertices.
+    if (params.fill_pits) {
+      std::vector<char> feature(nv, 0);
+      for (auto v : res.features) feature[v.idx()] = 1;
+      for (int pass = 0; pass < kRepairPasses && has_extra_maxima(solver, res.order, feature); ++pass) {
+        reflood(solver, res.features, false, connected, res.order);
+        if (!has_extra_minima(solver, res.order, static_cast<int>(res.components.size()))) break;
+        std::vector<int> lowest;
+        for (const auto& cm : res.components) {
+          int m = cm.diameter.vertices.front();
+          for (int v : cm.diameter.vertices)
+            if (res.order[v] < res.order[m]) m = v;
+          lowest.push_back(m);
+        }
+        reflood(solver, lowest, true, connected, res.order);
+      }
+      for (auto& cm : res.components)
+        for (int v : cm.diameter.vertices)
+          if (res.order[v] < res.order[cm.minimum]) cm.minimum = v;
+    }
     for (int v = 0; v < nv; ++v) res.f[v] = static_cast<double>(res.order[v]) / nv;
   }
   record(&MorseTimings::flood, clock.lap());

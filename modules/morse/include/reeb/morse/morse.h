@@ -92,6 +92,12 @@ struct MorseParams {
   /// thesis' single double sweep; the retrieval signature uses false (docs/retrieval.md: on near-isotropic
   /// shapes the choice between the two diameters flips the features of similar shapes).
   bool second_diameter_sweep = true;
+  /// Fill the pits of the discrete distance to the features before f_I (beyond the thesis, which
+  /// assumes exact geodesics): fast marching on rough, noisy meshes leaves a few local minima of that
+  /// distance 0.5-1 % of the diagonal from a feature, each an extra maximum of f (an extra Reeb graph
+  /// leaf and skeleton extremity). Filled, the maxima of f are exactly the features (docs/morse.md).
+  /// false = f_I straight from the search.
+  bool fill_pits = true;
   /// Progress callback (stage name, fraction).
   ProgressCallback progress;
 };
@@ -105,6 +111,10 @@ struct ComponentMorse {
   int f1_kept = 0;
   int f2_extrema = 0;
   int f2_kept = 0;
+  /// Vertices whose distance to the features was raised because they sat in
+  /// a spurious pit of the discrete distance (a local minimum that is not a
+  /// feature, see compute_morse_function); 0 on most meshes.
+  int filled_vertices = 0;
 };
 
 /// Seconds spent in each step of compute_morse_function(): MorseResult::timings holds the CPU time of
@@ -140,7 +150,9 @@ struct MorseResult {
 /// features are farther apart than max(ε, match_epsilon) and never adjacent,
 /// so that every feature is a maximum of f),
 /// f_I = 1 - δ_n(·, nearest feature) normalized to [0, 1] per component
-/// (eq. 5.6-5.7), and the f_I-driven flood of Algorithm 1 from argmin f_I of
+/// (eq. 5.6-5.7; with params.fill_pits the local minima of the discrete
+/// distance that are not features are first filled by a priority flood from
+/// the features, so that the maxima of f are exactly the features), and the f_I-driven flood of Algorithm 1 from argmin f_I of
 /// each component: f(v) = rank / #V, injective, one minimum per component.
 /// Publishes attr::morse_f_initial, morse_f, morse_order, morse_critical,
 /// morse_saddle_multiplicity, morse_feature. Expects a closed mesh (cap
