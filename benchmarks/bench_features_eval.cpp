@@ -5,7 +5,8 @@
 // of the diagonal of a true tip (with the right count). Swept over the
 // persistence threshold tau and the witness fraction.
 //   bench_features_eval [--quick] [--shapes-only] [--defaults] [--dijkstra]
-//                       [--poses FIRST-LAST] [--only FAMILY] [--setting TAU,MATCH] [--verbose]
+//                       [--poses FIRST-LAST] [--only FAMILY] [--setting TAU,MATCH] [--verbose] [--no-fill]
+// --no-fill: MorseParams::fill_pits = false (f_I straight from the search, no flood repair: the code before them).
 // --poses restricts the shapes module's poses (0-based, e.g. 0-4 to tune, 5-9 to
 // check); --only keeps the families whose name contains FAMILY; --verbose
 // prints, for every failing case, the missed tips and the extra features with
@@ -210,7 +211,7 @@ struct Score {
 int main(int argc, char** argv) {
   bool quick = false;
   geodesics::Method method = geodesics::Method::fast_marching;
-  bool shapes_only = false, verbose = false;
+  bool shapes_only = false, verbose = false, fill_pits = true;
   int first_pose = 0, last_pose = -1;
   std::string only;
   for (int i = 1; i < argc; ++i) {
@@ -220,6 +221,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--shapes-only")) shapes_only = true;
     if (!std::strcmp(argv[i], "--quick")) quick = true;
     if (!std::strcmp(argv[i], "--dijkstra")) method = geodesics::Method::dijkstra;
+    if (!std::strcmp(argv[i], "--no-fill")) fill_pits = false;
   }
   const int poses = quick ? 3 : 10;
   if (last_pose < 0) last_pose = poses - 1;
@@ -289,7 +291,7 @@ int main(int argc, char** argv) {
 #endif
   // Noise on every case except the shapes module's (it adds its own).
   for (auto& c : cases)
-    if (c.family.rfind("shapes", 0) != 0) add_noise(c.mesh, 0.005, rng);
+    if (c.family.rfind("shapes", 0) != 0 && c.family.rfind("skel", 0) != 0) add_noise(c.mesh, 0.005, rng);
 
   struct Setting {
     double tau, witness, match;  // match = match_epsilon (0 = epsilon, the thesis)
@@ -331,6 +333,7 @@ int main(int argc, char** argv) {
       p.persistence = settings[s].tau;
       p.witness = settings[s].witness;
       p.match_epsilon = settings[s].match;
+      p.fill_pits = fill_pits;
       const morse::MorseResult r = morse::compute_morse_function(c.mesh, p);
       Score& sc = table[c.family][s];
       ++sc.cases;

@@ -1,5 +1,8 @@
 // Issue 4 item 3, small versions: feature vertices against the ground-truth
 // tips of generated shapes (the full table is benchmarks/bench_features_eval).
+#include <algorithm>
+#include <vector>
+
 #include <catch2/catch.hpp>
 
 #if __has_include("reeb/shapes/shapes.h")
@@ -95,6 +98,38 @@ TEST_CASE("features: pits of the fast-marching distance are filled, so the maxim
       CHECK(r0.f_initial[v] - r.f_initial[v] < 0.05);
     }
   CHECK(changed == filled);
+}
+
+TEST_CASE("features: the flood order is repaired where it leaves a maximum far from every feature",
+          "[morse][shapes]") {
+  // bench_features_eval's sphere, pose 3: the flood of f_I alone gives a
+  // third maximum of f 0.38 diagonals from both features, at f_I 0.03 (a
+  // vertex whose only upper neighbour in f_I was reached first); no pit there.
+  shapes::ShapeParams sp = params(shapes::Kind::sphere, 5, 4);
+  sp.seed = 103;
+  shapes::Shape s = shapes::generate_shape(sp);
+  morse::MorseParams raw;
+  raw.fill_pits = false;
+  const morse::MorseResult r0 = morse::compute_morse_function(s.mesh, raw);
+  const morse::MorseResult r = morse::compute_morse_function(s.mesh);
+  REQUIRE(r0.features.size() == 2);
+  int far_maxima = 0;  // non-feature maxima of the unrepaired f with f_I < 0.9 (not next to a tip)
+  std::vector<char> feature(r0.f.size(), 0);
+  for (auto f : r0.features) feature[f.idx()] = 1;
+  for (std::size_t v = 0; v < r0.f.size(); ++v)
+    far_maxima += r0.critical.type[v] == morse::CriticalType::maximum && !feature[v] && r0.f_initial[v] < 0.9;
+  REQUIRE(far_maxima >= 1);
+  CHECK(r.features == r0.features);
+  CHECK(r.components[0].filled_vertices == 0);
+  CHECK(non_feature_maxima(r) == 0);
+  CHECK(r.critical.maxima == 2);
+  CHECK(r.critical.minima == 1);
+  CHECK(r.critical.minima - r.critical.saddles + r.critical.maxima == 2);
+  // f is still a permutation rank / #V and the reported minimum is its minimum.
+  std::vector<int> sorted = r.order;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t i = 0; i < sorted.size(); ++i) REQUIRE(sorted[i] == static_cast<int>(i));
+  CHECK(r.order[r.components[0].minimum] == 0);
 }
 
 TEST_CASE("features: the cases of bench_skeleton_eval have one maximum of f per tip", "[morse][shapes][slow]") {
