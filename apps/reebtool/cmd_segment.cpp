@@ -6,6 +6,7 @@
 
 #include "command.h"
 #include "common.h"
+#include "heap.h"
 #include "reeb/mesh/errors.h"
 #include "reeb/mesh/io.h"
 #include "reeb/render/render.h"
@@ -77,6 +78,7 @@ REEBTOOL_COMMAND("segment", "Hierarchical semantic segmentation (thesis 8.2)", [
   sub.add_option("--g0", opts->g0, "Concavity threshold of the core merging rule (thesis -0.2)");
   sub.add_option("--delta", opts->delta, "Length threshold of the core merging rule, in f_I units (thesis 0.1)");
   return [opts] {
+    reebtool::prepare_heap(opts->mesh);
     reeb::LoadReport report;
     reeb::Mesh mesh = reeb::load_mesh(opts->mesh, &report);
     if (report.dropped_faces > 0)

@@ -7,6 +7,7 @@
 
 #include "command.h"
 #include "common.h"
+#include "heap.h"
 #include "reeb/mesh/errors.h"
 #include "reeb/mesh/io.h"
 #include "reeb/skeleton/skeleton.h"
@@ -197,6 +198,7 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
   sub.add_option("--size", o->size, "PNG: width and height in pixels")->capture_default_str()->check(CLI::Range(16, 8192));
   sub.add_flag("--times", o->times, "Print the time of each stage on stderr");
   return [o] {
+    reebtool::prepare_heap(o->mesh);
     reeb::LoadReport report;
     reeb::Mesh mesh = reeb::load_mesh(o->mesh, &report);
     for (const auto& r : report.repairs) reebtool::note(o->mesh + ": " + r);
