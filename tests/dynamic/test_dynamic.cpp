@@ -216,14 +216,24 @@ TEST_CASE("tube bent at one joint: one elastic node near it, consistent segments
 }
 
 #ifdef TEST_HAS_SHAPES
-TEST_CASE("generated humanoid bending one elbow: an elastic node near the elbow", "[dynamic]") {
+namespace {
+
+// The nearest elastic node to one joint of a generated humanoid animated by rotating that joint
+// alone over 6 frames: distance as a fraction of the first frame's bounding-box diagonal, and
+// whether that node sits at an arc end.
+struct NearestNode {
+  double fraction = 1e9;
+  bool arc_end = false;
+};
+
+NearestNode nearest_elastic_node(const std::string& joint, const Vec3& rotation) {
   shapes::ShapeParams sp;
   sp.kind = shapes::Kind::humanoid;
-  sp.pose["elbow_l"] = Vec3(0, 0, 70);  // flex the left elbow only
+  sp.pose[joint] = rotation;
   auto shapes_frames = shapes::generate_animation(sp, 6);
-  Vec3 elbow(0, 0, 0);
+  Vec3 target(0, 0, 0);
   for (const auto& j : shapes_frames.front().truth.joints)
-    if (j.name == "elbow_l") elbow = j.position;
+    if (j.name == joint) target = j.position;
   std::vector<Mesh> meshes;
   for (auto& s : shapes_frames) meshes.push_back(std::move(s.mesh));
   Animation anim = animation_from_meshes(meshes);
@@ -232,11 +242,19 @@ TEST_CASE("generated humanoid bending one elbow: an elastic node near the elbow"
   for (const auto& p : anim.frames[0])
     for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
   const double diag = (hi - lo).norm();
-  double best = 1e9;
+  NearestNode best;
   for (const auto& n : m.nodes)
-    if (n.type == NodeType::elastic) best = std::min(best, (n.position - elbow).norm());
-  INFO("nearest elastic node to the elbow: " << best / diag << " of the diagonal");
-  CHECK(best < 0.05 * diag);
+    if (n.type == NodeType::elastic && (n.position - target).norm() / diag < best.fraction)
+      best = {(n.position - target).norm() / diag, n.arc_end};
+  return best;
+}
+
+}  // namespace
+
+TEST_CASE("generated humanoid bending one elbow: an elastic node near the elbow", "[dynamic]") {
+  const NearestNode best = nearest_elastic_node("elbow_l", Vec3(0, 0, 70));  // flex the left elbow only
+  INFO("nearest elastic node to the elbow: " << best.fraction << " of the diagonal");
+  CHECK(best.fraction < 0.05);
 }
 #endif
 
@@ -269,29 +287,10 @@ TEST_CASE("tube bent at one joint: the joint fit lands on the joint, the contour
 #ifdef TEST_HAS_SHAPES
 TEST_CASE("generated humanoid raising one shoulder: a saddle-end elastic node near the shoulder", "[dynamic]") {
   // The shoulder sits where the arm's arc ends at a saddle: no interior maximum of the measure.
-  shapes::ShapeParams sp;
-  sp.kind = shapes::Kind::humanoid;
-  sp.pose["shoulder_l"] = Vec3(0, 0, 60);
-  auto shapes_frames = shapes::generate_animation(sp, 6);
-  Vec3 shoulder(0, 0, 0);
-  for (const auto& j : shapes_frames.front().truth.joints)
-    if (j.name == "shoulder_l") shoulder = j.position;
-  std::vector<Mesh> meshes;
-  for (auto& s : shapes_frames) meshes.push_back(std::move(s.mesh));
-  Animation anim = animation_from_meshes(meshes);
-  const MotionSegmentation m = analyze_motion(anim);
-  Vec3 lo(1e9, 1e9, 1e9), hi(-1e9, -1e9, -1e9);
-  for (const auto& p : anim.frames[0])
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
-  const double diag = (hi - lo).norm();
-  double best = 1e9;
-  bool at_end = false;
-  for (const auto& n : m.nodes)
-    if (n.type == NodeType::elastic && (n.position - shoulder).norm() < best)
-      best = (n.position - shoulder).norm(), at_end = n.arc_end;
-  INFO("nearest elastic node to the shoulder: " << best / diag << " of the diagonal, arc end " << at_end);
-  CHECK(best < 0.03 * diag);
-  CHECK(at_end);
+  const NearestNode best = nearest_elastic_node("shoulder_l", Vec3(0, 0, 60));
+  INFO("nearest elastic node to the shoulder: " << best.fraction << " of the diagonal, arc end " << best.arc_end);
+  CHECK(best.fraction < 0.03);
+  CHECK(best.arc_end);
 }
 #endif
 
