@@ -22,6 +22,7 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,7 @@
 #include "reeb/shapes/shapes.h"
 
 #include "bench_support.h"
+#include "generated_series.h"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -59,14 +61,6 @@ void run_once(const std::string& path, std::map<std::string, std::vector<double>
     index.resize(mesh.n_vertices());
     for (auto v : mesh.vertices()) index[v.idx()] = ci[v];
   });
-}
-
-int target_resolution(reeb::shapes::Kind kind, double triangles) {
-  reeb::shapes::ShapeParams p;
-  p.kind = kind;
-  p.resolution = std::max(40, reeb::shapes::min_resolution(p));
-  const double t0 = static_cast<double>(reeb::shapes::generate_shape(p).mesh.n_faces());
-  return static_cast<int>(std::lround(p.resolution * std::sqrt(triangles / t0)));
 }
 
 /// Least-squares slope of log y on log x.
@@ -112,28 +106,12 @@ int main(int argc, char** argv) {
 
   std::vector<std::pair<std::string, std::string>> files;  // (family, path)
   for (const auto& spec : gen_specs) {
-    const auto colon = spec.find(':');
-    if (colon == std::string::npos) {
-      std::cerr << "bench_load_curvature: --generate wants KIND:N1,N2,..., got '" << spec << "'\n";
-      return 2;
-    }
-    const std::string kind_name = spec.substr(0, colon);
     try {
-      const auto kind = reeb::shapes::parse_kind(kind_name);
-      fs::create_directories(dir);
-      std::stringstream ss(spec.substr(colon + 1));
-      std::string item;
-      while (std::getline(ss, item, ',')) {
-        const std::string path = (fs::path(dir) / (kind_name + "_" + item + ".off")).string();
-        if (!fs::exists(path)) {
-          reeb::shapes::ShapeParams p;
-          p.kind = kind;
-          p.resolution = std::max(target_resolution(kind, std::stod(item)), reeb::shapes::min_resolution(p));
-          reeb::save_mesh(reeb::shapes::generate_shape(p).mesh, path);
-          std::cerr << "generated " << path << "\n";
-        }
-        files.emplace_back(kind_name, path);
-      }
+      for (const auto& g : reeb::bench::generate_series(spec, dir, /*reuse_existing=*/true, std::cerr))
+        files.emplace_back(g.kind, g.path);
+    } catch (const std::invalid_argument& e) {  // malformed spec: a usage error
+      std::cerr << "bench_load_curvature: --generate " << spec << ": " << e.what() << '\n';
+      return 2;
     } catch (const std::exception& e) {
       std::cerr << "bench_load_curvature: --generate " << spec << ": " << e.what() << '\n';
       return 1;

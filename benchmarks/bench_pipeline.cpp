@@ -23,6 +23,7 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,7 @@
 #include "reeb/skeleton/skeleton.h"
 
 #include "bench_support.h"
+#include "generated_series.h"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -93,15 +95,6 @@ void run_once(const std::string& path, std::map<std::string, StageStats>& stats,
   });
 }
 
-int target_resolution(reeb::shapes::Kind kind, double triangles) {
-  // Triangle count grows as resolution^2: calibrate once at a small size.
-  reeb::shapes::ShapeParams p;
-  p.kind = kind;
-  p.resolution = std::max(40, reeb::shapes::min_resolution(p));
-  const double t0 = static_cast<double>(reeb::shapes::generate_shape(p).mesh.n_faces());
-  return static_cast<int>(std::lround(p.resolution * std::sqrt(triangles / t0)));
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -133,32 +126,14 @@ int main(int argc, char** argv) {
   std::vector<std::string> generated;
   std::map<std::string, std::string> family;  // generated path -> kind
   for (const auto& gen_spec : gen_specs) {
-    const auto colon = gen_spec.find(':');
-    if (colon == std::string::npos) {
-      std::cerr << "bench_pipeline: --generate wants KIND:N1,N2,..., got '" << gen_spec << "'\n";
-      return 2;
-    }
-    const std::string kind_name = gen_spec.substr(0, colon);
     try {
-      const auto kind = reeb::shapes::parse_kind(kind_name);
-      fs::create_directories(dir);
-      std::stringstream ss(gen_spec.substr(colon + 1));
-      std::string item;
-      while (std::getline(ss, item, ',')) {
-        const double target = std::stod(item);
-        reeb::shapes::ShapeParams p;
-        p.kind = kind;
-        p.resolution = std::max(target_resolution(kind, target), reeb::shapes::min_resolution(p));
-        auto t0 = Clock::now();
-        auto shape = reeb::shapes::generate_shape(p);
-        const double gen_s = std::chrono::duration<double>(Clock::now() - t0).count();
-        const std::string path = (fs::path(dir) / (kind_name + "_" + item + ".off")).string();
-        reeb::save_mesh(shape.mesh, path);
-        std::cerr << "generated " << path << ": " << shape.mesh.n_faces() << " triangles (resolution "
-                  << p.resolution << ") in " << gen_s << " s\n";
-        generated.push_back(path);
-        family[path] = kind_name;
+      for (const auto& g : reeb::bench::generate_series(gen_spec, dir, /*reuse_existing=*/false, std::cerr)) {
+        generated.push_back(g.path);
+        family[g.path] = g.kind;
       }
+    } catch (const std::invalid_argument& e) {  // malformed spec: a usage error
+      std::cerr << "bench_pipeline: --generate " << gen_spec << ": " << e.what() << '\n';
+      return 2;
     } catch (const std::exception& e) {
       std::cerr << "bench_pipeline: --generate " << gen_spec << ": " << e.what() << '\n';
       return 1;
