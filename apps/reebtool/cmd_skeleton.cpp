@@ -34,6 +34,7 @@ struct Options {
   double depth_window = sk::SkeletonParams{}.depth_window;
   double tip_offset = 0.02;
   bool times = false;
+  bool thesis_barycenters = false;
   std::vector<double> view, up;
   int size = 800;
 };
@@ -196,6 +197,8 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
   sub.add_option("--up", o->up, "PNG: world direction shown upwards (x y z)")->expected(3);
   sub.add_option("--size", o->size, "PNG: width and height in pixels")->capture_default_str()->check(CLI::Range(16, 8192));
   sub.add_flag("--times", o->times, "Print the time of each stage on stderr");
+  sub.add_flag("--thesis-barycenters", o->thesis_barycenters,
+               "Keep joints and polyline points at the contour barycenters even where they fall outside the shape");
   return [o] {
     reeb::LoadReport report;
     reeb::Mesh mesh = reeb::load_mesh(o->mesh, &report);
@@ -209,6 +212,7 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
     p.skeleton.min_depth = o->min_depth;
     p.skeleton.depth_window = o->depth_window;
     p.skeleton.tip_offset = o->tip_offset;
+    p.keep_inside = !o->thesis_barycenters;
     p.progress = reebtool::make_progress();
     sk::StageTimes t;
     sk::ControlSkeleton s;

@@ -80,7 +80,8 @@ TEST_CASE("skeleton data: every real mesh of ../shared/data (item 4)", "[skeleto
     REQUIRE_NOTHROW(sk = extract_skeleton(m));
     CHECK(sk.vertex_bone.size() == m.n_vertices());
     CHECK(sk.count(JointType::root) >= 1);
-    InsideCheck ic = inside_check(m, sk, 100);
-    CHECK(ic.joint_fraction() >= 0.9);
+    InsideCheck ic = inside_check(m, sk, 300);
+    CHECK(ic.joint_fraction() == 1.0);   // item 2: every joint (keep_inside)
+    CHECK(ic.point_fraction() >= 0.99);  // and at least 99 % of polyline points
   }
 }

@@ -10,6 +10,7 @@
 #include "reeb/mesh/errors.h"
 #include "reeb/morse/morse.h"
 #include "reeb/reebgraph/reeb_graph.h"
+#include "reeb/skeleton/inside.h"
 #include "reeb/skeleton/skeleton.h"
 
 namespace reeb::skeleton {
@@ -70,6 +71,7 @@ ControlSkeleton extract_skeleton(Mesh& mesh, const PipelineParams& params, Stage
   SkeletonParams sp = params.skeleton;
   if (!sp.progress) sp.progress = params.progress;
   ControlSkeleton sk = compute_skeleton(work, graph, sp);
+  if (params.keep_inside) keep_inside(work, sk);
   if (open) {
     // Report on the original vertices only (cap vertices are dropped).
     auto orig = require(work, attr::original_vertex);

@@ -116,6 +116,7 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph,
 struct PipelineParams {
   SkeletonParams skeleton;      ///< constriction and joint parameters
   double epsilon = 0.05;        ///< feature-vertex radius of the Morse function (SPEC §3, eq. 5.5)
+  bool keep_inside = true;      ///< beyond the thesis: move joints and polyline points that fall outside the shape inside (keep_inside, inside.h)
   ProgressCallback progress;    ///< optional progress report of every stage
 };
 
@@ -130,7 +131,9 @@ struct StageTimes {
 /// vertices are removed from the result: vertex_bone and vertex_point have
 /// one entry per vertex of the input mesh. `mesh` is left unchanged except
 /// for published properties when it was closed; when it had holes, the
-/// analysis runs on a capped copy. Fills `times` when given.
+/// analysis runs on a capped copy. With params.keep_inside, joints and
+/// polyline points outside the (capped) surface are moved inside (inside.h).
+/// Fills `times` when given.
 ControlSkeleton extract_skeleton(Mesh& mesh, const PipelineParams& params = {}, StageTimes* times = nullptr);
 
 }  // namespace reeb::skeleton

@@ -1,0 +1,344 @@
+#include "reeb/skeleton/inside.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include "reeb/mesh/errors.h"
+
+namespace reeb::skeleton {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kEdgeEps = 1e-9;  // barycentric margin that counts as grazing an edge
+
+// Moller-Trumbore. Returns false when the line misses the triangle (with a
+// kEdgeEps margin); `grazing` is set when the hit is within that margin of an
+// edge, and when the line runs within the triangle's plane (it may slide along
+// the surface: no crossing is counted, but the caller must not trust parity).
+bool intersect(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b, const Vec3& c, double& t,
+               bool& grazing) {
+  const Vec3 e1 = b - a, e2 = c - a;
+  const Vec3 pv = OpenMesh::cross(d, e2);
+  const double det = OpenMesh::dot(e1, pv);
+  if (std::abs(det) <= 1e-14 * e1.norm() * e2.norm()) {  // parallel to the plane
+    const Vec3 n = OpenMesh::cross(e1, e2);
+    grazing = std::abs(OpenMesh::dot(o - a, n)) <= 1e-12 * n.norm() * (e1.norm() + e2.norm());
+    return false;
+  }
+  const double inv = 1.0 / det;
+  const Vec3 tv = o - a;
+  const double u = OpenMesh::dot(tv, pv) * inv;
+  if (u < -kEdgeEps || u > 1 + kEdgeEps) return false;
+  const Vec3 qv = OpenMesh::cross(tv, e1);
+  const double v = OpenMesh::dot(d, qv) * inv;
+  if (v < -kEdgeEps || u + v > 1 + kEdgeEps) return false;
+  t = OpenMesh::dot(e2, qv) * inv;
+  grazing = u < kEdgeEps || v < kEdgeEps || u + v > 1 - kEdgeEps;
+  return true;
+}
+
+// Ray directions for the inside test: far from the axes and from each other,
+// so that two of them rarely graze the same edge.
+const std::array<Vec3, 3> kParityDirections = {Vec3(0.8017, 0.4632, 0.3779).normalized(),
+                                               Vec3(-0.3179, 0.8581, -0.4032).normalized(),
+                                               Vec3(0.2741, -0.5306, 0.8021).normalized()};
+
+// The 14 directions to a cube's faces and corners (at most 55 degrees from any direction).
+std::vector<Vec3> cube_directions() {
+  std::vector<Vec3> dirs;
+  for (int x = -1; x <= 1; ++x)
+    for (int y = -1; y <= 1; ++y)
+      for (int z = -1; z <= 1; ++z)
+        if (std::abs(x) + std::abs(y) + std::abs(z) == 1 || (x && y && z)) dirs.push_back(Vec3(x, y, z).normalized());
+  return dirs;
+}
+
+}  // namespace
+
+SurfaceIndex::SurfaceIndex(const Mesh& mesh) : pos_(mesh.points()) {
+  tri_.reserve(mesh.n_faces());
+  for (auto f : mesh.faces()) {
+    if (mesh.status(f).deleted()) continue;
+    auto h = mesh.halfedge_handle(f);
+    const auto hn = mesh.next_halfedge_handle(h);
+    tri_.push_back({mesh.from_vertex_handle(h).idx(), mesh.to_vertex_handle(h).idx(), mesh.to_vertex_handle(hn).idx()});
+  }
+  const int n = static_cast<int>(tri_.size());
+  if (n == 0) throw InvalidInputError("keep_inside: the mesh has no faces");
+  lo_ = Vec3(kInf, kInf, kInf);
+  hi_ = -lo_;
+  for (auto v : mesh.vertices()) {
+    lo_.minimize(pos_[v.idx()]);
+    hi_.maximize(pos_[v.idx()]);
+  }
+  const double diag = std::max((hi_ - lo_).norm(), 1e-300);
+  const Vec3 pad(1e-6 * diag, 1e-6 * diag, 1e-6 * diag);
+  lo_ -= pad;
+  hi_ += pad;
+  const Vec3 ext = hi_ - lo_;
+  // About one cell per triangle.
+  const double side = std::cbrt(ext[0] * ext[1] * ext[2] / n);
+  for (int k = 0; k < 3; ++k) {
+    const double d = std::ceil(ext[k] / std::max(side, 1e-300));
+    dims_[k] = d >= 512 ? 512 : d <= 1 ? 1 : static_cast<int>(d);  // compare before the cast (no overflow)
+    cell_[k] = ext[k] / dims_[k];
+  }
+  const int cells = dims_[0] * dims_[1] * dims_[2];
+  cell_start_.assign(cells + 1, 0);
+  auto cell_range = [&](int i, int lo[3], int hi[3]) {
+    for (int k = 0; k < 3; ++k) {
+      const double x0 = pos_[tri_[i][0]][k], x1 = pos_[tri_[i][1]][k], x2 = pos_[tri_[i][2]][k];
+      const double mn = std::min({x0, x1, x2}), mx = std::max({x0, x1, x2});
+      lo[k] = clamp_cell(mn, k);
+      hi[k] = clamp_cell(mx, k);
+    }
+  };
+  int lo[3], hi[3];
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<int> fill;
+    if (pass == 1) {
+      for (int c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+      cell_tri_.resize(cell_start_[cells]);
+      fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+    }
+    for (int i = 0; i < n; ++i) {
+      cell_range(i, lo, hi);
+      for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y)
+          for (int x = lo[0]; x <= hi[0]; ++x) {
+            const int c = cell_index(x, y, z);
+            if (pass == 0)
+              ++cell_start_[c + 1];
+            else
+              cell_tri_[fill[c]++] = i;
+          }
+    }
+  }
+  stamp_.assign(n, 0);
+}
+
+int SurfaceIndex::clamp_cell(double coordinate, int axis) const {
+  const double r = (coordinate - lo_[axis]) / cell_[axis];
+  if (!(r > 0)) return 0;  // also NaN
+  if (r >= dims_[axis] - 1) return dims_[axis] - 1;
+  return static_cast<int>(r);
+}
+
+// Amanatides-Woo walk through the cells the ray meets within [0, t_max];
+// visit(cell, t_exit) returns false to stop.
+template <class Visit>
+void SurfaceIndex::traverse(const Vec3& origin, const Vec3& dir, double t_max, Visit&& visit) const {
+  double t0 = 0, t1 = t_max;
+  for (int k = 0; k < 3; ++k) {
+    if (dir[k] == 0) {
+      if (origin[k] < lo_[k] || origin[k] > hi_[k]) return;
+      continue;
+    }
+    double ta = (lo_[k] - origin[k]) / dir[k], tb = (hi_[k] - origin[k]) / dir[k];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  if (!(t0 <= t1)) return;
+  const Vec3 entry = origin + dir * t0;
+  int c[3], step[3];
+  double next[3], delta[3];
+  for (int k = 0; k < 3; ++k) {
+    c[k] = clamp_cell(entry[k], k);
+    if (dir[k] > 0) {
+      step[k] = 1;
+      next[k] = (lo_[k] + (c[k] + 1) * cell_[k] - origin[k]) / dir[k];
+      delta[k] = cell_[k] / dir[k];
+    } else if (dir[k] < 0) {
+      step[k] = -1;
+      next[k] = (lo_[k] + c[k] * cell_[k] - origin[k]) / dir[k];
+      delta[k] = -cell_[k] / dir[k];
+    } else {
+      step[k] = 0;
+      next[k] = kInf;
+      delta[k] = kInf;
+    }
+  }
+  for (int guard = dims_[0] + dims_[1] + dims_[2] + 3; guard > 0; --guard) {
+    const int axis = next[0] < next[1] ? (next[0] < next[2] ? 0 : 2) : (next[1] < next[2] ? 1 : 2);
+    const double exit = next[axis];
+    if (!visit(cell_index(c[0], c[1], c[2]), std::min(exit, t1))) return;
+    if (exit > t1) return;
+    c[axis] += step[axis];
+    if (c[axis] < 0 || c[axis] >= dims_[axis]) return;
+    next[axis] += delta[axis];
+  }
+}
+
+SurfaceIndex::Crossings SurfaceIndex::ray_crossings(const Vec3& origin, const Vec3& dir, double t_max) const {
+  Crossings out;
+  if (++query_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    query_ = 1;
+  }
+  const double tiny = 1e-12 * diagonal();
+  traverse(origin, dir, t_max, [&](int cell, double) {
+    for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
+      const int i = cell_tri_[k];
+      if (stamp_[i] == query_) continue;
+      stamp_[i] = query_;
+      double t;
+      bool grazing = false;
+      if (!intersect(origin, dir, pos_[tri_[i][0]], pos_[tri_[i][1]], pos_[tri_[i][2]], t, grazing)) {
+        if (grazing) out.degenerate = true;  // sliding along a face's plane
+        continue;
+      }
+      if (t > t_max) continue;
+      if (t <= tiny) {
+        if (t > -tiny) out.degenerate = out.origin_on_surface = true;
+        continue;
+      }
+      ++out.count;
+      if (grazing || t_max - t <= tiny) out.degenerate = true;
+    }
+    return true;
+  });
+  return out;
+}
+
+SurfaceIndex::Crossings SurfaceIndex::crossings(const Vec3& a, const Vec3& b) const {
+  const Vec3 d = b - a;
+  const double len = d.norm();
+  if (!(len > 0)) return {};
+  return ray_crossings(a, d / len, len);
+}
+
+int SurfaceIndex::side(const Vec3& p) const {
+  int votes = 0;
+  for (const Vec3& d : kParityDirections) {
+    const Crossings c = ray_crossings(p, d, kInf);
+    if (c.origin_on_surface) return 0;
+    if (!c.degenerate) return c.count % 2 == 1 ? 1 : -1;
+    votes += c.count % 2 == 1 ? 1 : -1;
+  }
+  return votes > 0 ? 1 : -1;
+}
+
+int SurfaceIndex::first_two_hits(const Vec3& origin, const Vec3& dir, double& t_first, double& t_second,
+                                 double max_first) const {
+  if (++query_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    query_ = 1;
+  }
+  const double tiny = 1e-12 * diagonal(), merge = 1e-9 * diagonal();
+  double h[2] = {kInf, kInf};
+  traverse(origin, dir, kInf, [&](int cell, double t_exit) {
+    for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
+      const int i = cell_tri_[k];
+      if (stamp_[i] == query_) continue;
+      stamp_[i] = query_;
+      double t;
+      bool grazing = false;
+      if (!intersect(origin, dir, pos_[tri_[i][0]], pos_[tri_[i][1]], pos_[tri_[i][2]], t, grazing) || t <= tiny) continue;
+      if (std::abs(t - h[0]) <= merge || std::abs(t - h[1]) <= merge) continue;  // same crossing, other triangle
+      if (t < h[0]) {
+        h[1] = h[0];
+        h[0] = t;
+      } else if (t < h[1]) {
+        h[1] = t;
+      }
+    }
+    if (h[0] == kInf && t_exit > max_first) return false;  // nothing before max_first
+    return !(h[1] <= t_exit);  // both hits found before the ray leaves this cell
+  });
+  if (h[0] > max_first) h[0] = h[1] = kInf;
+  t_first = h[0];
+  t_second = h[1];
+  return (h[0] < kInf) + (h[1] < kInf);
+}
+
+InsideRepair keep_inside(const Mesh& mesh, ControlSkeleton& skeleton) {
+  InsideRepair repair;
+  if (skeleton.joints.empty() && skeleton.bones.empty()) return repair;
+  const SurfaceIndex index(mesh);
+  const std::vector<Vec3> dirs = cube_directions();
+  struct Candidate {
+    double entry, exit;
+    std::size_t dir;
+  };
+  // Moves an outside point inside; false when no direction gives an inside
+  // midpoint. Each direction offers the interval between its first two hits
+  // (the solid it enters), and for a point on the surface also the one up to
+  // its first hit (the solid it starts in). Intervals are tried by entry
+  // distance; the first pass only looks as far as the entry of the direction
+  // that worked for the previous point (consecutive polyline points usually
+  // share it), the second looks everywhere.
+  std::size_t last = 0;
+  std::vector<Candidate> cands;
+  auto move_inside = [&](Vec3& p) {
+    const bool on_surface = index.side(p) == 0;
+    for (int pass = 0; pass < 2; ++pass) {
+      cands.clear();
+      double t1, t2;
+      double limit = kInf;
+      if (pass == 0 && !on_surface && index.first_two_hits(p, dirs[last], t1, t2) == 2) limit = t1;
+      for (std::size_t k = 0; k < dirs.size(); ++k) {
+        const int hits = index.first_two_hits(p, dirs[k], t1, t2, limit);
+        if (on_surface && hits >= 1) cands.push_back({0.0, t1, k});
+        if (hits == 2) cands.push_back({t1, t2, k});
+      }
+      std::sort(cands.begin(), cands.end(), [](const Candidate& x, const Candidate& y) {
+        return x.entry < y.entry || (x.entry == y.entry && x.dir < y.dir);
+      });
+      for (const Candidate& c : cands) {
+        const Vec3 q = p + dirs[c.dir] * (0.5 * (c.entry + c.exit));
+        if (index.inside(q)) {
+          p = q;
+          last = c.dir;
+          return true;
+        }
+      }
+      if (limit == kInf) break;  // the first pass already looked everywhere
+    }
+    return false;
+  };
+
+  std::vector<Vec3> old_position;
+  for (auto& j : skeleton.joints) {
+    old_position.push_back(j.position);
+    if (index.inside(j.position)) continue;
+    if (move_inside(j.position))
+      ++repair.joints_moved;
+    else
+      ++repair.unresolved;
+  }
+  // Polylines: the inside state is carried along consecutive segments; their
+  // ends are their joints (compute_skeleton) and follow them.
+  std::vector<char> outside;
+  for (auto& b : skeleton.bones) {
+    auto& pl = b.polyline;
+    if (pl.size() < 3) continue;
+    outside.assign(pl.size(), 0);
+    bool in = index.inside(pl[1]);
+    outside[1] = !in;
+    for (std::size_t i = 2; i + 1 < pl.size(); ++i) {
+      const SurfaceIndex::Crossings c = index.crossings(pl[i - 1], pl[i]);
+      in = c.degenerate ? index.inside(pl[i]) : (in != (c.count % 2 == 1));
+      outside[i] = !in;
+    }
+    for (std::size_t i = 1; i + 1 < pl.size(); ++i) {
+      if (!outside[i]) continue;
+      if (move_inside(pl[i]))
+        ++repair.points_moved;
+      else
+        ++repair.unresolved;
+    }
+    for (std::size_t i : {std::size_t{0}, pl.size() - 1})
+      for (int j : {b.from, b.to})
+        if (j >= 0 && j < static_cast<int>(old_position.size()) && pl[i] == old_position[j]) {
+          pl[i] = skeleton.joints[j].position;
+          break;
+        }
+  }
+  return repair;
+}
+
+}  // namespace reeb::skeleton
