@@ -28,6 +28,7 @@
 #include "reeb/reebgraph/reeb_graph.h"
 #include "reeb/shapes/shapes.h"
 #include "reeb/skeleton/evaluate.h"
+#include "reeb/skeleton/inside.h"
 #include "reeb/skeleton/skeleton.h"
 
 using namespace reeb;
@@ -125,6 +126,7 @@ int main(int argc, char** argv) {
       for (auto& a : *v) a.fill(0);
     auto score = [&](Analysed& a, const SkeletonParams& sp, std::array<double, 5>& acc) {
       ControlSkeleton k = compute_skeleton(a.shape.mesh, a.graph, sp);
+      keep_inside(a.shape.mesh, k);  // as extract_skeleton does
       JointMatch m = match_joints(k, joint_positions(a.shape.truth), 0.05 * a.diag, a.shape.truth.tips);
       acc[0] += k.count(JointType::constriction), acc[1] += m.found, acc[2] += m.truth, acc[3] += m.correct,
           acc[4] += m.joints;
@@ -149,6 +151,7 @@ int main(int argc, char** argv) {
       auto t0 = std::chrono::steady_clock::now();
       Analysed a = analyse(kind, static_cast<std::uint64_t>(s), noise, resolution);
       ControlSkeleton sk = compute_skeleton(a.shape.mesh, a.graph, base);
+      keep_inside(a.shape.mesh, sk);  // as extract_skeleton does (the generated shapes are closed)
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       tris = a.shape.mesh.n_faces();
       const double radius = 0.05 * a.diag;
@@ -170,6 +173,7 @@ int main(int argc, char** argv) {
         // Candidate settings: recall / precision and the counts of each (summarised after the poses).
         for (std::size_t vi = 0; vi < variants.size(); ++vi) {
           ControlSkeleton k = compute_skeleton(a.shape.mesh, a.graph, variants[vi]);
+          keep_inside(a.shape.mesh, k);
           JointMatch m = match_joints(k, joint_positions(a.shape.truth), radius, a.shape.truth.tips);
           auto& acc = var_acc[vi];
           acc[0] += m.found, acc[1] += m.truth, acc[2] += m.correct, acc[3] += m.joints;
