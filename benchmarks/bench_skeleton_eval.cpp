@@ -76,12 +76,194 @@ std::string counts_key(const ControlSkeleton& s) {
          std::to_string(s.count(JointType::extremity)) + "/" + std::to_string(s.count(JointType::constriction));
 }
 
+
+// --arcs: per arc of every pose, every strict local minimum of g_hat (and of the Gaussian g) with its value,
+// depth, detector and fate, named by the nearest true joint (the constriction stability study, item 3).
+void dump_arcs(shapes::Kind kind, int first, int poses, double noise, int resolution, const SkeletonParams& sp) {
+  for (int s = first; s < first + poses; ++s) {
+    Analysed a = analyse(kind, static_cast<std::uint64_t>(s), noise, resolution);
+    ControlSkeleton sk = compute_skeleton(a.shape.mesh, a.graph, sp);
+    const auto& tj = a.shape.truth.joints;
+    auto nearest = [&](const Vec3& p, bool tips) {
+      double bd = 1e300;
+      std::string bn = "-";
+      for (const auto& t : tj)
+        if ((p - t.position).norm() < bd) bd = (p - t.position).norm(), bn = t.name;
+      if (tips)
+        for (std::size_t t = 0; t < a.shape.truth.tips.size(); ++t)
+          if ((p - a.shape.truth.tips[t]).norm() < bd) bd = (p - a.shape.truth.tips[t]).norm(), bn = a.shape.truth.tip_names[t];
+      return std::make_pair(bn, bd / a.diag);
+    };
+    auto fprop = require(a.shape.mesh, attr::morse_f_initial);
+    std::printf("== seed %d counts %s\n", s, counts_key(sk).c_str());
+    for (const auto& arc : a.graph.arcs) {
+      const auto& sig = sk.signals[arc.id];
+      if (arc.vertices.size() < 8 || sig.g_hat.values.size() < 3) continue;
+      auto lo = nearest(a.graph.contour_barycenter[a.graph.nodes[arc.from].vertex], true);
+      auto hi = nearest(a.graph.contour_barycenter[a.graph.nodes[arc.to].vertex], true);
+      std::vector<double> mono(arc.vertices.size());
+      double run = -1e300;
+      for (std::size_t i = 0; i < arc.vertices.size(); ++i) mono[i] = run = std::max(run, double(fprop[VertexHandle(arc.vertices[i])]));
+      std::printf("arc %-14s -> %-14s fI %.3f..%.3f n %zu h %.5f |", lo.first.c_str(), hi.first.c_str(), sig.g_hat.start,
+                  sig.g_hat.start + sig.g_hat.length(), sig.g_hat.values.size(), sig.g_hat.step);
+      const auto& g = sig.g_hat.values;
+      const auto& gs = sig.g_smooth.values;
+      for (std::size_t i = 1; i + 1 < g.size(); ++i) {
+        bool neg = g[i] < g[i - 1] && g[i] <= g[i + 1] && g[i] < 0;
+        bool dip = !gs.empty() && gs[i] < gs[i - 1] && gs[i] <= gs[i + 1] && dip_depth(sig.g_smooth, i, sp.depth_window) >= sp.min_depth;
+        bool anymin = g[i] < g[i - 1] && g[i] <= g[i + 1];
+        if (!anymin && !dip) continue;
+        if (!neg && !dip && g[i] > 0.05) continue;  // positive minima far from the threshold
+        bool kept = std::find(sig.minima.begin(), sig.minima.end(), i) != sig.minima.end();
+        double x = sig.g_hat.position(i);
+        auto idx = std::min<std::size_t>(std::lower_bound(mono.begin(), mono.end(), x) - mono.begin(), mono.size() - 1);
+        auto nj = nearest(a.graph.contour_barycenter[arc.vertices[idx]], false);
+        std::printf(" [%.3f %s g%+.3f d%.3f %s%s %s %.3f]", x - sig.g_hat.start, neg ? "NEG" : dip ? "DIP" : "pos", g[i],
+                    dip_depth(sig.g_hat, i, sp.depth_window), kept ? "K" : "-", dip && neg ? "+dip" : "", nj.first.c_str(), nj.second);
+      }
+      std::printf("\n");
+    }
+  }
+}
+
+// --rules: constriction selection rules re-applied to the kept arc signals (no library change needed to compare
+// them): recall / precision of the whole skeleton and pose invariance of the constriction count and of all counts.
+struct Rule {
+  double neg = 0;         // g_hat must be below -neg
+  double prominence = 0;  // topological prominence of the g_hat minimum (to the lower of its two bounding maxima)
+  bool dip = true;        // also the min_depth detector on the Gaussian signal
+  double delta = 0.1;
+  double end_margin = 0;  // f_I from either arc end
+  bool gauss = false;     // detect the negative minima on the Gaussian-filtered g (no ringing) instead of g_hat
+  double perimeter = 0;   // > 0: instead of g, minima of the Gaussian-filtered contour perimeter whose prominence is at
+                          // least this fraction of the perimeter (Hetroy's constriction: a locally shortest contour)
+};
+
+double prominence(const std::vector<double>& g, std::size_t i) {
+  double left = g[i], right = g[i];
+  for (std::size_t k = i; k-- > 0;) {
+    if (g[k] < g[i]) break;
+    left = std::max(left, g[k]);
+  }
+  for (std::size_t k = i + 1; k < g.size(); ++k) {
+    if (g[k] < g[i]) break;
+    right = std::max(right, g[k]);
+  }
+  return std::min(left, right) - g[i];
+}
+
+void compare_rules(shapes::Kind kind, int first, int poses, double noise, int resolution, const SkeletonParams& sp,
+                   const std::vector<Rule>& rules) {
+  std::vector<std::array<double, 4>> acc(rules.size(), {0, 0, 0, 0});
+  std::vector<std::map<int, int>> ccount(rules.size());
+  std::vector<std::map<std::string, int>> keys(rules.size());
+  for (int s = first; s < first + poses; ++s) {
+    Analysed a = analyse(kind, static_cast<std::uint64_t>(s), noise, resolution);
+    ControlSkeleton sk = compute_skeleton(a.shape.mesh, a.graph, sp);
+    auto fprop = require(a.shape.mesh, attr::morse_f_initial);
+    for (std::size_t r = 0; r < rules.size(); ++r) {
+      const Rule& R = rules[r];
+      ControlSkeleton k;
+      for (const auto& j : sk.joints)
+        if (j.type != JointType::constriction) k.joints.push_back(j);
+      for (const auto& arc : a.graph.arcs) {
+        const auto& sig = sk.signals[arc.id];
+        if (static_cast<int>(arc.vertices.size()) < sp.min_arc_vertices || sig.g_hat.values.size() < 3) continue;
+        const auto& g = R.gauss ? sig.g_smooth.values : sig.g_hat.values;
+        const auto& gs = sig.g_smooth.values;
+        std::vector<std::size_t> cand;
+        if (R.perimeter > 0) {
+          std::vector<double> pos, per;
+          for (int v : arc.vertices) pos.push_back(fprop[VertexHandle(v)]), per.push_back(a.graph.contour_perimeter[v]);
+          UniformSignal ps = resample_arc(pos, per, sp.samples_per_unit);
+          LowPassFilter lp;
+          ps = lp.apply_gaussian(ps, sp.cutoff);
+          const auto& q = ps.values;
+          for (std::size_t i = 1; i + 1 < q.size(); ++i) {
+            double x = ps.position(i);
+            if (x - ps.start < R.end_margin || ps.start + ps.length() - x < R.end_margin) continue;
+            if (q[i] < q[i - 1] && q[i] <= q[i + 1] && prominence(q, i) >= R.perimeter * q[i]) cand.push_back(i);
+          }
+          std::stable_sort(cand.begin(), cand.end(), [&](std::size_t x, std::size_t y) { return q[x] < q[y]; });
+          std::vector<std::size_t> kept;
+          for (std::size_t c : cand) {
+            bool ok = true;
+            for (std::size_t o : kept) ok = ok && std::abs(ps.position(c) - ps.position(o)) >= R.delta;
+            if (ok) kept.push_back(c);
+          }
+          std::vector<double> mono(arc.vertices.size());
+          double run = -1e300;
+          for (std::size_t i = 0; i < arc.vertices.size(); ++i) mono[i] = run = std::max(run, pos[i]);
+          for (std::size_t o : kept) {
+            auto idx = std::min<std::size_t>(std::lower_bound(mono.begin(), mono.end(), ps.position(o)) - mono.begin(),
+                                             mono.size() - 1);
+            if (idx == 0) continue;
+            Joint j;
+            j.type = JointType::constriction;
+            j.position = a.graph.contour_barycenter[arc.vertices[idx]];
+            k.joints.push_back(j);
+          }
+          continue;
+        }
+        for (std::size_t i = 1; i + 1 < g.size(); ++i) {
+          bool neg = g[i] < g[i - 1] && g[i] <= g[i + 1] && g[i] < -R.neg && prominence(g, i) >= R.prominence;
+          bool dip = R.dip && !gs.empty() && gs[i] < gs[i - 1] && gs[i] <= gs[i + 1] &&
+                     dip_depth(sig.g_smooth, i, sp.depth_window) >= sp.min_depth;
+          double x = sig.g_hat.position(i);
+          if (x - sig.g_hat.start < R.end_margin || sig.g_hat.start + sig.g_hat.length() - x < R.end_margin) continue;
+          if (neg || dip) cand.push_back(i);
+        }
+        std::stable_sort(cand.begin(), cand.end(), [&](std::size_t x, std::size_t y) { return g[x] < g[y]; });
+        std::vector<std::size_t> kept;
+        for (std::size_t c : cand) {
+          bool ok = true;
+          for (std::size_t q : kept) ok = ok && std::abs(sig.g_hat.position(c) - sig.g_hat.position(q)) >= R.delta;
+          if (ok) kept.push_back(c);
+        }
+        std::vector<double> mono(arc.vertices.size());
+        double run = -1e300;
+        for (std::size_t i = 0; i < arc.vertices.size(); ++i)
+          mono[i] = run = std::max(run, double(fprop[VertexHandle(arc.vertices[i])]));
+        for (std::size_t q : kept) {
+          auto idx = std::min<std::size_t>(std::lower_bound(mono.begin(), mono.end(), sig.g_hat.position(q)) - mono.begin(),
+                                           mono.size() - 1);
+          if (idx == 0) continue;
+          Joint j;
+          j.id = static_cast<int>(k.joints.size());
+          j.type = JointType::constriction;
+          j.position = a.graph.contour_barycenter[arc.vertices[idx]];
+          k.joints.push_back(j);
+        }
+      }
+      for (std::size_t i = 0; i < k.joints.size(); ++i) k.joints[i].id = static_cast<int>(i);
+      JointMatch m = match_joints(k, joint_positions(a.shape.truth), 0.05 * a.diag, a.shape.truth.tips);
+      acc[r][0] += m.found, acc[r][1] += m.truth, acc[r][2] += m.correct, acc[r][3] += m.joints;
+      ++ccount[r][k.count(JointType::constriction)];
+      ++keys[r][counts_key(k)];
+    }
+  }
+  for (std::size_t r = 0; r < rules.size(); ++r) {
+    int cm = 0, km = 0, cmode = 0;
+    for (auto& [c, n] : ccount[r])
+      if (n > cm) cm = n, cmode = c;
+    for (auto& [c, n] : keys[r]) km = std::max(km, n);
+    std::string hist;
+    for (auto& [c, n] : ccount[r]) hist += std::to_string(c) + "x" + std::to_string(n) + " ";
+    std::printf("perimeter %.3f %s neg %.3f prom %.3f dip %d delta %.2f end %.3f: R %.1f %% P %.1f %% constrictions same %d/%d (mode %d; %s) all counts %d/%d\n",
+                rules[r].perimeter, rules[r].gauss ? "gauss" : "ideal", rules[r].neg, rules[r].prominence, rules[r].dip ? 1 : 0, rules[r].delta, rules[r].end_margin,
+                100 * acc[r][0] / std::max(1.0, acc[r][1]), 100 * acc[r][2] / std::max(1.0, acc[r][3]), cm, poses, cmode,
+                hist.c_str(), km, poses);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int poses = 10, resolution = 0, first = 1;
   double noise = 0.005;
   bool diagnose = false;
+  std::string rules_kind;  // --rules KIND: compare constriction selection rules on that kind and stop
+  std::string arcs_kind;  // --arcs KIND: dump every arc's minima of that kind and stop
   SkeletonParams base;  // the evaluated setting (defaults unless --junction is given)  // print every miss and false joint, skip the parameter sweeps
   std::string json_out;
   for (int i = 1; i < argc; ++i) {
@@ -93,11 +275,32 @@ int main(int argc, char** argv) {
     else if (a == "--resolution") resolution = std::stoi(next());
     else if (a == "--json") json_out = next();
     else if (a == "--diagnose") diagnose = true;
+    else if (a == "--arcs") arcs_kind = next();
+    else if (a == "--rules") rules_kind = next();
     else if (a == "--junction") base.junction_offset = std::stod(next());
     else {
       std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json] [--diagnose]\n");
       return 2;
     }
+  }
+  if (!rules_kind.empty()) {
+    std::vector<Rule> rules;
+    rules.push_back({});  // the current default
+    for (double pr : {0.01, 0.02, 0.04, 0.08})
+      for (double de : {0.1, 0.15})
+        for (double end : {0.0, 0.03}) rules.push_back({0, 0, false, de, end, false, pr});
+    for (const std::string& kn : {std::string("hand"), std::string("humanoid"), std::string("quadruped")}) {
+      if (rules_kind != "all" && rules_kind != kn) continue;
+      std::printf("## %s\n", kn.c_str());
+      compare_rules(kn == "hand" ? shapes::Kind::hand : kn == "humanoid" ? shapes::Kind::humanoid : shapes::Kind::quadruped,
+                    first, poses, noise, resolution, base, rules);
+    }
+    return 0;
+  }
+  if (!arcs_kind.empty()) {
+    dump_arcs(arcs_kind == "hand" ? shapes::Kind::hand : arcs_kind == "humanoid" ? shapes::Kind::humanoid : shapes::Kind::quadruped,
+              first, poses, noise, resolution, base);
+    return 0;
   }
   const std::vector<double> cutoffs = {1, 5, 8, 10, 20};
   const std::vector<double> deltas = {0, 0.05, 0.1, 0.2};
