@@ -2,6 +2,12 @@
 // generated characters (issue 6, items 1-3).
 //
 //   bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json]
+//                       [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--rules KIND|all]
+//
+// --perimeter X evaluates SkeletonParams::perimeter_prominence = X; --arcs dumps, per pose and arc, every
+// local minimum of g_hat near the threshold (value, depth, detector, kept or not, nearest true joint);
+// --rules re-applies constriction selection rules to the kept signals and prints recall, precision and
+// the pose invariance of the constriction count for each (the fourth session's stability study).
 //
 // For each kind (hand, humanoid, quadruped) and N random poses (seeds 1..N)
 // with +-X (fraction of the bbox diagonal) vertex noise: recall (a true joint
@@ -278,8 +284,9 @@ int main(int argc, char** argv) {
     else if (a == "--arcs") arcs_kind = next();
     else if (a == "--rules") rules_kind = next();
     else if (a == "--junction") base.junction_offset = std::stod(next());
+    else if (a == "--perimeter") base.perimeter_prominence = std::stod(next());
     else {
-      std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json] [--diagnose]\n");
+      std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json] [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--rules KIND|all]\n");
       return 2;
     }
   }

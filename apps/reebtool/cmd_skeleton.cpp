@@ -33,6 +33,7 @@ struct Options {
   double min_depth = sk::SkeletonParams{}.min_depth;
   double depth_window = sk::SkeletonParams{}.depth_window;
   double tip_offset = 0.02;
+  double perimeter_prominence = sk::SkeletonParams{}.perimeter_prominence;
   bool times = false;
   std::vector<double> view, up;
   int size = 800;
@@ -60,7 +61,8 @@ json skeleton_json(const sk::ControlSkeleton& s, const Options& o, const reeb::M
   j["vertices"] = mesh.n_vertices();
   j["parameters"] = {{"cutoff", o.cutoff}, {"delta", o.delta}, {"epsilon", o.epsilon},
                      {"end_margin", o.end_margin}, {"tip_offset", o.tip_offset},
-                     {"min_depth", o.min_depth}, {"depth_window", o.depth_window}};
+                     {"min_depth", o.min_depth}, {"depth_window", o.depth_window},
+                     {"perimeter_prominence", o.perimeter_prominence}};
   j["counts"] = {{"root", s.count(sk::JointType::root)},
                  {"branch", s.count(sk::JointType::branch)},
                  {"extremity", s.count(sk::JointType::extremity)},
@@ -191,6 +193,10 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
                  "Minima of g_hat this far below their surroundings are constrictions even when positive (0 = thesis: negative only)")
       ->capture_default_str();
   sub.add_option("--depth-window", o->depth_window, "Half-width (f_I) of the surroundings of --min-depth")->capture_default_str();
+  sub.add_option("--perimeter-prominence", o->perimeter_prominence,
+                 "Beyond the thesis: constrictions at the minima of the contour perimeter this prominent (fraction; 0 = thesis g)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   sub.add_option("--tip-offset", o->tip_offset, "Extremity/root joints sit this far (f_I) inside their arc")->capture_default_str();
   sub.add_option("--view", o->view, "PNG: direction from the object towards the camera (x y z)")->expected(3);
   sub.add_option("--up", o->up, "PNG: world direction shown upwards (x y z)")->expected(3);
@@ -209,6 +215,7 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
     p.skeleton.min_depth = o->min_depth;
     p.skeleton.depth_window = o->depth_window;
     p.skeleton.tip_offset = o->tip_offset;
+    p.skeleton.perimeter_prominence = o->perimeter_prominence;
     p.progress = reebtool::make_progress();
     sk::StageTimes t;
     sk::ControlSkeleton s;

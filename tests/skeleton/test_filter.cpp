@@ -178,3 +178,22 @@ TEST_CASE("gaussian low-pass: no ringing next to a deep dip", "[skeleton][filter
   // With min_depth the ringing of the ideal filter makes no extra constriction.
   CHECK(constriction_minima(ideal, gauss, 0.1, 0.05, 0.1).size() == 1);
 }
+
+TEST_CASE("shortest contours: prominent perimeter minima, relative to the perimeter, Delta apart", "[skeleton][filter]") {
+  // Perimeter 1 + 0.1 cos(2 pi 2 x): minima at x = 0.25 and 0.75 (0.9), prominence 0.2 = 22 % of 0.9.
+  auto s = sample(1.0, 401, [](double x) { return 1.0 + 0.1 * std::cos(2 * M_PI * 2 * x); });
+  auto m = shortest_contour_minima(s, 0.1, 0.05);
+  REQUIRE(m.size() == 2);
+  CHECK(s.position(m[0]) == Approx(0.25).margin(0.003));
+  CHECK(s.position(m[1]) == Approx(0.75).margin(0.003));
+  CHECK(prominence(s.values, m[0]) == Approx(0.2).margin(1e-3));
+  // Too shallow for 30 %: none; Delta wider than their spacing: the shorter one only.
+  CHECK(shortest_contour_minima(s, 0.1, 0.3).empty());
+  auto d = sample(1.0, 401, [](double x) { return 1.0 + 0.1 * std::cos(2 * M_PI * 2 * x) + 0.02 * x; });
+  auto one = shortest_contour_minima(d, 0.6, 0.05);
+  REQUIRE(one.size() == 1);
+  CHECK(d.position(one[0]) == Approx(0.25).margin(0.01));
+  // A monotone perimeter (a cone) has no interior minimum.
+  auto cone = sample(1.0, 201, [](double x) { return 0.1 + x; });
+  CHECK(shortest_contour_minima(cone, 0.1, 0.0).empty());
+}

@@ -126,6 +126,27 @@ TEST_CASE("skeleton: a waist on a body of revolution is one constriction", "[ske
   CHECK(inside >= 0.99 * total);
 }
 
+TEST_CASE("skeleton: perimeter_prominence finds the waist as the shortest contour", "[skeleton][graph]") {
+  REEB_REQUIRE_REEBGRAPH();
+  Mesh m = peanut(0.5);
+  auto graph = height_graph(m);
+  SkeletonParams p;
+  p.perimeter_prominence = 0.02;
+  ControlSkeleton sk = compute_skeleton(m, graph, p);
+  REQUIRE(sk.count(JointType::constriction) == 1);
+  for (const auto& j : sk.joints)
+    if (j.type == JointType::constriction) {
+      CHECK(j.f_initial == Approx(0.5).margin(0.03));
+      CHECK(j.position[2] == Approx(0.5).margin(0.03));
+    }
+  bool kept = false;
+  for (const auto& s : sk.signals) kept = kept || !s.perimeter.values.empty();
+  CHECK(kept);
+  // A prominence beyond the waist's depth (relative to its perimeter) finds nothing.
+  p.perimeter_prominence = 0.99;
+  CHECK(compute_skeleton(m, graph, p).count(JointType::constriction) == 0);
+}
+
 TEST_CASE("skeleton: no waist, no constriction; cut-off 0 removes it", "[skeleton][graph]") {
   REEB_REQUIRE_REEBGRAPH();
   Mesh plain = peanut(0.0);

@@ -213,6 +213,37 @@ std::vector<std::size_t> constriction_minima(const UniformSignal& filtered, cons
   return kept;
 }
 
+double prominence(const std::vector<double>& g, std::size_t i) {
+  if (i >= g.size()) throw InvalidInputError("prominence: index out of range");
+  double left = g[i], right = g[i];
+  for (std::size_t k = i; k-- > 0;) {
+    if (g[k] < g[i]) break;
+    left = std::max(left, g[k]);
+  }
+  for (std::size_t k = i + 1; k < g.size(); ++k) {
+    if (g[k] < g[i]) break;
+    right = std::max(right, g[k]);
+  }
+  return std::min(left, right) - g[i];
+}
+
+std::vector<std::size_t> shortest_contour_minima(const UniformSignal& perimeter, double delta, double relative) {
+  const auto& q = perimeter.values;
+  std::vector<std::size_t> candidates;
+  strict_minima(q, [&](std::size_t i, double) {
+    if (q[i] > 0 && prominence(q, i) >= relative * q[i]) candidates.push_back(i);
+  });
+  std::stable_sort(candidates.begin(), candidates.end(), [&](std::size_t a, std::size_t b) { return q[a] < q[b]; });
+  std::vector<std::size_t> kept;
+  for (std::size_t c : candidates) {
+    bool ok = true;
+    for (std::size_t k : kept) ok = ok && std::abs(perimeter.position(c) - perimeter.position(k)) >= delta;
+    if (ok) kept.push_back(c);
+  }
+  std::sort(kept.begin(), kept.end());
+  return kept;
+}
+
 std::vector<std::size_t> negative_minima(const UniformSignal& filtered, double delta) {
   return constriction_minima(filtered, filtered, delta, 0.0, 0.0);
 }

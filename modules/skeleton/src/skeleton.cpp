@@ -64,7 +64,8 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
     fail("the Reeb graph has no contour field 0 (compute it with the curvature index as field 0)");
   if (!(params.cutoff >= 0) || !(params.delta >= 0) || !(params.end_margin >= 0) || !(params.tip_offset >= 0) ||
       !(params.samples_per_unit > 0) || std::isnan(params.min_depth) || !(params.depth_window >= 0) ||
-      std::isnan(params.min_persistence) || std::isnan(params.junction_offset))
+      std::isnan(params.min_persistence) || std::isnan(params.junction_offset) ||
+      std::isnan(params.perimeter_prominence))
     fail("cutoff, delta, end_margin, tip_offset and depth_window must be >= 0, samples_per_unit > 0 and min_depth a number");
   auto f_prop = require(mesh, attr::morse_f_initial);
   std::vector<double> fi(nv);
@@ -172,8 +173,18 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
       sig.g_hat = filter.apply(sig.g, params.cutoff);
       if (params.min_depth > 0) sig.g_smooth = filter.apply_gaussian(sig.g, params.cutoff);
       if (static_cast<int>(m) >= params.min_arc_vertices && !sig.g_hat.values.empty()) {
-        std::vector<std::size_t> minima = constriction_minima(sig.g_hat, sig.g_smooth, params.delta, params.min_depth,
-                                                              params.depth_window, params.min_persistence);
+        std::vector<std::size_t> minima;
+        if (params.perimeter_prominence > 0) {
+          // Same positions and density as g, hence the same grid: indices are interchangeable.
+          std::vector<double> per(m);
+          for (std::size_t i = 0; i < m; ++i) per[i] = graph.contour_perimeter[a.vertices[i]];
+          sig.perimeter = filter.apply_gaussian(resample_arc(pos, per, params.samples_per_unit), params.cutoff);
+          if (sig.perimeter.values.size() == sig.g_hat.values.size())
+            minima = shortest_contour_minima(sig.perimeter, params.delta, params.perimeter_prominence);
+        } else {
+          minima = constriction_minima(sig.g_hat, sig.g_smooth, params.delta, params.min_depth, params.depth_window,
+                                       params.min_persistence);
+        }
         const double f_lo = std::min(fi[nodes[a.from].vertex], lo), f_hi = std::max(fi[nodes[a.to].vertex], hi);
         for (std::size_t k : minima) {
           double x = sig.g_hat.position(k);

@@ -100,6 +100,20 @@ std::vector<std::size_t> negative_minima(const UniformSignal& filtered, double d
 /// a dip, <= 0 on a ramp or a bump. O(window / step).
 double dip_depth(const UniformSignal& signal, std::size_t i, double window);
 
+/// Topological prominence of the interior local minimum i of `values`: the
+/// smaller of the highest values met walking left and right from i until a
+/// value below values[i] (or the signal's end), minus values[i]. Unlike
+/// dip_depth it needs no window. O(n).
+double prominence(const std::vector<double>& values, std::size_t i);
+
+/// Beyond the thesis (Hetroy's constriction, thesis §6.1: a locally shortest
+/// closed curve): the interior strict local minima of the smoothed contour
+/// perimeter `perimeter` whose prominence is at least `relative` times their
+/// perimeter, thinned shortest first to be at least `delta` apart. Returned in
+/// increasing position. O(n^2) worst case (prominence walks), O(n log n) in
+/// practice on a smooth signal with few minima.
+std::vector<std::size_t> shortest_contour_minima(const UniformSignal& perimeter, double delta, double relative);
+
 /// Constrictions of a contour measure: the negative interior strict local
 /// minima of the ideally filtered `filtered` (thesis §6.2.2, as
 /// negative_minima), plus, when min_depth > 0, the interior strict local

@@ -58,6 +58,7 @@ struct ArcSignal {
   UniformSignal g;      ///< contour measure g resampled on a uniform f_I grid (eq. 6.4)
   UniformSignal g_hat;  ///< its low-pass filtered version (eq. 6.6)
   UniformSignal g_smooth;  ///< its Gaussian-filtered version (for SkeletonParams::min_depth; empty when min_depth <= 0)
+  UniformSignal perimeter;  ///< Gaussian-filtered contour perimeter on the same grid (only when SkeletonParams::perimeter_prominence > 0)
   std::vector<std::size_t> minima;  ///< grid indices of the constrictions found on this arc
 };
 
@@ -78,6 +79,9 @@ struct SkeletonParams {
   double junction_offset = -1;  ///< beyond the thesis (<0: off, thesis): a branch joint with exactly one protrusion (all incident
                                 ///< arcs but the widest) moves to that protrusion's first full cross-section this far (f_I) from the saddle
   double junction_ratio = 1.0;  ///< ... only when the protrusion's median perimeter is at most this fraction of the widest arc's
+  double perimeter_prominence = 0; ///< beyond the thesis (<= 0: off, the thesis' g minima): constrictions are instead the local
+                                ///< minima of the Gaussian-filtered contour perimeter (f_tau) whose prominence reaches this
+                                ///< fraction of their perimeter (Hetroy's locally shortest contour); see docs/skeleton.md
   int polyline_smoothing = 4;   ///< half-window (points) of the moving average applied to bone polylines (0 = raw barycenters)
   ProgressCallback progress;    ///< optional progress report
 };
