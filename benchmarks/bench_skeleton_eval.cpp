@@ -293,6 +293,11 @@ int main(int argc, char** argv) {
   if (!rules_kind.empty()) {
     std::vector<Rule> rules;
     rules.push_back({});  // the current default
+    for (bool gauss : {false, true})
+      for (bool dip : {true, false})
+        for (double neg : {0.0, 0.01})
+          for (double prom : {0.0, 0.01, 0.02})
+            for (double de : {0.1, 0.125, 0.15}) rules.push_back({neg, prom, dip, de, 0.0, gauss});
     for (double pr : {0.01, 0.02, 0.04, 0.08})
       for (double de : {0.1, 0.15})
         for (double end : {0.0, 0.03}) rules.push_back({0, 0, false, de, end, false, pr});
