@@ -6,6 +6,11 @@
 // (e.g. benchmarks/peers/cgal_peer sdf) are evaluated with the same code.
 //
 //   bench_segmentation_eval [--psb DIR] [--out DIR] [--seg-dir DIR] [--only ID] [--detail] [--no-constrictions]
+//                           [--g0 G] [--delta D] [--omega0 W] [--min-depth M]
+//                           [--half odd|even]
+//
+// The last table splits 1-RI into odd PSB ids (the first model of each
+// category: use these for any tuning) and even ids (held out).
 //
 // --detail prints, per mesh, why boundaries are where they are: the number of
 // topological and concavity boundaries, the ĝ of the topological ones, the
@@ -122,6 +127,7 @@ void print_detail(Mesh& mesh, const SegmentationResult& r) {
 int main(int argc, char** argv) {
   std::string psb = "../shared/data/psb", out_dir, seg_dir;
   int only = -1;
+  int half_only = -1;  // --half odd|even: only the odd (tuning) or even (held-out) PSB ids
   bool detail = false, all_levels = false;
   SegmentParams params;
   for (int i = 1; i < argc; ++i) {
@@ -133,6 +139,11 @@ int main(int argc, char** argv) {
     else if (a == "--detail") detail = true;
     else if (a == "--levels") all_levels = true;
     else if (a == "--no-constrictions") params.constrictions = false;
+    else if (a == "--g0" && i + 1 < argc) params.g0 = std::stod(argv[++i]);
+    else if (a == "--delta" && i + 1 < argc) params.delta = std::stod(argv[++i]);
+    else if (a == "--omega0" && i + 1 < argc) params.metric.omega0 = std::stod(argv[++i]);
+    else if (a == "--half" && i + 1 < argc) half_only = std::string(argv[++i]) == "even" ? 0 : 1;  // id % 2
+    else if (a == "--min-depth" && i + 1 < argc) params.skeleton.min_depth = std::stod(argv[++i]);
     else {
       std::fprintf(stderr, "usage: bench_segmentation_eval [--psb DIR] [--out DIR] [--seg-dir DIR] [--only ID] "
                            "[--detail] [--levels] [--no-constrictions]\n");
@@ -152,11 +163,14 @@ int main(int argc, char** argv) {
 
   std::map<std::string, Sums> cat_default, cat_nearest, cat_human, cat_external, cat_coarsest, cat_finest;
   Sums all_default, all_nearest, all_human, all_external, all_coarsest, all_finest;
+  // Held-out split: odd PSB ids (first model of each category) for tuning, even ids held out.
+  Sums split_default[2], split_nearest[2], split_coarsest[2], split_finest[2];
   double total_time = 0;
   std::printf("| id | category | faces | features | levels (segments) | human mode | default | nearest | 1-RI default | 1-RI nearest | seconds |\n"
               "|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int id : ids) {
     if (only >= 0 && id != only) continue;
+    if (half_only >= 0 && id % 2 != half_only) continue;
     const std::string cat = category_name(id);
     Mesh mesh;
     try {
@@ -244,6 +258,11 @@ int main(int argc, char** argv) {
     all_coarsest.add(mc);
     cat_finest[cat].add(mf);
     all_finest.add(mf);
+    const int half = id % 2 == 0 ? 1 : 0;
+    split_default[half].add(md);
+    split_nearest[half].add(mn);
+    split_coarsest[half].add(mc);
+    split_finest[half].add(mf);
     std::string counts;
     for (const auto& L : r.levels) counts += (counts.empty() ? "" : " ") + std::to_string(L.segments);
     std::printf("| %d | %s | %zu | %d | %s | %d | %d | %d | %.3f | %.3f | %.2f |\n", id, cat.c_str(),
@@ -273,6 +292,15 @@ int main(int argc, char** argv) {
     print_table("(c) coarsest level", cat_coarsest, all_coarsest);
     print_table("(d) finest level", cat_finest, all_finest);
     std::printf("\nsegmentation time: %.2f s total over %d meshes\n", total_time, all_default.n);
+    std::printf("\n### 1-RI on odd ids (tuning) / even ids (held out) / all\n\n| level | odd | even | all |\n|---|---|---|---|\n");
+    auto row = [&](const char* name, const Sums* s, const Sums& all) {
+      auto ri = [](const Sums& x) { return x.n ? x.ri / x.n : 0.0; };
+      std::printf("| %s | %.3f (%d) | %.3f (%d) | %.3f (%d) |\n", name, ri(s[0]), s[0].n, ri(s[1]), s[1].n, ri(all), all.n);
+    };
+    row("default", split_default, all_default);
+    row("nearest", split_nearest, all_nearest);
+    row("coarsest", split_coarsest, all_coarsest);
+    row("finest", split_finest, all_finest);
   }
   print_table("human vs human (each human against the other humans of the model)", cat_human, all_human);
   return 0;
