@@ -7,7 +7,7 @@
 //
 //   bench_segmentation_eval [--psb DIR] [--out DIR] [--seg-dir DIR] [--only ID] [--detail] [--no-constrictions]
 //                           [--g0 G] [--delta D] [--omega0 W] [--min-depth M]
-//                           [--half odd|even]
+//                           [--half odd|even] [--overlap]
 //
 // The last table splits 1-RI into odd PSB ids (the first model of each
 // category: use these for any tuning) and even ids (held out).
@@ -18,6 +18,10 @@
 // (a constriction needs a negative minimum of ĝ), the fraction of concave
 // vertices (κ_I < 0) and the merges. --no-constrictions: topological
 // boundaries only (SegmentParams::constrictions = false).
+//
+// --overlap prints, per mesh, each segment of the default level (largest
+// first, share of the faces) and the human segments it covers (shares of all
+// faces >= 0.005), against the first human segmentation with the most common count.
 //
 // --out DIR writes DIR/<id>_default.seg and DIR/<id>_nearest.seg.
 // --levels also prints, per mesh, the 1-RI of every level ("| levels | id | k:segments:1-RI ... |"),
@@ -122,13 +126,42 @@ void print_detail(Mesh& mesh, const SegmentationResult& r) {
               100 * concave, neg_interior, neg_end, r.merged_by_concavity, r.merged_by_length, r.fine_nodes, r.nodes.size());
 }
 
+/// --overlap: each of our segments (largest first) with its share of the faces
+/// and the human segments it covers, against the first human segmentation
+/// whose segment count is the most common one (face counts).
+void print_overlap(const std::vector<int>& ours, const std::vector<int>& human) {
+  const double n = static_cast<double>(ours.size());
+  std::map<int, std::map<int, int>> tab;
+  std::map<int, int> osz, hsz;
+  for (std::size_t f = 0; f < ours.size(); ++f) {
+    ++tab[ours[f]][human[f]];
+    ++osz[ours[f]];
+    ++hsz[human[f]];
+  }
+  std::vector<std::pair<int, int>> hs(hsz.begin(), hsz.end()), os(osz.begin(), osz.end());
+  auto larger = [](const std::pair<int, int>& a, const std::pair<int, int>& b) { return a.second > b.second; };
+  std::sort(hs.begin(), hs.end(), larger);
+  std::sort(os.begin(), os.end(), larger);
+  std::printf("|   | overlap | human segments:");
+  for (const auto& [h, c] : hs) std::printf(" h%d %.3f", h, c / n);
+  std::printf(" |\n");
+  for (const auto& [o, c] : os) {
+    std::printf("|   | overlap | ours %d %.3f covers:", o, c / n);
+    std::vector<std::pair<int, int>> row(tab[o].begin(), tab[o].end());
+    std::sort(row.begin(), row.end(), larger);
+    for (const auto& [h, k] : row)
+      if (k / n >= 0.005) std::printf(" h%d %.3f", h, k / n);
+    std::printf(" |\n");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string psb = "../shared/data/psb", out_dir, seg_dir;
   int only = -1;
   int half_only = -1;  // --half odd|even: only the odd (tuning) or even (held-out) PSB ids
-  bool detail = false, all_levels = false;
+  bool detail = false, all_levels = false, overlap = false;
   SegmentParams params;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -138,6 +171,7 @@ int main(int argc, char** argv) {
     else if (a == "--only" && i + 1 < argc) only = std::stoi(argv[++i]);
     else if (a == "--detail") detail = true;
     else if (a == "--levels") all_levels = true;
+    else if (a == "--overlap") overlap = true;
     else if (a == "--no-constrictions") params.constrictions = false;
     else if (a == "--g0" && i + 1 < argc) params.g0 = std::stod(argv[++i]);
     else if (a == "--delta" && i + 1 < argc) params.delta = std::stod(argv[++i]);
@@ -269,6 +303,12 @@ int main(int argc, char** argv) {
                 mesh.n_faces(), r.features, counts.c_str(), mode, r.levels[def].segments,
                 r.levels[nearest].segments, md.rand_index, mn.rand_index, secs);
     if (detail) print_detail(mesh, r);
+    if (overlap)
+      for (const auto& h : humans)
+        if (count_segments(h) == mode) {
+          print_overlap(r.levels[def].face_labels, h);
+          break;
+        }
     if (all_levels) {
       std::printf("| levels | %d |", id);
       for (int k = 0; k <= last; ++k) {
