@@ -173,34 +173,45 @@ void SurfaceIndex::traverse(const Vec3& origin, const Vec3& dir, double t_max, V
   }
 }
 
-SurfaceIndex::Crossings SurfaceIndex::ray_crossings(const Vec3& origin, const Vec3& dir, double t_max) const {
-  Crossings out;
-  if (++query_ == 0) {
+template <class OnHit, class Done>
+void SurfaceIndex::walk(const Vec3& origin, const Vec3& dir, double t_max, OnHit&& on_hit, Done&& done) const {
+  if (++query_ == 0) {  // the stamp wrapped: clear it
     std::fill(stamp_.begin(), stamp_.end(), 0u);
     query_ = 1;
   }
-  const double tiny = 1e-12 * diagonal();
-  traverse(origin, dir, t_max, [&](int cell, double) {
+  traverse(origin, dir, t_max, [&](int cell, double t_exit) {
     for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
       const int i = cell_tri_[k];
       if (stamp_[i] == query_) continue;
       stamp_[i] = query_;
-      double t;
+      double t = 0;
       bool grazing = false;
-      if (!intersect(origin, dir, pos_[tri_[i][0]], pos_[tri_[i][1]], pos_[tri_[i][2]], t, grazing)) {
-        if (grazing) out.degenerate = true;  // sliding along a face's plane
-        continue;
-      }
-      if (t > t_max) continue;
-      if (t <= tiny) {
-        if (t > -tiny) out.degenerate = out.origin_on_surface = true;
-        continue;
-      }
-      ++out.count;
-      if (grazing || t_max - t <= tiny) out.degenerate = true;
+      const bool hit = intersect(origin, dir, pos_[tri_[i][0]], pos_[tri_[i][1]], pos_[tri_[i][2]], t, grazing);
+      on_hit(hit, t, grazing);
     }
-    return true;
+    return !done(t_exit);
   });
+}
+
+SurfaceIndex::Crossings SurfaceIndex::ray_crossings(const Vec3& origin, const Vec3& dir, double t_max) const {
+  Crossings out;
+  const double tiny = 1e-12 * diagonal();
+  walk(
+      origin, dir, t_max,
+      [&](bool hit, double t, bool grazing) {
+        if (!hit) {
+          if (grazing) out.degenerate = true;  // sliding along a face's plane
+          return;
+        }
+        if (t > t_max) return;
+        if (t <= tiny) {
+          if (t > -tiny) out.degenerate = out.origin_on_surface = true;
+          return;
+        }
+        ++out.count;
+        if (grazing || t_max - t <= tiny) out.degenerate = true;
+      },
+      [](double) { return false; });
   return out;
 }
 
@@ -224,31 +235,24 @@ int SurfaceIndex::side(const Vec3& p) const {
 
 int SurfaceIndex::first_two_hits(const Vec3& origin, const Vec3& dir, double& t_first, double& t_second,
                                  double max_first) const {
-  if (++query_ == 0) {
-    std::fill(stamp_.begin(), stamp_.end(), 0u);
-    query_ = 1;
-  }
   const double tiny = 1e-12 * diagonal(), merge = 1e-9 * diagonal();
   double h[2] = {kInf, kInf};
-  traverse(origin, dir, kInf, [&](int cell, double t_exit) {
-    for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-      const int i = cell_tri_[k];
-      if (stamp_[i] == query_) continue;
-      stamp_[i] = query_;
-      double t;
-      bool grazing = false;
-      if (!intersect(origin, dir, pos_[tri_[i][0]], pos_[tri_[i][1]], pos_[tri_[i][2]], t, grazing) || t <= tiny) continue;
-      if (std::abs(t - h[0]) <= merge || std::abs(t - h[1]) <= merge) continue;  // same crossing, other triangle
-      if (t < h[0]) {
-        h[1] = h[0];
-        h[0] = t;
-      } else if (t < h[1]) {
-        h[1] = t;
-      }
-    }
-    if (h[0] == kInf && t_exit > max_first) return false;  // nothing before max_first
-    return !(h[1] <= t_exit);  // both hits found before the ray leaves this cell
-  });
+  walk(
+      origin, dir, kInf,
+      [&](bool hit, double t, bool) {
+        if (!hit || t <= tiny) return;
+        if (std::abs(t - h[0]) <= merge || std::abs(t - h[1]) <= merge) return;  // same crossing, other triangle
+        if (t < h[0]) {
+          h[1] = h[0];
+          h[0] = t;
+        } else if (t < h[1]) {
+          h[1] = t;
+        }
+      },
+      [&](double t_exit) {
+        if (h[0] == kInf && t_exit > max_first) return true;  // nothing before max_first
+        return h[1] <= t_exit;  // both hits found before the ray leaves this cell
+      });
   if (h[0] > max_first) h[0] = h[1] = kInf;
   t_first = h[0];
   t_second = h[1];

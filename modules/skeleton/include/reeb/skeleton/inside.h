@@ -63,6 +63,10 @@ class SurfaceIndex {
  private:
   template <class Visit>
   void traverse(const Vec3& origin, const Vec3& dir, double t_max, Visit&& visit) const;
+  // Tests every triangle along the ray once: on_hit(hit, t, grazing); stops
+  // after a cell when done(t_exit) says so.
+  template <class OnHit, class Done>
+  void walk(const Vec3& origin, const Vec3& dir, double t_max, OnHit&& on_hit, Done&& done) const;
   int cell_index(int x, int y, int z) const { return (z * dims_[1] + y) * dims_[0] + x; }
   int clamp_cell(double coordinate, int axis) const;
   Crossings ray_crossings(const Vec3& origin, const Vec3& dir, double t_max) const;
