@@ -3,7 +3,8 @@
 //   bench_dynamic_eval [--poses N] [--frames F] [--kinds hand,humanoid,quadruped] [--resolution R]
 //                      [--min-relative X] [--merge-ratio M] [--delta D] [--cutoff C] [--band B] [--end-drop E]
 //                      [--barycenter] [--no-fit] [--data DIR] [--skip-generated]
-//                      [--skip-cylinder] [--skip-speed] [--repeats K] [--verbose] [--json out.json]
+//                      [--skip-cylinder] [--skip-speed] [--repeats K] [--full-load] [--load-threads N]
+//                      [--verbose] [--json out.json]
 //
 // Item 1 (generated animations, reeb::shapes::generate_animation: rest pose ->
 // random pose SEED, F frames): every truth joint whose bend over the sequence
@@ -19,7 +20,9 @@
 // the largest weight of each vertex (.DMAT), compared with our segments.
 // Item 4 (speed): the 12 horse-gallop frames resampled to 48 frames (4 per
 // interval, linear, cyclic) written to a scratch folder; loading timed apart
-// from the analysis.
+// from the analysis, wall clock and process CPU time (all threads).
+// --full-load loads every frame with load_mesh (the reader before the
+// positions-only path), --load-threads N its thread count.
 #if __has_include("reeb/shapes/shapes.h") && __has_include("reeb/dynamic/motion.h")
 #include <unistd.h>
 
@@ -29,6 +32,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -52,8 +56,43 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+
+/// Connected pieces (over shared edges) of the faces of each segment label:
+/// pieces[label] = the face counts of its pieces, largest first.
+std::vector<std::vector<int>> label_pieces(const Mesh& mesh, const std::vector<int>& face_segment, int n_labels) {
+  const int nf = static_cast<int>(face_segment.size());
+  std::vector<int> comp(nf, -1);
+  std::vector<std::vector<int>> pieces(n_labels);
+  std::vector<int> stack;
+  for (int s = 0; s < nf; ++s) {
+    if (comp[s] >= 0 || face_segment[s] < 0) continue;
+    const int l = face_segment[s];
+    int size = 0;
+    comp[s] = s;
+    stack.assign(1, s);
+    while (!stack.empty()) {
+      const int f = stack.back();
+      stack.pop_back();
+      ++size;
+      for (auto g : mesh.ff_range(FaceHandle(f))) {
+        const int gi = g.idx();
+        if (gi < nf && comp[gi] < 0 && face_segment[gi] == l) comp[gi] = s, stack.push_back(gi);
+      }
+    }
+    if (l < n_labels) pieces[l].push_back(size);
+  }
+  for (auto& p : pieces) std::sort(p.rbegin(), p.rend());
+  return pieces;
+}
+
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+/// CPU time of the process (all threads), seconds.
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 struct Options {
   int poses = 5;
@@ -64,6 +103,8 @@ struct Options {
   std::string data = "../shared/data";
   std::string json_out;
   bool generated = true, cylinder = true, speed = true, verbose = false;
+  bool full_load = false;     // item 4: load every frame with load_mesh (no positions-only fast path)
+  unsigned load_threads = 0;  // item 4: threads of the positions-only reader (0 = up to 2)
   dynamic::MotionParams motion;
 };
 
@@ -247,6 +288,16 @@ json run_generated(const Options& o) {
         s << kname << " pose " << pose << ": " << targets.size() << " targets, " << matched_here << " matched, "
           << elastic << " elastic, " << ms.edges.size() << " segments (" << ms.components << " regions), L_d max "
           << ms.deviation_max << "\n";
+        const auto pieces = label_pieces(anim.mesh, ms.face_segment, static_cast<int>(ms.edges.size()));
+        for (std::size_t e = 0; e < pieces.size(); ++e) {
+          if (pieces[e].size() < 2) continue;
+          const auto& ed = ms.edges[e];
+          s << "    segment " << e << " (arc " << ed.arc << ", " << dynamic::node_type_name(ms.nodes[ed.from].type) << " "
+            << ed.from << " -> " << dynamic::node_type_name(ms.nodes[ed.to].type) << " " << ed.to << ") in "
+            << pieces[e].size() << " pieces, faces";
+          for (int c : pieces[e]) s << " " << c;
+          s << "\n";
+        }
         for (int j = 0; j < nj; ++j) {
           if (bend[j] <= 1e-6) continue;
           s << "    " << truth0.joints[j].name << " bend " << bend[j];
@@ -509,17 +560,24 @@ json run_speed(const Options& o) {
       save_mesh(m, scratch + name);
     }
   }
-  std::vector<double> load_s, analysis_s;
+  std::vector<double> load_s, analysis_s, load_cpu, analysis_cpu;
+  dynamic::AnimationParams aparams;
+  aparams.positions_only = !o.full_load;
+  aparams.threads = o.load_threads;
   dynamic::MotionSegmentation last;
   dynamic::MotionTimes stage_sum;
   std::size_t tris = 0, frames = 0;
   for (int r = 0; r < o.repeats; ++r) {
     auto t0 = Clock::now();
-    dynamic::Animation anim = dynamic::load_animation_folder(scratch);
+    double c0 = cpu_now();
+    dynamic::Animation anim = dynamic::load_animation_folder(scratch, aparams);
     load_s.push_back(since(t0));
+    load_cpu.push_back(cpu_now() - c0);
     t0 = Clock::now();
+    c0 = cpu_now();
     last = dynamic::analyze_motion(anim, o.motion);
     analysis_s.push_back(since(t0));
+    analysis_cpu.push_back(cpu_now() - c0);
     stage_sum.deviation += last.times.deviation;
     stage_sum.morse += last.times.morse;
     stage_sum.reeb += last.times.reeb;
@@ -534,16 +592,30 @@ json run_speed(const Options& o) {
     return v[v.size() / 2];
   };
   const double n = o.repeats;
-  std::printf("%zu triangles, %zu frames, %d repeats (wall clock, medians): loading %.3f s, analysis %.3f s "
-              "(stage means: L_d %.4f, Morse %.4f, Reeb graph %.4f, elastic %.4f, segments %.4f); %d elastic nodes, "
+  std::vector<double> total_s, total_cpu;
+  for (std::size_t i = 0; i < load_s.size(); ++i) {
+    total_s.push_back(load_s[i] + analysis_s[i]);
+    total_cpu.push_back(load_cpu[i] + analysis_cpu[i]);
+  }
+  std::printf("%zu triangles, %zu frames, %d repeats, %s loading on %u thread(s) (medians, wall / CPU): loading %.3f / %.3f s, "
+              "analysis %.3f / %.3f s, total %.3f / %.3f s "
+              "(stage means, wall: L_d %.4f, Morse %.4f, Reeb graph %.4f, elastic %.4f, segments %.4f); %d elastic nodes, "
               "%zu segments\n\n",
-              tris, frames, o.repeats, median(load_s), median(analysis_s), stage_sum.deviation / n,
+              tris, frames, o.repeats, o.full_load ? "full" : "positions-only", o.load_threads, median(load_s),
+              median(load_cpu), median(analysis_s), median(analysis_cpu), median(total_s), median(total_cpu),
+              stage_sum.deviation / n,
               stage_sum.morse / n, stage_sum.reeb / n, stage_sum.elastic / n, stage_sum.segments / n,
               last.count(dynamic::NodeType::elastic), last.edges.size());
   return {{"triangles", tris},
           {"frames", frames},
           {"load_seconds_median", median(load_s)},
           {"analysis_seconds_median", median(analysis_s)},
+          {"load_cpu_seconds_median", median(load_cpu)},
+          {"analysis_cpu_seconds_median", median(analysis_cpu)},
+          {"total_seconds_median", median(total_s)},
+          {"total_cpu_seconds_median", median(total_cpu)},
+          {"positions_only", !o.full_load},
+          {"load_threads", o.load_threads},
           {"stages_mean", {{"deviation", stage_sum.deviation / n}, {"morse", stage_sum.morse / n},
                            {"reeb", stage_sum.reeb / n}, {"elastic", stage_sum.elastic / n},
                            {"segments", stage_sum.segments / n}}}};
@@ -589,6 +661,8 @@ int main(int argc, char** argv) {
     else if (a == "--skip-generated") o.generated = false;
     else if (a == "--skip-cylinder") o.cylinder = false;
     else if (a == "--skip-speed") o.speed = false;
+    else if (a == "--full-load") o.full_load = true;
+    else if (a == "--load-threads") o.load_threads = static_cast<unsigned>(std::max(0, std::stoi(next())));
     else if (a == "--verbose") o.verbose = true;
     else {
       std::fprintf(stderr, "unknown option %s (see the header of bench_dynamic_eval.cpp)\n", a.c_str());

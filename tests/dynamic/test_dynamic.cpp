@@ -140,6 +140,98 @@ TEST_CASE("loading: connectivity mismatch names the frame", "[dynamic]") {
   CHECK(load_animation({dir + "/f0.off", dir + "/f1.off"}).n_frames() == 2);
 }
 
+namespace {
+
+/// A tetrahedron as OBJ text: vertices scaled by `s`, with per-frame normals and
+/// comments (ignored by both readers), CRLF line ends and a negative face index.
+std::string tet_obj(double s, const std::string& face3 = "f -2 -4 -1") {
+  auto num = [](double x) { return std::to_string(x); };
+  std::string t = "# frame scaled by " + num(s) + "\r\n";
+  t += "v 0 0 0\r\nvn 0 0 " + num(s) + "\r\n";
+  t += "v " + num(s) + " 0 0\r\n";
+  t += "v 0 " + num(s) + " 0\r\n";
+  t += "f 1 3 2\r\n";  // a face between vertex lines: the v markers keep their place
+  t += "v 0 0 " + num(s) + "\r\n";
+  t += "f 1 2 4\r\nf 2 3 4\r\n" + face3 + "\r\n";
+  return t;
+}
+
+void check_same_frames(const Animation& a, const Animation& b) {
+  REQUIRE(a.n_frames() == b.n_frames());
+  REQUIRE(a.mesh.n_vertices() == b.mesh.n_vertices());
+  CHECK(a.mesh.n_faces() == b.mesh.n_faces());
+  CHECK(a.names == b.names);
+  for (std::size_t t = 0; t < a.n_frames(); ++t) {
+    REQUIRE(a.frames[t].size() == b.frames[t].size());
+    for (std::size_t v = 0; v < a.frames[t].size(); ++v) REQUIRE(a.frames[t][v] == b.frames[t][v]);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("loading: positions-only frames equal full loading", "[dynamic]") {
+  AnimationParams full;
+  full.positions_only = false;
+  AnimationParams one;
+  one.threads = 1;
+  AnimationParams two;
+  two.threads = 2;
+  SECTION("OBJ with normals, comments, CRLF and a negative index") {
+    const std::string dir = test::scratch_dir("dynamic_fast_obj");
+    std::vector<std::string> paths;
+    for (int t = 0; t < 5; ++t) {
+      paths.push_back(dir + "/f" + std::to_string(t) + ".obj");
+      test::write_text(paths.back(), tet_obj(1.0 + 0.25 * t));
+    }
+    const Animation slow = load_animation(paths, full);
+    CHECK(slow.frames[3][1] == Vec3(1.75, 0, 0));
+    CHECK_FALSE(slow.capped());  // a closed tetrahedron: every face line counts
+    check_same_frames(load_animation(paths, one), slow);
+    check_same_frames(load_animation(paths, two), slow);
+    // Same connectivity in other bytes (positive indices): load_mesh decides, accepted.
+    test::write_text(paths[2], tet_obj(1.5, "f 3 1 4"));
+    check_same_frames(load_animation(paths, two), load_animation(paths, full));
+    // Other connectivity in frame 3 (a duplicate face, dropped) and 4: the error names frame 3.
+    test::write_text(paths[3], tet_obj(1.75, "f 1 2 3"));
+    test::write_text(paths[4], tet_obj(2.0, "f 3 2 1"));
+    try {
+      load_animation(paths, two);
+      FAIL("no exception");
+    } catch (const InvalidInputError& e) {
+      const std::string msg = e.what();
+      CHECK(msg.find("f3.obj: connectivity differs from frame 0") != std::string::npos);
+    }
+    // A bad coordinate: load_mesh's message, naming the frame.
+    test::write_text(paths[3], tet_obj(1.75));
+    test::write_text(paths[4], "v 0 0 0\nv 1 0 x\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n");
+    try {
+      load_animation(paths, two);
+      FAIL("no exception");
+    } catch (const InvalidInputError& e) {
+      CHECK(std::string(e.what()).find("f4.obj") != std::string::npos);
+    }
+  }
+  SECTION("OFF frames of a bent tube, and an unreferenced vertex in frame 0") {
+    const std::string dir = test::scratch_dir("dynamic_fast_off");
+    const std::vector<Mesh> frames = bend_frames(tube(12, 10, 2.0, 0.2), 0.1, 0.2, 60, 6);
+    std::vector<std::string> paths;
+    for (std::size_t t = 0; t < frames.size(); ++t) {
+      paths.push_back(dir + "/f" + std::to_string(t) + ".off");
+      save_mesh(frames[t], paths.back());
+    }
+    const Animation slow = load_animation(paths, full);
+    check_same_frames(load_animation(paths, two), slow);
+    check_same_frames(load_animation(paths, one), slow);
+    // Frame 0 with one more (unreferenced) vertex that the loader removes: no fast path
+    // (indices would not match), every frame through load_mesh, same result.
+    Mesh extra = frames[0];
+    extra.add_vertex(Vec3(5, 5, 5));
+    save_mesh(extra, paths[0]);
+    const Animation a = load_animation(paths, two);
+    check_same_frames(a, slow);
+  }
+}
+
 TEST_CASE("open frames are capped identically, cap centroid per frame", "[dynamic]") {
   const Mesh g = test::grid(6, 5);
   std::vector<Mesh> frames{g, g, g};
@@ -328,6 +420,11 @@ TEST_CASE("shared data: horse gallop (capped) and rigged cylinder", "[dynamic][d
   REEB_REQUIRE_SHARED_DATA(data);
   Animation horse = load_animation_folder(data + "/anim/horse-gallop");
   CHECK(horse.n_frames() == 12);
+  {
+    AnimationParams full;
+    full.positions_only = false;
+    check_same_frames(horse, load_animation_folder(data + "/anim/horse-gallop", full));
+  }
   CHECK(horse.original_faces == 16843);
   CHECK(horse.cap.loops_capped == 2);  // the horse has two holes (16 + 3 boundary edges)
   const MotionSegmentation hm = analyze_motion(horse);

@@ -1,11 +1,15 @@
 #include "reeb/dynamic/animation.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <string>
+#include <thread>
 
+#include "frame_text.h"
 #include "reeb/mesh/attributes.h"
 #include "reeb/mesh/errors.h"
 
@@ -105,7 +109,25 @@ class Builder {
       anim_.frames.push_back(std::move(pos));
     }
     anim_.names.push_back(name);
-    report_progress(params_.progress, "loading frames", static_cast<double>(anim_.frames.size()) / n_);
+    progress(static_cast<double>(anim_.frames.size()) / n_);
+  }
+
+  /// Reports `fraction` unless a larger one was reported (frames read ahead
+  /// positions-only report first).
+  void progress(double fraction) {
+    if (fraction <= reported_) return;
+    reported_ = fraction;
+    report_progress(params_.progress, "loading frames", fraction);
+  }
+
+  /// A later frame read positions-only (original vertices, connectivity
+  /// known to equal the first frame's).
+  void add_positions(std::vector<Vec3>&& pos, const std::string& name) {
+    pos.resize(anim_.mesh.n_vertices());
+    place_caps(pos);
+    anim_.frames.push_back(std::move(pos));
+    anim_.names.push_back(name);
+    progress(static_cast<double>(anim_.frames.size()) / n_);
   }
 
   Animation finish() { return std::move(anim_); }
@@ -171,16 +193,78 @@ class Builder {
   Animation anim_;
   std::vector<int> faces0_;
   std::string name0_;
+  double reported_ = 0;
 };
+
+/// Positions of frames 1..n-1 read positions-only when their layout equals
+/// `reference` (empty vector: left to load_mesh). Frames are taken from a
+/// shared counter by `threads` threads; only the calling thread reports progress.
+std::vector<std::vector<Vec3>> read_positions(const std::vector<std::string>& paths, const std::string& reference,
+                                              std::size_t n_vertices, unsigned threads, Builder& builder) {
+  const std::size_t n = paths.size();
+  std::vector<std::vector<Vec3>> pos(n);
+  std::atomic<std::size_t> next{1}, done{1};
+  std::exception_ptr error;
+  std::atomic<bool> failed{false};
+  auto work = [&](bool reporter) {
+    try {
+      detail::FrameText text;
+      std::string buffer;
+      for (std::size_t t; !failed && (t = next++) < n;) {
+        if (detail::read_frame_text(paths[t], &reference, text, buffer) == detail::FrameRead::ok &&
+            text.points.size() == n_vertices)
+          pos[t] = std::move(text.points);
+        const std::size_t d = ++done;
+        if (reporter) builder.progress(static_cast<double>(d) / n);
+      }
+    } catch (...) {
+      if (!failed.exchange(true)) error = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  try {
+    for (unsigned i = 1; i < threads; ++i) pool.emplace_back(work, false);
+  } catch (const std::system_error&) {
+    // No thread available: the calling thread reads every frame.
+  }
+  work(true);
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+  return pos;
+}
 
 }  // namespace
 
 Animation load_animation(const std::vector<std::string>& paths, const AnimationParams& params) {
   Builder b(params, paths.size());
   report_progress(params.progress, "loading frames", 0.0);
-  for (const auto& path : paths) {
-    Mesh m = load_mesh(path, nullptr, params.load);
-    b.add(m, path);
+  LoadReport report;
+  const Mesh first = load_mesh(paths[0], &report, params.load);
+  b.add(first, paths[0]);
+  // The fast path needs frame 0's vertices exactly as the file lists them.
+  detail::FrameText text0;
+  bool fast = params.positions_only && paths.size() > 1 && report.removed_vertices == 0 &&
+              report.merged_vertices == 0 && report.split_vertices == 0;
+  if (fast) {
+    std::string buffer;
+    fast = detail::read_frame_text(paths[0], nullptr, text0, buffer) == detail::FrameRead::ok &&
+           text0.points.size() == first.n_vertices();
+    for (std::size_t v = 0; fast && v < text0.points.size(); ++v)
+      fast = text0.points[v] == first.point(VertexHandle(static_cast<int>(v)));
+  }
+  std::vector<std::vector<Vec3>> pos;
+  if (fast) {
+    unsigned threads = params.threads ? params.threads : std::min(2u, std::max(1u, std::thread::hardware_concurrency()));
+    threads = static_cast<unsigned>(std::min<std::size_t>(threads, paths.size() - 1));
+    pos = read_positions(paths, text0.layout, first.n_vertices(), threads, b);
+  }
+  for (std::size_t t = 1; t < paths.size(); ++t) {
+    if (t < pos.size() && !pos[t].empty()) {
+      b.add_positions(std::move(pos[t]), paths[t]);
+    } else {
+      Mesh m = load_mesh(paths[t], nullptr, params.load);
+      b.add(m, paths[t]);
+    }
   }
   return b.finish();
 }

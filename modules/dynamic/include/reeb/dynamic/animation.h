@@ -45,6 +45,12 @@ struct Animation {
 struct AnimationParams {
   bool cap = true;             ///< cap open frames (needed by the Reeb graph); false keeps the frames as given
   LoadParams load;             ///< options of load_mesh for every frame
+  /// Read frames 1..n of OBJ/OFF files positions-only when their face lines
+  /// are byte-identical to the first frame's (see load_animation); false
+  /// loads every frame with load_mesh.
+  bool positions_only = true;
+  /// Threads reading frames positions-only (0 = hardware concurrency, at most 2).
+  unsigned threads = 0;
   ProgressCallback progress;   ///< optional progress (stage "loading frames", fraction of frames read)
 };
 
@@ -64,6 +70,17 @@ std::vector<std::string> list_frames(const std::string& dir);
 /// faces, same order, same vertex indices after the loader's repairs). Caps
 /// open frames when params.cap (see Animation). Only one frame's mesh is held
 /// at a time besides the first: memory O(V * frames) for the positions.
+///
+/// Fast path (params.positions_only, OBJ and OFF): the first frame is loaded
+/// with load_mesh; when the loader kept its vertices as the file lists them
+/// (no vertex removed, merged or split), every later frame whose face lines
+/// are byte for byte the first frame's (OBJ: the `f` lines and their place
+/// among the `v` lines; OFF: the counts and everything after the vertex
+/// lines) has the same connectivity after the loader's repairs, so only its
+/// `v` lines are parsed, on params.threads threads. Any other frame (other
+/// bytes, another format, a line the fast reader does not accept) goes
+/// through load_mesh and the check above, in frame order, so the error names
+/// the first offending frame either way.
 /// Throws InvalidInputError naming the first offending frame and what differs
 /// ("PATH: connectivity differs from frame 0 (PATH0): face 12 is (3 4 9), frame
 /// 0 has (3 4 8)"), when fewer than 2 paths are given, or when a frame cannot be
