@@ -45,6 +45,7 @@
 
 #include "reeb/dynamic/animation.h"
 #include "reeb/dynamic/motion.h"
+#include "reeb/mesh/attributes.h"
 #include "reeb/mesh/errors.h"
 #include "reeb/mesh/io.h"
 #include "reeb/shapes/shapes.h"
@@ -83,6 +84,48 @@ std::vector<std::vector<int>> label_pieces(const Mesh& mesh, const std::vector<i
   }
   for (auto& p : pieces) std::sort(p.rbegin(), p.rend());
   return pieces;
+}
+
+/// The filtered L_d profile (g_hat / max g_hat over the mesh) of the arc whose
+/// contour barycenter passes nearest to `joint`, in 32 bins, the joint's level
+/// marked with '|', found maxima with '*'. For --verbose diagnostics of misses.
+std::string profile_near(dynamic::Animation& anim, const dynamic::MotionSegmentation& ms, const Vec3& joint,
+                         double diag) {
+  const auto& g = ms.graph;
+  int best = -1;
+  double bd = 1e300;
+  for (std::size_t v = 0; v < anim.original_vertices && v < g.vertex_arc.size(); ++v)
+    if (g.vertex_arc[v] >= 0 && (g.contour_barycenter[v] - joint).norm() < bd)
+      bd = (g.contour_barycenter[v] - joint).norm(), best = static_cast<int>(v);
+  if (best < 0) return "      (no regular vertex)\n";
+  const int arc = g.vertex_arc[best];
+  const auto f = require(anim.mesh, attr::morse_f_initial);
+  double gmax = 0;
+  for (const auto& sg : ms.signals)
+    for (double x : sg.g_hat.values)
+      if (std::isfinite(x)) gmax = std::max(gmax, x);
+  std::ostringstream o;
+  const auto& sig = ms.signals[arc].g_hat;
+  const double fv = f[VertexHandle(best)];
+  o << "      arc " << arc << " (" << g.arcs[arc].vertices.size() << " vertices, f_I " << sig.start << ".."
+    << sig.start + sig.length() << "), nearest barycenter " << bd / diag << " diag at f_I " << fv
+    << "; g_hat / max (%):";
+  const std::size_t n = sig.values.size(), bins = 32;
+  for (std::size_t b = 0; b < bins && n; ++b) {
+    const std::size_t i0 = b * n / bins, i1 = std::max(i0 + 1, (b + 1) * n / bins);
+    double mx = 0;
+    bool has_max = false, here = false;
+    for (std::size_t i = i0; i < i1 && i < n; ++i) {
+      if (std::isfinite(sig.values[i])) mx = std::max(mx, sig.values[i]);
+      for (std::size_t k : ms.signals[arc].maxima) has_max = has_max || k == i;
+      here = here || std::abs(sig.position(i) - fv) <= 0.5 * sig.step;
+    }
+    char buf[32];
+    std::snprintf(buf, sizeof buf, " %s%.2g%s", here ? "|" : "", 100 * mx / std::max(gmax, 1e-300), has_max ? "*" : "");
+    o << buf;
+  }
+  o << "\n";
+  return o.str();
 }
 
 using Clock = std::chrono::steady_clock;
@@ -304,6 +347,9 @@ json run_generated(const Options& o) {
           for (const auto& m : matches)
             if (m.joint == j) s << (m.node >= 0 ? "  matched, err/diag " + std::to_string(m.dist / box.diagonal()) : "  MISSED");
           s << "\n";
+          bool missed = false;
+          for (const auto& m : matches) missed = missed || (m.joint == j && m.node < 0);
+          if (missed) s << profile_near(anim, ms, jp[j], box.diagonal());
         }
         for (const auto& n : ms.nodes) {
           if (n.type != dynamic::NodeType::elastic) continue;
