@@ -7,6 +7,7 @@
 
 #include "command.h"
 #include "common.h"
+#include "heap.h"
 #include "reeb/mesh/errors.h"
 #include "reeb/mesh/io.h"
 #include "reeb/skeleton/skeleton.h"
@@ -200,6 +201,7 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
   sub.add_flag("--thesis-barycenters", o->thesis_barycenters,
                "Keep joints and polyline points at the contour barycenters even where they fall outside the shape");
   return [o] {
+    reebtool::prepare_heap(o->mesh);
     reeb::LoadReport report;
     reeb::Mesh mesh = reeb::load_mesh(o->mesh, &report);
     for (const auto& r : report.repairs) reebtool::note(o->mesh + ": " + r);
