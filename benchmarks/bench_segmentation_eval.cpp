@@ -6,6 +6,11 @@
 // (e.g. benchmarks/peers/cgal_peer sdf) are evaluated with the same code.
 //
 //   bench_segmentation_eval [--psb DIR] [--out DIR] [--seg-dir DIR] [--only ID] [--detail] [--no-constrictions]
+//                           [--g0 G] [--delta D] [--omega0 W] [--min-depth M]
+//                           [--half odd|even] [--overlap]
+//
+// The last table splits 1-RI into odd PSB ids (the first model of each
+// category: use these for any tuning) and even ids (held out).
 //
 // --detail prints, per mesh, why boundaries are where they are: the number of
 // topological and concavity boundaries, the ĝ of the topological ones, the
@@ -13,6 +18,10 @@
 // (a constriction needs a negative minimum of ĝ), the fraction of concave
 // vertices (κ_I < 0) and the merges. --no-constrictions: topological
 // boundaries only (SegmentParams::constrictions = false).
+//
+// --overlap prints, per mesh, each segment of the default level (largest
+// first, share of the faces) and the human segments it covers (shares of all
+// faces >= 0.005), against the first human segmentation with the most common count.
 //
 // --out DIR writes DIR/<id>_default.seg and DIR/<id>_nearest.seg.
 // --levels also prints, per mesh, the 1-RI of every level ("| levels | id | k:segments:1-RI ... |"),
@@ -117,12 +126,42 @@ void print_detail(Mesh& mesh, const SegmentationResult& r) {
               100 * concave, neg_interior, neg_end, r.merged_by_concavity, r.merged_by_length, r.fine_nodes, r.nodes.size());
 }
 
+/// --overlap: each of our segments (largest first) with its share of the faces
+/// and the human segments it covers, against the first human segmentation
+/// whose segment count is the most common one (face counts).
+void print_overlap(const std::vector<int>& ours, const std::vector<int>& human) {
+  const double n = static_cast<double>(ours.size());
+  std::map<int, std::map<int, int>> tab;
+  std::map<int, int> osz, hsz;
+  for (std::size_t f = 0; f < ours.size(); ++f) {
+    ++tab[ours[f]][human[f]];
+    ++osz[ours[f]];
+    ++hsz[human[f]];
+  }
+  std::vector<std::pair<int, int>> hs(hsz.begin(), hsz.end()), os(osz.begin(), osz.end());
+  auto larger = [](const std::pair<int, int>& a, const std::pair<int, int>& b) { return a.second > b.second; };
+  std::sort(hs.begin(), hs.end(), larger);
+  std::sort(os.begin(), os.end(), larger);
+  std::printf("|   | overlap | human segments:");
+  for (const auto& [h, c] : hs) std::printf(" h%d %.3f", h, c / n);
+  std::printf(" |\n");
+  for (const auto& [o, c] : os) {
+    std::printf("|   | overlap | ours %d %.3f covers:", o, c / n);
+    std::vector<std::pair<int, int>> row(tab[o].begin(), tab[o].end());
+    std::sort(row.begin(), row.end(), larger);
+    for (const auto& [h, k] : row)
+      if (k / n >= 0.005) std::printf(" h%d %.3f", h, k / n);
+    std::printf(" |\n");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string psb = "../shared/data/psb", out_dir, seg_dir;
   int only = -1;
-  bool detail = false, all_levels = false;
+  int half_only = -1;  // --half odd|even: only the odd (tuning) or even (held-out) PSB ids
+  bool detail = false, all_levels = false, overlap = false;
   SegmentParams params;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -132,7 +171,13 @@ int main(int argc, char** argv) {
     else if (a == "--only" && i + 1 < argc) only = std::stoi(argv[++i]);
     else if (a == "--detail") detail = true;
     else if (a == "--levels") all_levels = true;
+    else if (a == "--overlap") overlap = true;
     else if (a == "--no-constrictions") params.constrictions = false;
+    else if (a == "--g0" && i + 1 < argc) params.g0 = std::stod(argv[++i]);
+    else if (a == "--delta" && i + 1 < argc) params.delta = std::stod(argv[++i]);
+    else if (a == "--omega0" && i + 1 < argc) params.metric.omega0 = std::stod(argv[++i]);
+    else if (a == "--half" && i + 1 < argc) half_only = std::string(argv[++i]) == "even" ? 0 : 1;  // id % 2
+    else if (a == "--min-depth" && i + 1 < argc) params.skeleton.min_depth = std::stod(argv[++i]);
     else {
       std::fprintf(stderr, "usage: bench_segmentation_eval [--psb DIR] [--out DIR] [--seg-dir DIR] [--only ID] "
                            "[--detail] [--levels] [--no-constrictions]\n");
@@ -152,11 +197,14 @@ int main(int argc, char** argv) {
 
   std::map<std::string, Sums> cat_default, cat_nearest, cat_human, cat_external, cat_coarsest, cat_finest;
   Sums all_default, all_nearest, all_human, all_external, all_coarsest, all_finest;
+  // Held-out split: odd PSB ids (first model of each category) for tuning, even ids held out.
+  Sums split_default[2], split_nearest[2], split_coarsest[2], split_finest[2];
   double total_time = 0;
   std::printf("| id | category | faces | features | levels (segments) | human mode | default | nearest | 1-RI default | 1-RI nearest | seconds |\n"
               "|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int id : ids) {
     if (only >= 0 && id != only) continue;
+    if (half_only >= 0 && id % 2 != half_only) continue;
     const std::string cat = category_name(id);
     Mesh mesh;
     try {
@@ -244,12 +292,23 @@ int main(int argc, char** argv) {
     all_coarsest.add(mc);
     cat_finest[cat].add(mf);
     all_finest.add(mf);
+    const int half = id % 2 == 0 ? 1 : 0;
+    split_default[half].add(md);
+    split_nearest[half].add(mn);
+    split_coarsest[half].add(mc);
+    split_finest[half].add(mf);
     std::string counts;
     for (const auto& L : r.levels) counts += (counts.empty() ? "" : " ") + std::to_string(L.segments);
     std::printf("| %d | %s | %zu | %d | %s | %d | %d | %d | %.3f | %.3f | %.2f |\n", id, cat.c_str(),
                 mesh.n_faces(), r.features, counts.c_str(), mode, r.levels[def].segments,
                 r.levels[nearest].segments, md.rand_index, mn.rand_index, secs);
     if (detail) print_detail(mesh, r);
+    if (overlap)
+      for (const auto& h : humans)
+        if (count_segments(h) == mode) {
+          print_overlap(r.levels[def].face_labels, h);
+          break;
+        }
     if (all_levels) {
       std::printf("| levels | %d |", id);
       for (int k = 0; k <= last; ++k) {
@@ -273,6 +332,15 @@ int main(int argc, char** argv) {
     print_table("(c) coarsest level", cat_coarsest, all_coarsest);
     print_table("(d) finest level", cat_finest, all_finest);
     std::printf("\nsegmentation time: %.2f s total over %d meshes\n", total_time, all_default.n);
+    std::printf("\n### 1-RI on odd ids (tuning) / even ids (held out) / all\n\n| level | odd | even | all |\n|---|---|---|---|\n");
+    auto row = [&](const char* name, const Sums* s, const Sums& all) {
+      auto ri = [](const Sums& x) { return x.n ? x.ri / x.n : 0.0; };
+      std::printf("| %s | %.3f (%d) | %.3f (%d) | %.3f (%d) |\n", name, ri(s[0]), s[0].n, ri(s[1]), s[1].n, ri(all), all.n);
+    };
+    row("default", split_default, all_default);
+    row("nearest", split_nearest, all_nearest);
+    row("coarsest", split_coarsest, all_coarsest);
+    row("finest", split_finest, all_finest);
   }
   print_table("human vs human (each human against the other humans of the model)", cat_human, all_human);
   return 0;

@@ -7,6 +7,7 @@
 
 #include "command.h"
 #include "common.h"
+#include "heap.h"
 #include "reeb/mesh/errors.h"
 #include "reeb/mesh/io.h"
 #include "reeb/skeleton/skeleton.h"
@@ -35,6 +36,7 @@ struct Options {
   double tip_offset = 0.02;
   double perimeter_prominence = sk::SkeletonParams{}.perimeter_prominence;
   bool times = false;
+  bool thesis_barycenters = false;
   std::vector<double> view, up;
   int size = 800;
 };
@@ -202,7 +204,10 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
   sub.add_option("--up", o->up, "PNG: world direction shown upwards (x y z)")->expected(3);
   sub.add_option("--size", o->size, "PNG: width and height in pixels")->capture_default_str()->check(CLI::Range(16, 8192));
   sub.add_flag("--times", o->times, "Print the time of each stage on stderr");
+  sub.add_flag("--thesis-barycenters", o->thesis_barycenters,
+               "Keep joints and polyline points at the contour barycenters even where they fall outside the shape");
   return [o] {
+    reebtool::prepare_heap(o->mesh);
     reeb::LoadReport report;
     reeb::Mesh mesh = reeb::load_mesh(o->mesh, &report);
     for (const auto& r : report.repairs) reebtool::note(o->mesh + ": " + r);
@@ -216,6 +221,7 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
     p.skeleton.depth_window = o->depth_window;
     p.skeleton.tip_offset = o->tip_offset;
     p.skeleton.perimeter_prominence = o->perimeter_prominence;
+    p.keep_inside = !o->thesis_barycenters;
     p.progress = reebtool::make_progress();
     sk::StageTimes t;
     sk::ControlSkeleton s;
