@@ -21,6 +21,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -48,9 +49,12 @@ void run_once(const std::string& path, std::map<std::string, std::vector<double>
     times[name].push_back(std::chrono::duration<double>(Clock::now() - t0).count());
     times[name + "_cpu"].push_back(reeb::bench::thread_cpu_seconds() - c0);
   };
-  reeb::Mesh mesh;
   std::vector<double> index;
-  stage("load", [&] { mesh = reeb::load_mesh(path); });
+  // reeb::Mesh (OpenMesh) has no move assignment: `mesh = load_mesh(path)`
+  // would deep-copy every array (a third of the 4M load). Construct in place.
+  std::unique_ptr<reeb::Mesh> loaded;
+  stage("load", [&] { loaded.reset(new reeb::Mesh(reeb::load_mesh(path))); });
+  reeb::Mesh& mesh = *loaded;
   faces = mesh.n_faces();
   stage("cap", [&] { reeb::cap_boundaries(mesh); });
   stage("curvature", [&] {

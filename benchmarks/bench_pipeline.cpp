@@ -22,6 +22,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -60,11 +61,14 @@ void run_once(const std::string& path, std::map<std::string, StageStats>& stats,
     stats[name].seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
     stats[name].peak_mb = std::max(stats[name].peak_mb, reeb::bench::peak_rss_mb());
   };
-  reeb::Mesh mesh;
   reeb::morse::MorseResult morse;
   reeb::reebgraph::ReebGraph graph;
   std::vector<double> index;
-  stage("load", [&] { mesh = reeb::load_mesh(path); });
+  // reeb::Mesh (OpenMesh) has no move assignment: `mesh = load_mesh(path)`
+  // would deep-copy every array (a third of the 4M load). Construct in place.
+  std::unique_ptr<reeb::Mesh> loaded;
+  stage("load", [&] { loaded.reset(new reeb::Mesh(reeb::load_mesh(path))); });
+  reeb::Mesh& mesh = *loaded;
   faces = mesh.n_faces();
   stage("cap", [&] { reeb::cap_boundaries(mesh); });
   stage("curvature", [&] {
