@@ -43,10 +43,19 @@ CapResult cap_boundaries(Mesh& mesh) {
 
   // Find the loops first and check that each boundary vertex starts exactly
   // one boundary half-edge: otherwise the fans would meet at a vertex.
-  std::vector<char> seen(mesh.n_halfedges(), 0);
-  std::vector<int> boundary_uses(mesh.n_vertices(), 0);
+  // A closed mesh needs no loop bookkeeping: one read-only pass, no per-half-edge arrays (their
+  // fresh pages were most of this stage's time on multi-million-triangle meshes).
+  bool open = false;
+  for (auto h : mesh.halfedges())
+    if (h.is_boundary()) {
+      open = true;
+      break;
+    }
+  std::vector<char> seen(open ? mesh.n_halfedges() : 0, 0);
+  std::vector<int> boundary_uses(open ? mesh.n_vertices() : 0, 0);
   std::vector<std::vector<HalfedgeHandle>> loops;
   for (auto h : mesh.halfedges()) {
+    if (!open) break;
     if (!h.is_boundary() || seen[h.idx()]) continue;
     std::vector<HalfedgeHandle> loop;
     auto cur = h;
