@@ -112,7 +112,8 @@ TEST_CASE("inside: parity test, crossings and ray hits on a sphere", "[skeleton]
   CHECK(t2 == Approx(4.0).margin(0.01));
   CHECK(index.first_two_hits(Vec3(3, 0.01, 0.02), Vec3(-1, 0, 0), t1, t2, 1.5) == 0);  // entry beyond max_first
   CHECK(index.first_two_hits(Vec3(3, 0, 0), Vec3(1, 0, 0), t1, t2) == 0);
-  CHECK_THROWS_AS(SurfaceIndex(Mesh()), InvalidInputError);
+  const Mesh empty;
+  CHECK_THROWS_AS(SurfaceIndex(empty), InvalidInputError);
 }
 
 TEST_CASE("inside: on a cup the thesis' barycenters leave the solid and keep_inside puts them back", "[skeleton][inside]") {
@@ -202,7 +203,8 @@ TEST_CASE("inside: reebtool skeleton moves joints inside unless --thesis-barycen
   };
   const auto inside = joints(dir + "/inside.json"), thesis = joints(dir + "/thesis.json");
   REQUIRE(inside.size() == thesis.size());
-  const SurfaceIndex index(cup());
+  const Mesh cup_mesh = cup();  // the index reads the mesh's points: keep the mesh alive
+  const SurfaceIndex index(cup_mesh);
   int thesis_outside = 0;
   for (std::size_t k = 0; k < inside.size(); ++k) {
     CHECK(index.inside(inside[k]));

@@ -29,6 +29,7 @@ class SurfaceIndex {
   /// Indexes the non-deleted faces of `mesh`. O(F) time and memory for
   /// well-shaped meshes. Throws InvalidInputError when the mesh has no face.
   explicit SurfaceIndex(const Mesh& mesh);
+  SurfaceIndex(Mesh&&) = delete;  ///< the index would outlive a temporary mesh
 
   /// Result of a ray or segment query.
   struct Crossings {
