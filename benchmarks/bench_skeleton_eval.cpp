@@ -34,6 +34,7 @@
 #include "reeb/reebgraph/reeb_graph.h"
 #include "reeb/shapes/shapes.h"
 #include "reeb/skeleton/evaluate.h"
+#include "reeb/skeleton/filter.h"
 #include "reeb/skeleton/inside.h"
 #include "reeb/skeleton/skeleton.h"
 
@@ -145,19 +146,6 @@ struct Rule {
   double perimeter = 0;   // > 0: instead of g, minima of the Gaussian-filtered contour perimeter whose prominence is at
                           // least this fraction of the perimeter (Hetroy's constriction: a locally shortest contour)
 };
-
-double prominence(const std::vector<double>& g, std::size_t i) {
-  double left = g[i], right = g[i];
-  for (std::size_t k = i; k-- > 0;) {
-    if (g[k] < g[i]) break;
-    left = std::max(left, g[k]);
-  }
-  for (std::size_t k = i + 1; k < g.size(); ++k) {
-    if (g[k] < g[i]) break;
-    right = std::max(right, g[k]);
-  }
-  return std::min(left, right) - g[i];
-}
 
 void compare_rules(shapes::Kind kind, int first, int poses, double noise, int resolution, const SkeletonParams& sp,
                    const std::vector<Rule>& rules) {
