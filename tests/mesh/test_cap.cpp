@@ -62,13 +62,31 @@ TEST_CASE("capping several holes, a closed mesh, and capping twice", "[mesh][cap
     CHECK(r.closed);
     CHECK(r.genus == 1);
   }
-  SECTION("closed mesh: nothing added, maps published") {
+  SECTION("closed mesh: nothing added, no maps (absent = identity)") {
     Mesh m = tetrahedron();
     const CapResult c = cap_boundaries(m);
     CHECK(c.loops_capped == 0);
+    CHECK(c.original_vertices == 4);
+    CHECK(c.original_faces == 4);
     CHECK(m.n_vertices() == 4);
-    CHECK(has(m, attr::original_vertex));
+    CHECK(m.n_faces() == 4);
+    CHECK_FALSE(has(m, attr::original_vertex));
+    CHECK_FALSE(has(m, attr::original_face));
     CHECK(capped_index_of_original_vertices(m) == std::vector<int>{0, 1, 2, 3});
+    CHECK(capped_index_of_original_faces(m) == std::vector<int>{0, 1, 2, 3});
+    CHECK(restrict_to_original_vertices(m, std::vector<int>{5, 6, 7, 8}) == std::vector<int>{5, 6, 7, 8});
+  }
+  SECTION("a closed mesh with a deleted face (no garbage collection) is still capped") {
+    // 2E == 3F holds but the deleted face left a hole: the face status must be read.
+    Mesh m = icosphere(1);
+    const std::size_t nv = m.n_vertices();
+    m.delete_face(FaceHandle(3), false);
+    REQUIRE(2 * m.n_edges() == 3 * m.n_faces());
+    const CapResult c = cap_boundaries(m);
+    CHECK(c.loops_capped == 1);
+    CHECK(c.loop_edges == std::vector<int>{3});
+    CHECK(has(m, attr::original_vertex));
+    CHECK(capped_index_of_original_vertices(m).size() == nv);
   }
   SECTION("capping twice keeps the first map") {
     Mesh m = grid(4, 4);
@@ -77,9 +95,12 @@ TEST_CASE("capping several holes, a closed mesh, and capping twice", "[mesh][cap
     CHECK(again.loops_capped == 0);
     CHECK(capped_index_of_original_vertices(m).size() == 16);
   }
-  SECTION("missing maps are reported") {
-    Mesh m = tetrahedron();
-    CHECK_THROWS_AS(capped_index_of_original_vertices(m), MissingAttributeError);
+  SECTION("a map that is not onto the original elements is reported") {
+    Mesh m = grid(4, 4);
+    cap_boundaries(m);
+    auto ov = require(m, attr::original_vertex);
+    ov[VertexHandle(1)] = 0;  // two vertices claim original vertex 0
+    CHECK_THROWS_AS(capped_index_of_original_vertices(m), InvalidInputError);
   }
   SECTION("a vertex on the boundary twice is rejected before any change") {
     // Two triangles sharing one vertex: OpenMesh holds it, capping cannot.

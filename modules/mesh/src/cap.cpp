@@ -9,9 +9,12 @@ namespace {
 template <class Handle>
 std::vector<int> capped_index_of(const Mesh& capped, const Attribute<Handle, int>& attr, std::size_t n) {
   typename OpenMesh::PropHandle<Handle>::template type<int> ph;
-  if (!capped.get_property_handle(ph, attr.name))
-    throw MissingAttributeError(std::string("mesh has no property '") + attr.name +
-                                "' of type int (run cap_boundaries first)");
+  if (!capped.get_property_handle(ph, attr.name)) {
+    // No map: the mesh is its own original (closed when capped, or never capped).
+    std::vector<int> identity(n);
+    for (std::size_t i = 0; i < n; ++i) identity[i] = static_cast<int>(i);
+    return identity;
+  }
   std::size_t count = 0;
   for (std::size_t i = 0; i < n; ++i)
     if (capped.property(ph, Handle(static_cast<int>(i))) >= 0) ++count;
@@ -41,21 +44,25 @@ CapResult cap_boundaries(Mesh& mesh) {
   res.original_vertices = mesh.n_vertices();
   res.original_faces = mesh.n_faces();
 
-  // Find the loops first and check that each boundary vertex starts exactly
-  // one boundary half-edge: otherwise the fans would meet at a vertex.
-  // A closed mesh needs no loop bookkeeping: one read-only pass, no per-half-edge arrays (their
-  // fresh pages were most of this stage's time on multi-million-triangle meshes).
-  bool open = false;
-  for (auto h : mesh.halfedges())
-    if (h.is_boundary()) {
-      open = true;
+  // A closed mesh is left as it is, without index maps (absent maps mean identity): O(F) reads
+  // of the face status instead of a pass over every half-edge, and no fresh pages for two
+  // identity arrays (they were most of this stage's time on multi-million-triangle meshes).
+  // With no deleted face, each face owns 3 distinct half-edges, so 2E == 3F means that every
+  // half-edge has a face.
+  bool deleted_faces = false;
+  for (auto f : mesh.all_faces())
+    if (mesh.status(f).deleted()) {
+      deleted_faces = true;
       break;
     }
-  std::vector<char> seen(open ? mesh.n_halfedges() : 0, 0);
-  std::vector<int> boundary_uses(open ? mesh.n_vertices() : 0, 0);
+  if (!deleted_faces && 2 * mesh.n_edges() == 3 * mesh.n_faces()) return res;
+
+  // Find the loops first and check that each boundary vertex starts exactly
+  // one boundary half-edge: otherwise the fans would meet at a vertex.
+  std::vector<char> seen(mesh.n_halfedges(), 0);
+  std::vector<int> boundary_uses(mesh.n_vertices(), 0);
   std::vector<std::vector<HalfedgeHandle>> loops;
   for (auto h : mesh.halfedges()) {
-    if (!open) break;
     if (!h.is_boundary() || seen[h.idx()]) continue;
     std::vector<HalfedgeHandle> loop;
     auto cur = h;
@@ -69,6 +76,7 @@ CapResult cap_boundaries(Mesh& mesh) {
     }
     loops.push_back(std::move(loop));
   }
+  if (loops.empty()) return res;
 
   const bool had_maps = has(mesh, attr::original_vertex) && has(mesh, attr::original_face);
   auto ov = publish(mesh, attr::original_vertex);

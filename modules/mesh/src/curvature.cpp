@@ -353,40 +353,37 @@ Curvature curvature(const Mesh& mesh, const CurvatureParams& params) {
   return r;
 }
 
-void compute_curvature(Mesh& mesh, const CurvatureParams& params) {
-  check_params(params);
-  // On bad input nothing may be left behind: remember what existed before.
-  const bool existed[] = {has(mesh, attr::mean_curvature), has(mesh, attr::gaussian_curvature),
-                          has(mesh, attr::mixed_area),     has(mesh, attr::k1),
-                          has(mesh, attr::k2),             has(mesh, attr::curvature_index)};
-  auto h = publish(mesh, attr::mean_curvature);
-  auto k = publish(mesh, attr::gaussian_curvature);
-  auto a = publish(mesh, attr::mixed_area);
-  auto p1 = publish(mesh, attr::k1);
-  auto p2 = publish(mesh, attr::k2);
-  auto ki = publish(mesh, attr::curvature_index);
-  // The values are computed in the properties' own arrays (one value per vertex,
-  // deleted ones included, in index order): no second copy of six arrays.
-  std::vector<double>* arrays[] = {
-      &mesh.property(h.getRawProperty()).data_vector(), &mesh.property(k.getRawProperty()).data_vector(),
-      &mesh.property(a.getRawProperty()).data_vector(), &mesh.property(p1.getRawProperty()).data_vector(),
-      &mesh.property(p2.getRawProperty()).data_vector(), &mesh.property(ki.getRawProperty()).data_vector()};
-  Curvature c;
-  std::vector<double>* mine[] = {&c.mean, &c.gaussian, &c.mixed_area, &c.k1, &c.k2, &c.index};
-  for (int i = 0; i < 6; ++i) arrays[i]->swap(*mine[i]);
-  try {
-    curvature_into(mesh, params, c);
-  } catch (...) {
-    for (int i = 0; i < 6; ++i) arrays[i]->swap(*mine[i]);
-    if (!existed[0]) remove(mesh, attr::mean_curvature);
-    if (!existed[1]) remove(mesh, attr::gaussian_curvature);
-    if (!existed[2]) remove(mesh, attr::mixed_area);
-    if (!existed[3]) remove(mesh, attr::k1);
-    if (!existed[4]) remove(mesh, attr::k2);
-    if (!existed[5]) remove(mesh, attr::curvature_index);
-    throw;
+namespace {
+
+/// Publishes `values` (one per vertex, deleted ones included) as the persistent
+/// property `a` by moving the array in. A new property is attached directly
+/// (OpenMesh add_property would first allocate and zero-fill its own array of
+/// #V doubles, faulting fresh 4 KiB pages; at 2M vertices six such arrays were
+/// 24,000 page faults, most of the curvature stage's system time).
+void publish_moved(Mesh& mesh, const VertexAttribute<double>& a, std::vector<double>& values) {
+  OpenMesh::VPropHandleT<double> ph;
+  if (!mesh.get_property_handle(ph, a.name)) {
+    auto* p = new OpenMesh::PropertyT<double>(a.name, OpenMesh::get_type_name<double>());
+    p->data_vector().swap(values);
+    ph = OpenMesh::VPropHandleT<double>(static_cast<int>(mesh._add_vprop(p)));
+  } else {
+    mesh.property(ph).data_vector().swap(values);
   }
-  for (int i = 0; i < 6; ++i) arrays[i]->swap(*mine[i]);
+  mesh.property(ph).set_persistent(true);
+}
+
+}  // namespace
+
+void compute_curvature(Mesh& mesh, const CurvatureParams& params) {
+  // Everything is computed before anything is published: bad input leaves the mesh as it was.
+  Curvature c;
+  curvature_into(mesh, params, c);
+  publish_moved(mesh, attr::mean_curvature, c.mean);
+  publish_moved(mesh, attr::gaussian_curvature, c.gaussian);
+  publish_moved(mesh, attr::mixed_area, c.mixed_area);
+  publish_moved(mesh, attr::k1, c.k1);
+  publish_moved(mesh, attr::k2, c.k2);
+  publish_moved(mesh, attr::curvature_index, c.index);
 }
 
 std::vector<double> angle_defects(const Mesh& mesh) { return defects_of(flatten(mesh)); }

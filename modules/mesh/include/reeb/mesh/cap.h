@@ -28,14 +28,21 @@ struct CapResult {
 /// attr::original_vertex and attr::original_face: the index of each element in
 /// the mesh as it was given, -1 for cap elements (when the mesh already carries
 /// these properties, e.g. it was capped before, they are kept for the existing
-/// elements). A closed mesh is left unchanged (but still gets the properties).
+/// elements). A closed mesh is left unchanged and gets NO properties: an absent
+/// map means the identity (every element is its own original), which is what
+/// capped_index_of_original_* and restrict_to_original_* return then. Consumers
+/// must treat a missing attr::original_vertex / original_face that way.
 /// Throws InvalidInputError when a vertex lies on the boundary more than once
-/// (non-manifold: the fans cannot be added). O(V + F).
+/// (non-manifold: the fans cannot be added). O(V + F) for an open mesh; a
+/// closed one costs one read of the face status flags (2E == 3F with no
+/// deleted face) and allocates nothing.
 CapResult cap_boundaries(Mesh& mesh);
 
 /// For each element of the original mesh, the index of its element in the
-/// capped mesh (reads attr::original_vertex / original_face; throws
-/// MissingAttributeError when absent). Size: number of original elements.
+/// capped mesh (reads attr::original_vertex / original_face; when absent, the
+/// mesh is its own original and the identity is returned). Size: number of
+/// original elements. Throws InvalidInputError when the property is not a map
+/// onto 0..n-1.
 std::vector<int> capped_index_of_original_vertices(const Mesh& capped);
 std::vector<int> capped_index_of_original_faces(const Mesh& capped);
 
