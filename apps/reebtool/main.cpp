@@ -6,6 +6,7 @@
 #include <exception>
 #include <iostream>
 #include <map>
+#include <string>
 
 #include "command.h"
 #include "common.h"
@@ -34,10 +35,20 @@ int main(int argc, char** argv) {
   auto& registry = reebtool::command_registry();
   std::sort(registry.begin(), registry.end(),
             [](const auto& a, const auto& b) { return a.name < b.name; });
+  // Only the invoked subcommand declares its options: the top level has flags
+  // only, so that is the first argument not starting with '-'. The others are
+  // listed by name and summary (all `--help` shows of them), which saves the
+  // CLI11 set-up of a dozen option lists in every cold process (~1 ms CPU).
+  std::string invoked;
+  for (int i = 1; i < argc; ++i)
+    if (argv[i][0] != '-') {
+      invoked = argv[i];
+      break;
+    }
   std::map<CLI::App*, reebtool::Runner> runners;
   for (auto& spec : registry) {
     CLI::App* sub = app.add_subcommand(spec.name, spec.summary);
-    runners[sub] = spec.setup(*sub);
+    if (spec.name == invoked) runners[sub] = spec.setup(*sub);
   }
 
   try {
