@@ -6,7 +6,7 @@
 // (e.g. benchmarks/peers/cgal_peer sdf) are evaluated with the same code.
 //
 //   bench_segmentation_eval [--psb DIR] [--out DIR] [--seg-dir DIR] [--only ID] [--detail] [--no-constrictions]
-//                           [--g0 G] [--delta D] [--omega0 W] [--min-depth M]
+//                           [--g0 G] [--delta D] [--omega0 W] [--min-depth M] [--max-g G] [--max-cross C] [--thesis]
 //                           [--half odd|even] [--overlap]
 //
 // The last table splits 1-RI into odd PSB ids (the first model of each
@@ -31,6 +31,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -124,6 +125,9 @@ void print_detail(Mesh& mesh, const SegmentationResult& r) {
               gt.size(), gt.empty() ? "-" : std::to_string(gt.front()).substr(0, 6).c_str(),
               gt.empty() ? "-" : std::to_string(gt.back()).substr(0, 6).c_str(), r.constrictions, g_min, gh_min,
               100 * concave, neg_interior, neg_end, r.merged_by_concavity, r.merged_by_length, r.fine_nodes, r.nodes.size());
+  std::printf("|   | boundaries (T topological / C constriction, ĝ, x dropped) |");
+  for (const auto& b : r.boundaries) std::printf(" %c%.2f/%.2f%s", b.topological ? 'T' : 'C', b.g, b.cross, b.kept ? "" : "x");
+  std::printf(" |\n");
 }
 
 /// --overlap: each of our segments (largest first) with its share of the faces
@@ -178,6 +182,10 @@ int main(int argc, char** argv) {
     else if (a == "--omega0" && i + 1 < argc) params.metric.omega0 = std::stod(argv[++i]);
     else if (a == "--half" && i + 1 < argc) half_only = std::string(argv[++i]) == "even" ? 0 : 1;  // id % 2
     else if (a == "--min-depth" && i + 1 < argc) params.skeleton.min_depth = std::stod(argv[++i]);
+    else if (a == "--max-g" && i + 1 < argc) params.max_boundary_g = std::stod(argv[++i]);
+    else if (a == "--max-cross" && i + 1 < argc) params.max_boundary_cross = std::stod(argv[++i]);
+    else if (a == "--thesis")
+      params.max_boundary_g = params.max_boundary_cross = std::numeric_limits<double>::infinity();
     else {
       std::fprintf(stderr, "usage: bench_segmentation_eval [--psb DIR] [--out DIR] [--seg-dir DIR] [--only ID] "
                            "[--detail] [--levels] [--no-constrictions]\n");

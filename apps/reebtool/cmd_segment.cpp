@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 
 #include "command.h"
 #include "common.h"
@@ -25,6 +26,7 @@ struct SegmentOptions {
   double omega0 = 0.05;
   double g0 = -0.2;
   double delta = 0.1;
+  bool thesis_boundaries = false;
 };
 
 /// Level index from "coarsest", "finest", "default" or an integer K (0 = coarsest).
@@ -77,6 +79,8 @@ REEBTOOL_COMMAND("segment", "Hierarchical semantic segmentation (thesis 8.2)", [
   sub.add_option("--omega0", opts->omega0, "Curvature weight of eq. 8.1 on concave edges (thesis 0.05)");
   sub.add_option("--g0", opts->g0, "Concavity threshold of the core merging rule (thesis -0.2)");
   sub.add_option("--delta", opts->delta, "Length threshold of the core merging rule, in f_I units (thesis 0.1)");
+  sub.add_flag("--thesis-boundaries", opts->thesis_boundaries,
+               "Keep every constriction (thesis), also those not concave across (dropped by default)");
   return [opts] {
     reebtool::prepare_heap(opts->mesh);
     reeb::LoadReport report;
@@ -88,6 +92,8 @@ REEBTOOL_COMMAND("segment", "Hierarchical semantic segmentation (thesis 8.2)", [
     params.metric.omega0 = opts->omega0;
     params.g0 = opts->g0;
     params.delta = opts->delta;
+    if (opts->thesis_boundaries)
+      params.max_boundary_g = params.max_boundary_cross = std::numeric_limits<double>::infinity();
     params.progress = reebtool::make_progress();
     const auto r = reeb::segmentation::segment_mesh(mesh, params);
     reebtool::end_progress();
@@ -131,6 +137,8 @@ REEBTOOL_COMMAND("segment", "Hierarchical semantic segmentation (thesis 8.2)", [
                           {"topological", b.topological},
                           {"f_initial", b.f_initial},
                           {"g", b.g},
+                          {"cross", b.cross},
+                          {"kept", b.kept},
                           {"edges", b.edges.size()}});
       j["boundary_list"] = bounds;
       j["piece_labels"] = r.fine_face_node;

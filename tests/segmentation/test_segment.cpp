@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -271,4 +273,76 @@ TEST_CASE("segment: one piece per boundary-delimited class, default level is the
     CHECK(r.fine_nodes >= r.features + 1 + r.constrictions);
     CHECK(default_level(r) == static_cast<int>(r.levels.size()) - 1);
   }
+}
+
+TEST_CASE("segment: dropping constrictions that are not concave across (ours)", "[segmentation][segment]") {
+  Mesh m = lopsided();
+  SegmentParams thesis;
+  thesis.max_boundary_g = thesis.max_boundary_cross = std::numeric_limits<double>::infinity();
+  const auto rt = segment_mesh(m, thesis);
+  for (const auto& b : rt.boundaries) CHECK(b.kept);
+  REQUIRE(rt.constrictions > 0);
+  // Every constriction dropped: the same partition as without constrictions.
+  SegmentParams none = thesis;
+  none.max_boundary_cross = -std::numeric_limits<double>::infinity();
+  Mesh m2 = lopsided();
+  const auto rn = segment_mesh(m2, none);
+  check_hierarchy(m2, rn);
+  for (const auto& b : rn.boundaries) CHECK(b.kept == b.topological);
+  CHECK(rn.fine_nodes == rt.fine_nodes);  // counted before dropping
+  SegmentParams topo = thesis;
+  topo.constrictions = false;
+  Mesh m3 = lopsided();
+  const auto ro = segment_mesh(m3, topo);
+  INFO(mismatched_faces(rn.levels.back().face_labels, ro.levels.back().face_labels) << " of " << m.n_faces()
+                                                                                    << " faces differ");
+  CHECK(rn.levels.back().segments == ro.levels.back().segments);
+  CHECK(mismatched_faces(rn.levels.back().face_labels, ro.levels.back().face_labels) <= static_cast<int>(m.n_faces()) / 100);
+  // The default threshold drops exactly the constrictions above it.
+  Mesh m4 = lopsided();
+  const SegmentParams def;
+  const auto rd = segment_mesh(m4, def);
+  check_hierarchy(m4, rd);
+  for (const auto& b : rd.boundaries) {
+    CHECK(std::isfinite(b.cross));
+    CHECK(b.kept == (b.topological || b.cross <= def.max_boundary_cross));
+  }
+}
+
+TEST_CASE("segment: concavity across the necks is negative, for either orientation", "[segmentation][segment]") {
+  // The six necks of spiky() bend inwards along the arm: the constrictions found there are concave.
+  Mesh m = lopsided();
+  SegmentParams thesis;
+  thesis.max_boundary_cross = std::numeric_limits<double>::infinity();
+  const auto r = segment_mesh(m, thesis);
+  int concave = 0, constrictions = 0;
+  for (const auto& b : r.boundaries)
+    if (!b.topological) {
+      ++constrictions;
+      concave += b.cross < 0;
+    }
+  INFO(concave << " of " << constrictions << " constrictions concave");
+  CHECK(2 * concave > constrictions);
+  // The same surface with every face reversed (inward normals): the same signs.
+  Mesh flipped;
+  for (auto v : m.vertices()) flipped.add_vertex(m.point(v));
+  for (auto f : m.faces()) {
+    std::vector<VertexHandle> vs;
+    for (auto v : m.fv_range(f)) vs.push_back(v);
+    std::reverse(vs.begin(), vs.end());
+    flipped.add_face(vs);
+  }
+  // (The edge-index tie breaking of eq. 8.1 differs with the new edge order, so the
+  // boundaries are not the same vertices: compare the signs. With the sign of the
+  // orientation ignored, every neck would come out convex here.)
+  const auto rf = segment_mesh(flipped, thesis);
+  int concave_flipped = 0, constrictions_flipped = 0;
+  for (const auto& b : rf.boundaries)
+    if (!b.topological) {
+      ++constrictions_flipped;
+      concave_flipped += b.cross < 0;
+    }
+  INFO(concave_flipped << " of " << constrictions_flipped << " constrictions concave on the flipped mesh");
+  CHECK(constrictions_flipped > 0);
+  CHECK(2 * concave_flipped > constrictions_flipped);
 }

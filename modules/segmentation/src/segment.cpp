@@ -259,6 +259,63 @@ SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params) {
     }
   }
   std::vector<int> boundary_of_vertex(nv, -1);
+  // Outward orientation per component (sign of its signed volume), for Boundary::cross.
+  std::vector<double> orient;
+  std::vector<int> vertex_component(nv, 0);
+  {
+    std::vector<int> comp(nv, -1), stack;
+    int nc = 0;
+    for (int s = 0; s < nv; ++s) {
+      if (comp[s] >= 0) continue;
+      comp[s] = nc;
+      stack.push_back(s);
+      while (!stack.empty()) {
+        const VertexHandle v(stack.back());
+        stack.pop_back();
+        for (auto w : mesh.vv_range(v))
+          if (comp[w.idx()] < 0) {
+            comp[w.idx()] = nc;
+            stack.push_back(w.idx());
+          }
+      }
+      ++nc;
+    }
+    orient.assign(nc, 0.0);
+    for (auto f : mesh.faces()) {
+      Vec3 p[3];
+      int k = 0, c = -1;
+      for (auto v : mesh.fv_range(f))
+        if (k < 3) {
+          c = comp[v.idx()];
+          p[k++] = mesh.point(v);
+        }
+      if (k == 3) orient[c] += (p[0] | (p[1] % p[2]));
+    }
+    for (double& o : orient) o = o < 0 ? -1.0 : 1.0;
+    vertex_component = std::move(comp);
+  }
+  auto cross_concavity = [&](const std::vector<std::array<int, 2>>& edges) {
+    double num = 0, len = 0;
+    for (const auto& e : edges) {
+      const HalfedgeHandle h = mesh.find_halfedge(VertexHandle(e[0]), VertexHandle(e[1]));
+      if (!h.is_valid()) continue;
+      const HalfedgeHandle o = mesh.opposite_halfedge_handle(h);
+      if (mesh.is_boundary(h) || mesh.is_boundary(o)) continue;
+      const Vec3 a = mesh.point(VertexHandle(e[0])), b = mesh.point(VertexHandle(e[1]));
+      const Vec3 c1 = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)));
+      const Vec3 c2 = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(o)));
+      const Vec3 n1 = (b - a) % (c1 - a), n2 = (a - b) % (c2 - b);
+      const double l = (b - a).norm(), a1 = n1.norm(), a2 = n2.norm();
+      if (!(l > 0) || !(a1 > 0) || !(a2 > 0)) continue;
+      double theta = std::atan2((n1 % n2).norm(), n1 | n2);
+      if (((c2 - a) | n1) > 0) theta = -theta;  // c2 above f1's plane: concave (for outward normals)
+      theta *= orient[vertex_component[e[0]]];
+      const double height = 0.5 * (a1 + a2) / l;  // mean of the two face heights over the edge
+      num += theta / height * l;
+      len += l;
+    }
+    return num / (2 * M_PI);  // (length-weighted mean) x perimeter / 2π
+  };
   for (const auto& [v, topological] : sources) {
     reebgraph::Contour c = reebgraph::extract_contour(mesh, mr.f, VertexHandle(v));
     Boundary b;
@@ -274,6 +331,7 @@ SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params) {
     }
     boundary_of_vertex[v] = id;
     b.g = len > 0 ? num / (2 * len) : kappa[v];
+    b.cross = cross_concavity(c.edges);
     b.edges = std::move(c.edges);
     res.boundaries.push_back(std::move(b));
   }
@@ -391,8 +449,7 @@ SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params) {
       class_upper[arc_offset[a] + k] = k < nc ? arc_cuts[a][k].second : boundary_of_vertex[rg.nodes[rg.arcs[a].to].vertex];
     }
   }
-  std::vector<int>& piece = res.fine_face_node;
-  piece.assign(nf, -1);
+  std::vector<int> piece(nf, -1);
   std::vector<int> piece_lower, piece_upper;
   int np = 0;
   {
@@ -417,28 +474,80 @@ SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params) {
       ++np;
     }
   }
+  res.fine_face_node = piece;
   res.fine_nodes = np;
 
-  // Piece adjacency across boundaries: a piece whose upper boundary is B is
+  // Not-concave boundaries (ours, SegmentParams::max_boundary_g): the pieces
+  // on the two sides of a dropped boundary become one piece (union-find), and
+  // each piece keeps the list of the kept boundaries it touches.
+  const int nb = static_cast<int>(res.boundaries.size());
+  std::vector<std::vector<int>> upper_of(nb), lower_of(nb);
+  for (int p = 0; p < np; ++p) {
+    if (piece_upper[p] >= 0) upper_of[piece_upper[p]].push_back(p);
+    if (piece_lower[p] >= 0) lower_of[piece_lower[p]].push_back(p);
+  }
+  for (auto& b : res.boundaries)
+    b.kept = !(b.g > params.max_boundary_g) && (b.topological || !(b.cross > params.max_boundary_cross));
+  {
+    std::vector<int> root(np);
+    std::iota(root.begin(), root.end(), 0);
+    auto find = [&](int x) {
+      while (root[x] != x) x = root[x] = root[root[x]];
+      return x;
+    };
+    bool any = false;
+    for (int b = 0; b < nb; ++b) {
+      if (res.boundaries[b].kept) continue;
+      int first = -1;
+      for (const auto* side : {&upper_of[b], &lower_of[b]})
+        for (int p : *side) {
+          const int r = find(p);
+          if (first < 0) first = r;
+          else if (r != first) root[r] = first;
+          any = true;
+        }
+    }
+    if (any) {
+      std::vector<int> id(np, -1);
+      int n2 = 0;
+      for (int p = 0; p < np; ++p)
+        if (id[find(p)] < 0) id[find(p)] = n2++;
+      for (int& x : piece) x = id[find(x)];
+      for (int b = 0; b < nb; ++b)
+        for (auto* side : {&upper_of[b], &lower_of[b]}) {
+          for (int& p : *side) p = id[find(p)];
+          std::sort(side->begin(), side->end());
+          side->erase(std::unique(side->begin(), side->end()), side->end());
+        }
+      np = n2;
+    }
+  }
+  std::vector<std::vector<int>> piece_bounds(np);  // kept boundaries of each piece
+  for (int b = 0; b < nb; ++b) {
+    if (!res.boundaries[b].kept) continue;
+    for (const auto* side : {&upper_of[b], &lower_of[b]})
+      for (int p : *side) piece_bounds[p].push_back(b);
+  }
+  for (auto& pb : piece_bounds) {
+    std::sort(pb.begin(), pb.end());
+    pb.erase(std::unique(pb.begin(), pb.end()), pb.end());
+  }
+
+  // Piece adjacency across (kept) boundaries: a piece whose upper boundary is B is
   // adjacent to every piece whose lower boundary is B (the arcs reaching and
   // leaving a saddle, or the two sides of a constriction). Touching faces are
   // not enough: the two arcs leaving a split saddle touch around the saddle
   // vertex without sharing a boundary, and a thin piece may touch its
   // neighbour only at vertices.
   Graph fine(np);
-  {
-    std::vector<std::vector<int>> upper_of(res.boundaries.size()), lower_of(res.boundaries.size());
-    for (int p = 0; p < np; ++p) {
-      if (piece_upper[p] >= 0) upper_of[piece_upper[p]].push_back(p);
-      if (piece_lower[p] >= 0) lower_of[piece_lower[p]].push_back(p);
-    }
-    for (std::size_t b = 0; b < res.boundaries.size(); ++b)
-      for (int p : upper_of[b])
-        for (int q : lower_of[b])
-          if (p != q) {
-            fine[p].push_back(q);
-            fine[q].push_back(p);
-          }
+  for (int b = 0; b < nb; ++b) {
+    if (!res.boundaries[b].kept) continue;
+    for (int p : upper_of[b])
+      for (int q : lower_of[b])
+        if (p != q) {
+          fine[p].push_back(q);
+          fine[q].push_back(p);
+        }
   }
   dedupe(fine);
 
@@ -495,8 +604,8 @@ SegmentationResult segment_mesh(Mesh& mesh, const SegmentParams& params) {
       for (int m : fine[p])
         if (in_core[m]) core_nb = m;
       if (core_nb < 0) continue;
-      const int b0 = piece_lower[p], b1 = piece_upper[p];
-      if (b0 < 0 || b1 < 0 || b0 == b1) continue;
+      if (piece_bounds[p].size() != 2) continue;
+      const int b0 = piece_bounds[p][0], b1 = piece_bounds[p][1];
       const Boundary* bi = &res.boundaries[b0];
       const Boundary* bo = &res.boundaries[b1];
       if (bo->f_initial < bi->f_initial) std::swap(bi, bo);  // inner = towards the centre (lower f)

@@ -7,6 +7,7 @@
 /// rules, and the hierarchy of face labellings from coarsest to finest.
 
 #include <array>
+#include <limits>
 #include <vector>
 
 #include "reeb/mesh/mesh.h"
@@ -26,6 +27,15 @@ struct SegmentParams {
   double delta = 0.1;             ///< Δ: a tube next to the core merges when f_I(B_o) - f_I(B_i) < Δ (thesis: 0.1)
   bool constrictions = true;      ///< add the constrictions of f_δκ (concavity boundaries); false = topological only
   skeleton::SkeletonParams skeleton;  ///< constriction detection (f_τ = 8, Δ = 0.1), via skeleton::compute_skeleton
+  /// Ours, not the thesis: a boundary whose ĝ (mean curvature index along it) is above this value
+  /// is not concave (a level ring through a convex body) and is dropped: the pieces on its two sides
+  /// become one before the abstract graph is built. +infinity keeps every boundary (thesis §8.2.2).
+  double max_boundary_g = std::numeric_limits<double>::infinity();
+  /// Ours, not the thesis: a constriction whose concavity across it (Boundary::cross) is above
+  /// this value is dropped in the same way (saddle contours are always kept: their Boundary::cross
+  /// is large on the contours that split limbs). -0.3: tuned on the odd PSB ids (docs/segmentation.md);
+  /// +infinity keeps every constriction (thesis §8.2.2).
+  double max_boundary_cross = -0.3;
   ProgressCallback progress;      ///< stage names "segmentation: ..."
 };
 
@@ -41,6 +51,12 @@ struct Boundary {
   bool topological = false;                 ///< saddle contour (true) or constriction (false)
   double f_initial = 0;                     ///< f_I at `vertex` (geodesic position)
   double g = 0;                             ///< ĝ: length-weighted mean curvature index along the polygon (eq. 6.4)
+  /// Curvature across the polygon, dimensionless: length-weighted mean over its edges of the
+  /// signed dihedral angle (concave < 0, outward orientation) over the mean height of the two
+  /// faces, times the polygon's perimeter / 2π. A ring through a convex or cylindrical body
+  /// gives >= 0; a neck of radius r whose profile bends with radius ρ gives about -r/ρ.
+  double cross = 0;
+  bool kept = true;                         ///< false when dropped as not concave (SegmentParams::max_boundary_g, max_boundary_cross)
   std::vector<std::array<int, 2>> edges;    ///< polygon edges (vertex index pairs)
 };
 
@@ -71,8 +87,8 @@ struct SegmentTimings {
 /// Result of segment_mesh().
 struct SegmentationResult {
   std::vector<Boundary> boundaries;          ///< topological boundaries first, then constrictions
-  std::vector<int> fine_face_node;           ///< #F: connected piece (before merging) of each face
-  int fine_nodes = 0;                        ///< number of connected pieces cut by the boundaries
+  std::vector<int> fine_face_node;           ///< #F: connected piece (before dropping and merging) of each face
+  int fine_nodes = 0;                        ///< number of connected pieces cut by all the boundaries (kept or not)
   std::vector<int> face_node;                ///< #F: simplified abstract-graph node of each face
   std::vector<SegmentNode> nodes;            ///< simplified abstract graph
   std::vector<int> cores;                    ///< core node of each mesh component
