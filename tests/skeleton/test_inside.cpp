@@ -212,3 +212,63 @@ TEST_CASE("inside: reebtool skeleton moves joints inside unless --thesis-barycen
   }
   CHECK(thesis_outside > 0);
 }
+
+namespace {
+
+// Appends the box lo..hi (a scaled copy of test::cube()) to `m`, its faces
+// reversed (facing inward) when `inverted`.
+void add_box(Mesh& m, const Vec3& lo, const Vec3& hi, bool inverted) {
+  const Mesh unit = test::cube();
+  std::vector<VertexHandle> vs;
+  for (auto v : unit.vertices()) {
+    const Vec3 p = unit.point(v);
+    vs.push_back(m.add_vertex(Vec3(lo[0] + p[0] * (hi[0] - lo[0]), lo[1] + p[1] * (hi[1] - lo[1]),
+                                   lo[2] + p[2] * (hi[2] - lo[2]))));
+  }
+  for (auto f : unit.faces()) {
+    std::vector<VertexHandle> c;
+    for (auto v : unit.fv_range(f)) c.push_back(vs[v.idx()]);
+    if (inverted) std::swap(c[1], c[2]);
+    m.add_face(c);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("inside: the winding number, not the parity, decides (overlaps and inverted folds)", "[skeleton][inside]") {
+  // A big box, a second box that overlaps it (winding number 2 in the overlap,
+  // even parity), and an inverted box apart from both (winding number -1, odd
+  // parity), as where noise folds a surface through itself.
+  Mesh m;
+  add_box(m, Vec3(0, 0, 0), Vec3(2, 2, 2), false);
+  add_box(m, Vec3(1.5, 0.5, 0.5), Vec3(2.5, 1.5, 1.5), false);
+  add_box(m, Vec3(3, 0, 0), Vec3(3.5, 0.5, 0.5), true);
+  const SurfaceIndex index(m);
+  CHECK(index.winding(Vec3(1.0, 1.0, 1.0)) == 1);
+  CHECK(index.winding(Vec3(1.75, 1.0, 1.0)) == 2);  // the overlap
+  CHECK(index.inside(Vec3(1.75, 1.0, 1.0)));
+  CHECK(index.winding(Vec3(2.25, 1.0, 1.0)) == 1);
+  CHECK(index.winding(Vec3(3.25, 0.25, 0.25)) == -1);  // the inverted box
+  CHECK_FALSE(index.inside(Vec3(3.25, 0.25, 0.25)));
+  CHECK(index.winding(Vec3(5, 5, 5)) == 0);
+
+  // keep_inside moves a joint out of the inverted box into solid (winding > 0)
+  // and leaves the one in the overlap where it is.
+  ControlSkeleton sk;
+  sk.joints.resize(2);
+  sk.joints[0].position = Vec3(3.25, 0.25, 0.25);
+  sk.joints[1].id = 1;
+  sk.joints[1].position = Vec3(1.75, 1.0, 1.0);
+  const InsideRepair r = keep_inside(m, sk);
+  CHECK(r.joints_moved == 1);
+  CHECK(r.unresolved == 0);
+  CHECK(index.winding(sk.joints[0].position) > 0);
+  CHECK(sk.joints[1].position == Vec3(1.75, 1.0, 1.0));
+
+  // Reversing every face changes nothing: the orientation is read from the volume.
+  Mesh flipped;
+  add_box(flipped, Vec3(0, 0, 0), Vec3(2, 2, 2), true);
+  const SurfaceIndex flipped_index(flipped);
+  CHECK(flipped_index.winding(Vec3(1, 1, 1)) == 1);
+  CHECK(flipped_index.winding(Vec3(3, 1, 1)) == 0);
+}

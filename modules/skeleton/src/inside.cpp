@@ -17,9 +17,11 @@ constexpr double kEdgeEps = 1e-9;  // barycentric margin that counts as grazing 
 // Moller-Trumbore. Returns false when the line misses the triangle (with a
 // kEdgeEps margin); `grazing` is set when the hit is within that margin of an
 // edge, and when the line runs within the triangle's plane (it may slide along
-// the surface: no crossing is counted, but the caller must not trust parity).
+// the surface: no crossing is counted, but the caller must not trust the
+// count). `exiting` is set when d points to the front of the triangle
+// (counter-clockwise a, b, c seen from the front).
 bool intersect(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b, const Vec3& c, double& t,
-               bool& grazing) {
+               bool& grazing, bool& exiting) {
   const Vec3 e1 = b - a, e2 = c - a;
   const Vec3 pv = OpenMesh::cross(d, e2);
   const double det = OpenMesh::dot(e1, pv);
@@ -28,6 +30,7 @@ bool intersect(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b, const
     grazing = std::abs(OpenMesh::dot(o - a, n)) <= 1e-12 * n.norm() * (e1.norm() + e2.norm());
     return false;
   }
+  exiting = det < 0;  // det = e1 . (d x e2) = -d . (e1 x e2)
   const double inv = 1.0 / det;
   const Vec3 tv = o - a;
   const double u = OpenMesh::dot(tv, pv) * inv;
@@ -42,7 +45,7 @@ bool intersect(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b, const
 
 // Ray directions for the inside test: far from the axes and from each other,
 // so that two of them rarely graze the same edge.
-const std::array<Vec3, 3> kParityDirections = {Vec3(0.8017, 0.4632, 0.3779).normalized(),
+const std::array<Vec3, 3> kRayDirections = {Vec3(0.8017, 0.4632, 0.3779).normalized(),
                                                Vec3(-0.3179, 0.8581, -0.4032).normalized(),
                                                Vec3(0.2741, -0.5306, 0.8021).normalized()};
 
@@ -74,6 +77,12 @@ SurfaceIndex::SurfaceIndex(const Mesh& mesh) : pos_(mesh.points()) {
     lo_.minimize(pos_[v.idx()]);
     hi_.maximize(pos_[v.idx()]);
   }
+  // Orientation: the sign of the enclosed volume (divergence theorem), so
+  // that an inward-oriented mesh still reads +1 inside.
+  double volume6 = 0;
+  for (const auto& t : tri_)
+    volume6 += OpenMesh::dot(pos_[t[0]] - lo_, OpenMesh::cross(pos_[t[1]] - lo_, pos_[t[2]] - lo_));
+  orientation_ = volume6 < 0 ? -1 : 1;
   const double diag = std::max((hi_ - lo_).norm(), 1e-300);
   const Vec3 pad(1e-6 * diag, 1e-6 * diag, 1e-6 * diag);
   lo_ -= pad;
@@ -185,9 +194,10 @@ void SurfaceIndex::walk(const Vec3& origin, const Vec3& dir, double t_max, OnHit
       if (stamp_[i] == query_) continue;
       stamp_[i] = query_;
       double t = 0;
-      bool grazing = false;
-      const bool hit = intersect(origin, dir, pos_[tri_[i][0]], pos_[tri_[i][1]], pos_[tri_[i][2]], t, grazing);
-      on_hit(hit, t, grazing);
+      bool grazing = false, exiting = false;
+      const bool hit =
+          intersect(origin, dir, pos_[tri_[i][0]], pos_[tri_[i][1]], pos_[tri_[i][2]], t, grazing, exiting);
+      on_hit(hit, t, grazing, exiting);
     }
     return !done(t_exit);
   });
@@ -198,7 +208,7 @@ SurfaceIndex::Crossings SurfaceIndex::ray_crossings(const Vec3& origin, const Ve
   const double tiny = 1e-12 * diagonal();
   walk(
       origin, dir, t_max,
-      [&](bool hit, double t, bool grazing) {
+      [&](bool hit, double t, bool grazing, bool exiting) {
         if (!hit) {
           if (grazing) out.degenerate = true;  // sliding along a face's plane
           return;
@@ -209,6 +219,7 @@ SurfaceIndex::Crossings SurfaceIndex::ray_crossings(const Vec3& origin, const Ve
           return;
         }
         ++out.count;
+        out.winding += exiting == (orientation_ > 0) ? 1 : -1;
         if (grazing || t_max - t <= tiny) out.degenerate = true;
       },
       [](double) { return false; });
@@ -222,41 +233,58 @@ SurfaceIndex::Crossings SurfaceIndex::crossings(const Vec3& a, const Vec3& b) co
   return ray_crossings(a, d / len, len);
 }
 
-int SurfaceIndex::side(const Vec3& p) const {
-  int votes = 0;
-  for (const Vec3& d : kParityDirections) {
-    const Crossings c = ray_crossings(p, d, kInf);
-    if (c.origin_on_surface) return 0;
-    if (!c.degenerate) return c.count % 2 == 1 ? 1 : -1;
-    votes += c.count % 2 == 1 ? 1 : -1;
+int SurfaceIndex::winding(const Vec3& p, bool* on_surface) const {
+  if (on_surface) *on_surface = false;
+  int w[3];
+  for (int k = 0; k < 3; ++k) {
+    const Crossings c = ray_crossings(p, kRayDirections[k], kInf);
+    if (c.origin_on_surface) {
+      if (on_surface) *on_surface = true;
+      return 0;
+    }
+    if (!c.degenerate) return c.winding;
+    w[k] = c.winding;
   }
-  return votes > 0 ? 1 : -1;
+  // Every direction grazed an edge: the median of the three counts.
+  std::sort(w, w + 3);
+  return w[1];
 }
 
-int SurfaceIndex::first_two_hits(const Vec3& origin, const Vec3& dir, double& t_first, double& t_second,
-                                 double max_first) const {
+int SurfaceIndex::side(const Vec3& p) const {
+  bool on_surface = false;
+  const int w = winding(p, &on_surface);
+  if (on_surface) return 0;
+  return w > 0 ? 1 : -1;
+}
+
+int SurfaceIndex::first_hits(const Vec3& origin, const Vec3& dir, int k, double* t_out, double max_first) const {
   const double tiny = 1e-12 * diagonal(), merge = 1e-9 * diagonal();
-  double h[2] = {kInf, kInf};
+  k = std::max(0, std::min(k, kMaxHits));
+  double h[kMaxHits];
+  std::fill(h, h + kMaxHits, kInf);
+  if (k == 0) return 0;
   walk(
       origin, dir, kInf,
-      [&](bool hit, double t, bool) {
+      [&](bool hit, double t, bool, bool) {
         if (!hit || t <= tiny) return;
-        if (std::abs(t - h[0]) <= merge || std::abs(t - h[1]) <= merge) return;  // same crossing, other triangle
-        if (t < h[0]) {
-          h[1] = h[0];
-          h[0] = t;
-        } else if (t < h[1]) {
-          h[1] = t;
-        }
+        for (int i = 0; i < k; ++i)
+          if (std::abs(t - h[i]) <= merge) return;  // same crossing, other triangle
+        if (!(t < h[k - 1])) return;
+        int i = k - 1;
+        for (; i > 0 && h[i - 1] > t; --i) h[i] = h[i - 1];  // sorted insertion
+        h[i] = t;
       },
       [&](double t_exit) {
         if (h[0] == kInf && t_exit > max_first) return true;  // nothing before max_first
-        return h[1] <= t_exit;  // both hits found before the ray leaves this cell
+        return h[k - 1] <= t_exit;  // all k hits found before the ray leaves this cell
       });
-  if (h[0] > max_first) h[0] = h[1] = kInf;
-  t_first = h[0];
-  t_second = h[1];
-  return (h[0] < kInf) + (h[1] < kInf);
+  if (h[0] > max_first) std::fill(h, h + k, kInf);
+  int n = 0;
+  for (int i = 0; i < k; ++i) {
+    t_out[i] = h[i];
+    n += h[i] < kInf;
+  }
+  return n;
 }
 
 InsideRepair keep_inside(const Mesh& mesh, ControlSkeleton& skeleton) {
@@ -269,28 +297,35 @@ InsideRepair keep_inside(const Mesh& mesh, ControlSkeleton& skeleton) {
     std::size_t dir;
   };
   // Moves an outside point inside; false when no direction gives an inside
-  // midpoint. Each direction offers the interval between its first two hits
-  // (the solid it enters), and for a point on the surface also the one up to
-  // its first hit (the solid it starts in). Intervals are tried by entry
-  // distance; the first pass only looks as far as the entry of the direction
-  // that worked for the previous point (consecutive polyline points usually
-  // share it), the second looks everywhere.
+  // midpoint. Each direction offers the intervals between its consecutive
+  // hits (the first is the solid it enters; the later ones matter when the
+  // point sits in a pocket where a self-intersecting surface folds through
+  // itself, whose first exit leads outside, not in), and for a point on the
+  // surface also the one up to its first hit (the solid it starts in).
+  // Intervals are tried by the distance of their midpoint (the nearest
+  // mid-thickness point first: a ray that enters the solid at once but runs
+  // along it for half the shape must not win); the first pass only looks as
+  // far as the entry of the direction that worked for the previous point
+  // (consecutive polyline points usually share it), the second looks
+  // everywhere.
+  constexpr int kHits = SurfaceIndex::kMaxHits;
   std::size_t last = 0;
   std::vector<Candidate> cands;
   auto move_inside = [&](Vec3& p) {
     const bool on_surface = index.side(p) == 0;
+    double t[kHits];
     for (int pass = 0; pass < 2; ++pass) {
       cands.clear();
-      double t1, t2;
       double limit = kInf;
-      if (pass == 0 && !on_surface && index.first_two_hits(p, dirs[last], t1, t2) == 2) limit = t1;
+      if (pass == 0 && !on_surface && index.first_hits(p, dirs[last], 2, t) == 2) limit = t[0];
       for (std::size_t k = 0; k < dirs.size(); ++k) {
-        const int hits = index.first_two_hits(p, dirs[k], t1, t2, limit);
-        if (on_surface && hits >= 1) cands.push_back({0.0, t1, k});
-        if (hits == 2) cands.push_back({t1, t2, k});
+        const int hits = index.first_hits(p, dirs[k], kHits, t, limit);
+        if (on_surface && hits >= 1) cands.push_back({0.0, t[0], k});
+        for (int i = 0; i + 1 < hits; ++i) cands.push_back({t[i], t[i + 1], k});
       }
       std::sort(cands.begin(), cands.end(), [](const Candidate& x, const Candidate& y) {
-        return x.entry < y.entry || (x.entry == y.entry && x.dir < y.dir);
+        const double mx = x.entry + x.exit, my = y.entry + y.exit;  // twice the midpoint's distance
+        return mx < my || (mx == my && x.dir < y.dir);
       });
       for (const Candidate& c : cands) {
         const Vec3 q = p + dirs[c.dir] * (0.5 * (c.entry + c.exit));
@@ -321,12 +356,19 @@ InsideRepair keep_inside(const Mesh& mesh, ControlSkeleton& skeleton) {
     auto& pl = b.polyline;
     if (pl.size() < 3) continue;
     outside.assign(pl.size(), 0);
-    bool in = index.inside(pl[1]);
-    outside[1] = !in;
+    // Winding number along the polyline: a segment's crossings change it by
+    // their signed count, w(b) = w(a) - winding(a -> b).
+    bool on_surface = false;
+    int w = index.winding(pl[1], &on_surface);
+    outside[1] = on_surface || w <= 0;
     for (std::size_t i = 2; i + 1 < pl.size(); ++i) {
       const SurfaceIndex::Crossings c = index.crossings(pl[i - 1], pl[i]);
-      in = c.degenerate ? index.inside(pl[i]) : (in != (c.count % 2 == 1));
-      outside[i] = !in;
+      if (c.degenerate || on_surface) {
+        w = index.winding(pl[i], &on_surface);
+      } else {
+        w -= c.winding;
+      }
+      outside[i] = on_surface || w <= 0;
     }
     for (std::size_t i = 1; i + 1 < pl.size(); ++i) {
       if (!outside[i]) continue;

@@ -8,7 +8,8 @@
 /// local thickness next to it; points already inside are left untouched.
 ///
 /// `SurfaceIndex` is the spatial index it uses: a uniform grid over the
-/// triangles, with parity inside tests and ray casts.
+/// triangles, with winding-number inside tests (signed ray crossings) and ray
+/// casts.
 
 #include <array>
 #include <cstdint>
@@ -34,6 +35,7 @@ class SurfaceIndex {
   /// Result of a ray or segment query.
   struct Crossings {
     int count = 0;            ///< surface crossings (each triangle counted once)
+    int winding = 0;          ///< signed crossings: +1 per exit from the solid, -1 per entry
     bool degenerate = false;  ///< a hit was within 1e-9 (barycentric) of an edge: the count may be off
     bool origin_on_surface = false;  ///< the start point lies on a triangle (within 1e-12 diagonals)
   };
@@ -41,22 +43,46 @@ class SurfaceIndex {
   /// Triangles crossed by the segment a -> b (a itself excluded).
   Crossings crossings(const Vec3& a, const Vec3& b) const;
 
-  /// True when `p` is strictly inside the closed surface: parity of the crossings of a
-  /// ray to outside the grid, retried in other directions when a ray grazes an
-  /// edge (majority of three when every direction grazes). Cost: the cells
-  /// along one ray, O(F^(1/3)) for well-shaped meshes.
+  /// True when `p` is strictly inside the closed surface: its winding number
+  /// (below) is positive. Unlike the parity of the crossings, this reads a
+  /// pocket where a self-intersecting surface folds through itself (winding
+  /// number -1 or 0, odd or even) as outside, as the generalized winding
+  /// number of winding_number.h does. Cost: the cells along one ray,
+  /// O(F^(1/3)) for well-shaped meshes.
   bool inside(const Vec3& p) const { return side(p) > 0; }
 
-  /// +1 inside, -1 outside, 0 on the surface (within 1e-12 diagonals of a
-  /// triangle), by the same parity rays as inside().
+  /// +1 inside (winding number > 0), -1 outside, 0 on the surface (within
+  /// 1e-12 diagonals of a triangle).
   int side(const Vec3& p) const;
 
-  /// The first two surface crossings along the ray origin + t dir (unit
-  /// `dir`), t > 0, hits closer than 1e-9 diagonals merged (a ray through an
-  /// edge). Returns how many were found (0, 1 or 2) and fills t_first/t_second;
-  /// 0 when the first hit lies beyond `max_first` (the walk stops there).
+  /// Winding number of the surface around `p`: the signed crossings of a ray
+  /// to outside the grid (exits minus entries, the orientation read from the
+  /// sign of the enclosed volume, so 1 inside a simple closed surface either
+  /// way it is oriented), retried in other directions when a ray grazes an
+  /// edge (median of three when every direction grazes). 0, with
+  /// *on_surface set, when `p` lies on a triangle.
+  int winding(const Vec3& p, bool* on_surface = nullptr) const;
+
+  /// Most hits first_hits reports.
+  static constexpr int kMaxHits = 4;
+
+  /// The first k (at most kMaxHits) surface crossings along the ray origin +
+  /// t dir (unit `dir`), t > 0, in increasing t, hits closer than 1e-9
+  /// diagonals merged (a ray through an edge). Returns how many were found and
+  /// fills t_out[0..k-1] (infinity past them); 0 when the first hit lies
+  /// beyond `max_first` (the walk stops there).
+  int first_hits(const Vec3& origin, const Vec3& dir, int k, double* t_out,
+                 double max_first = std::numeric_limits<double>::infinity()) const;
+
+  /// first_hits with k = 2.
   int first_two_hits(const Vec3& origin, const Vec3& dir, double& t_first, double& t_second,
-                     double max_first = std::numeric_limits<double>::infinity()) const;
+                     double max_first = std::numeric_limits<double>::infinity()) const {
+    double t[2];
+    const int n = first_hits(origin, dir, 2, t, max_first);
+    t_first = t[0];
+    t_second = t[1];
+    return n;
+  }
 
   /// Bounding-box diagonal of the indexed triangles.
   double diagonal() const { return (hi_ - lo_).norm(); }
@@ -73,6 +99,7 @@ class SurfaceIndex {
   Crossings ray_crossings(const Vec3& origin, const Vec3& dir, double t_max) const;
 
   const Vec3* pos_ = nullptr;          // the mesh's points
+  int orientation_ = 1;                // +1 when the faces face outward (positive enclosed volume)
   std::vector<std::array<int, 3>> tri_;  // corner vertex indices of each triangle
   std::vector<int> cell_start_, cell_tri_;  // CSR: triangles of each cell
   Vec3 lo_, hi_, cell_;
