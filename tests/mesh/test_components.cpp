@@ -16,19 +16,13 @@ TEST_CASE("components: one closed mesh is one component", "[mesh][components]") 
 
 TEST_CASE("components: disjoint shapes and isolated vertices", "[mesh][components]") {
   Mesh m = test::tetrahedron();
-  Mesh s = test::icosphere(1, 1.0, Vec3(5, 0, 0));
-  std::vector<VertexHandle> map;
-  for (auto v : s.vertices()) map.push_back(m.add_vertex(s.point(v)));
-  for (auto f : s.faces()) {
-    std::vector<VertexHandle> fv;
-    for (auto v : s.fv_range(f)) fv.push_back(map[v.idx()]);
-    m.add_face(fv);
-  }
+  const int first_sphere_vertex = static_cast<int>(m.n_vertices());
+  test::append(m, test::icosphere(1, 1.0, Vec3(5, 0, 0)));
   auto iso = m.add_vertex(Vec3(9, 9, 9));
   Components c = label_components(m);
   CHECK(c.count == 2);
   CHECK(c.vertex_label[0] == 0);
-  CHECK(c.vertex_label[map[0].idx()] == 1);
+  CHECK(c.vertex_label[first_sphere_vertex] == 1);
   CHECK(c.vertex_label[iso.idx()] == -1);
   for (auto f : m.faces()) CHECK(c.face_label[f.idx()] >= 0);
 }

@@ -219,16 +219,7 @@ TEST_CASE("polygons are triangulated and reported", "[mesh][io]") {
 TEST_CASE("several components and an open mesh", "[mesh][io]") {
   const std::string dir = scratch_dir("io_components");
   Mesh two = tetrahedron();
-  {
-    Mesh b = icosphere(1, 1.0, Vec3(5, 0, 0));
-    std::vector<VertexHandle> map;
-    for (auto vh : b.vertices()) map.push_back(two.add_vertex(b.point(vh)));
-    for (auto f : b.faces()) {
-      std::vector<VertexHandle> fv;
-      for (auto vh : b.fv_range(f)) fv.push_back(map[vh.idx()]);
-      two.add_face(fv);
-    }
-  }
+  append(two, icosphere(1, 1.0, Vec3(5, 0, 0)));
   save_mesh(two, dir + "/two.off");
   Mesh m = load_mesh(dir + "/two.off");
   ValidationReport v = validate_mesh(m);

@@ -10,19 +10,6 @@
 using namespace reeb;
 using namespace reeb::test;
 
-namespace {
-
-void append(Mesh& into, const Mesh& from, const Vec3& shift) {
-  std::vector<VertexHandle> map;
-  for (auto v : from.vertices()) map.push_back(into.add_vertex(from.point(v) + shift));
-  for (auto f : from.faces()) {
-    std::vector<VertexHandle> fv;
-    for (auto v : from.fv_range(f)) fv.push_back(map[v.idx()]);
-    into.add_face(fv);
-  }
-}
-
-}  // namespace
 
 TEST_CASE("validation of closed meshes", "[mesh][validate]") {
   SECTION("tetrahedron") {

@@ -16,17 +16,6 @@ int euler(const Mesh& m) {
   return static_cast<int>(m.n_vertices()) - static_cast<int>(m.n_edges()) + static_cast<int>(m.n_faces());
 }
 
-// Appends a copy of `src` to `dst`.
-void append(Mesh& dst, const Mesh& src) {
-  std::vector<VertexHandle> map;
-  for (auto v : src.vertices()) map.push_back(dst.add_vertex(src.point(v)));
-  for (auto f : src.faces()) {
-    std::vector<VertexHandle> fv;
-    for (auto v : src.fv_range(f)) fv.push_back(map[v.idx()]);
-    dst.add_face(fv);
-  }
-}
-
 // Checks the properties that must hold after the flood on a closed mesh with
 // `components` components; returns the number of maxima that are not features.
 int check_flood(Mesh& m, const MorseResult& r, int components) {
@@ -90,8 +79,8 @@ TEST_CASE("morse function: sphere has exactly 2 features, antipodal", "[morse]")
 
 TEST_CASE("morse function: torus and several components", "[morse]") {
   Mesh m = test::torus(2.0, 0.6, 40, 16);
-  append(m, test::icosphere(3, 1.0, Vec3(10, 0, 0)));
-  append(m, test::icosphere(2, 3.0, Vec3(-20, 0, 0)));
+  test::append(m, test::icosphere(3, 1.0, Vec3(10, 0, 0)));
+  test::append(m, test::icosphere(2, 3.0, Vec3(-20, 0, 0)));
   const MorseResult r = compute_morse_function(m);
   CHECK(check_flood(m, r, 3) == 0);
   for (const auto& c : r.components) CHECK(c.features.size() >= 2);

@@ -67,14 +67,7 @@ TEST_CASE("morse function: threads = 1 and 2 give identical results", "[morse]")
   }
   SECTION("torus and a sphere: two components, one below the threshold") {
     Mesh m = test::torus(2.0, 0.6, 120, 40);
-    Mesh s = test::icosphere(2, 1.0, Vec3(10, 0, 0));
-    std::vector<VertexHandle> map;
-    for (auto v : s.vertices()) map.push_back(m.add_vertex(s.point(v)));
-    for (auto f : s.faces()) {
-      std::vector<VertexHandle> fv;
-      for (auto v : s.fv_range(f)) fv.push_back(map[v.idx()]);
-      m.add_face(fv);
-    }
+    test::append(m, test::icosphere(2, 1.0, Vec3(10, 0, 0)));
     check_same(m);
   }
 }

@@ -69,14 +69,7 @@ Mesh genus_plate(int g, int s, double jitter, unsigned seed) {
 
 Mesh sphere_and_torus() {
   Mesh m = icosphere(1);
-  Mesh t = torus(2.0, 0.5, 12, 8);
-  std::vector<VertexHandle> map;
-  for (auto v : t.vertices()) map.push_back(m.add_vertex(t.point(v) + Vec3(5, 0, 0)));
-  for (auto fh : t.faces()) {
-    std::vector<VertexHandle> vs;
-    for (auto v : t.fv_range(fh)) vs.push_back(map[v.idx()]);
-    m.add_face(vs);
-  }
+  append(m, torus(2.0, 0.5, 12, 8), Vec3(5, 0, 0));
   return m;
 }
 

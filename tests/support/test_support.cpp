@@ -50,6 +50,17 @@ Mesh torus(double R, double r, int nu, int nv) { return shapes::uv_torus(R, r, n
 
 Mesh grid(int nx, int ny, double w, double h) { return shapes::grid(nx, ny, w, h); }
 
+void append(Mesh& into, const Mesh& from, const Vec3& shift) {
+  std::vector<VertexHandle> map;
+  map.reserve(from.n_vertices());
+  for (auto v : from.vertices()) map.push_back(into.add_vertex(from.point(v) + shift));
+  for (auto f : from.faces()) {
+    std::vector<VertexHandle> fv;
+    for (auto v : from.fv_range(f)) fv.push_back(map[v.idx()]);
+    into.add_face(fv);
+  }
+}
+
 RunResult run_reebtool(const std::string& args) {
 #ifdef REEBTOOL_PATH
   static int counter = 0;

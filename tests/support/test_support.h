@@ -30,6 +30,9 @@ Mesh icosphere(int levels, double radius = 1.0, const Vec3& center = Vec3(0, 0, 
 Mesh torus(double R, double r, int nu, int nv);
 /// Flat grid in z = 0 over [0,w]x[0,h], nx x ny vertices, open (one boundary loop).
 Mesh grid(int nx, int ny, double w = 1.0, double h = 1.0);
+/// Appends a copy of `from`, translated by `shift`, to `into` as a further
+/// component (same face orientation).
+void append(Mesh& into, const Mesh& from, const Vec3& shift = Vec3(0, 0, 0));
 
 /// Result of running reebtool.
 struct RunResult {
