@@ -3,7 +3,12 @@
 //
 //   bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json]
 //                       [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--rules KIND|all]
+//                       [--denoise N] [--curv-smooth N] [--curv-weight W] [--cutoff F] [--delta D]
+//                       [--min-depth X] [--profile KIND:TIP]
 //
+// --denoise N is PipelineParams::curvature_denoise (curvature index of a Taubin-smoothed copy); --curv-smooth
+// smooths H and K instead (CurvatureParams::smoothing_passes); --profile prints g_hat along the arc that ends at
+// that tip in every pose, its minima and where the limb's true joints project (the fifth session's study).
 // --perimeter X evaluates SkeletonParams::perimeter_prominence = X; --arcs dumps, per pose and arc, every
 // local minimum of g_hat near the threshold (value, depth, detector, kept or not, nearest true joint);
 // --rules re-applies constriction selection rules to the kept signals and prints recall, precision and
@@ -33,6 +38,7 @@
 #include "reeb/morse/morse.h"
 #include "reeb/reebgraph/reeb_graph.h"
 #include "reeb/shapes/shapes.h"
+#include "reeb/skeleton/denoise.h"
 #include "reeb/skeleton/evaluate.h"
 #include "reeb/skeleton/filter.h"
 #include "reeb/skeleton/inside.h"
@@ -50,6 +56,9 @@ struct Analysed {
   double diag = 0;
 };
 
+int g_position_passes = 0;     // --denoise N: PipelineParams::curvature_denoise (Taubin passes before the curvature index)
+CurvatureParams g_curvature;  // --curv-smooth / --curv-weight: the curvature estimator's scale (as PipelineParams::curvature)
+
 Analysed analyse(shapes::Kind kind, std::uint64_t pose, double noise, int resolution) {
   shapes::ShapeParams p;
   p.kind = kind;
@@ -59,12 +68,13 @@ Analysed analyse(shapes::Kind kind, std::uint64_t pose, double noise, int resolu
   if (resolution > 0) p.resolution = resolution;
   Analysed a{shapes::generate_shape(p), {}, 0};
   Mesh& m = a.shape.mesh;
-  compute_curvature(m);
+  compute_curvature(m, g_curvature);
   morse::compute_morse_function(m);
   auto ci_prop = require(m, attr::curvature_index);
   static std::vector<double> ci;
   ci.assign(m.n_vertices(), 0);
   for (auto v : m.vertices()) ci[v.idx()] = ci_prop[v];
+  if (g_position_passes > 0) ci = denoised_curvature_index(m, g_position_passes);  // as PipelineParams::curvature_denoise
   reebgraph::ReebParams rp;
   rp.fields = {&ci};
   rp.charts = false;
@@ -131,6 +141,68 @@ void dump_arcs(shapes::Kind kind, int first, int poses, double noise, int resolu
       }
       std::printf("\n");
     }
+  }
+}
+
+
+// --profile KIND:TIP: g and g_hat along the arc that ends at the tip TIP (e.g. humanoid:hand_l_tip) in every pose,
+// on a common grid of distance from the tip in f_I, with the negative minima and where the true joints of that
+// limb project (the pose-dependence study of the signal, fifth session).
+void profile_arc(shapes::Kind kind, const std::string& tip, int first, int poses, double noise, int resolution,
+                 const SkeletonParams& sp) {
+  for (int s = first; s < first + poses; ++s) {
+    Analysed a = analyse(kind, static_cast<std::uint64_t>(s), noise, resolution);
+    ControlSkeleton sk = compute_skeleton(a.shape.mesh, a.graph, sp);
+    const auto& tr = a.shape.truth;
+    int ti = -1;
+    for (std::size_t t = 0; t < tr.tip_names.size(); ++t)
+      if (tr.tip_names[t] == tip) ti = static_cast<int>(t);
+    if (ti < 0) {
+      std::printf("no tip %s\n", tip.c_str());
+      return;
+    }
+    auto fprop = require(a.shape.mesh, attr::morse_f_initial);
+    int best = -1;
+    double bd = 1e300;
+    for (const auto& arc : a.graph.arcs) {
+      double d = (a.graph.contour_barycenter[a.graph.nodes[arc.to].vertex] - tr.tips[ti]).norm();
+      if (d < bd && arc.vertices.size() >= 8) bd = d, best = arc.id;
+    }
+    if (best < 0) continue;
+    const auto& arc = a.graph.arcs[best];
+    const auto& sig = sk.signals[best];
+    const double top = sig.g_hat.start + sig.g_hat.length();
+    // Edge length vs noise: the curvature estimator's scale.
+    double el = 0;
+    std::size_t ne = 0;
+    for (auto e : a.shape.mesh.edges()) el += a.shape.mesh.calc_edge_length(e), ++ne;
+    el /= std::max<std::size_t>(ne, 1);
+    std::printf("seed %d arc %d fI %.3f..%.3f n %zu edge %.4f diag noise %.4f diag | ghat(tip - x), x = 0, 0.02, ..:", s, best,
+                sig.g_hat.start, top, sig.g_hat.values.size(), el / a.diag, noise);
+    for (double x = 0; x <= sig.g_hat.length() + 1e-9 && x <= 0.6; x += 0.02) {
+      auto i = static_cast<std::size_t>(std::lround((top - x - sig.g_hat.start) / sig.g_hat.step));
+      i = std::min(i, sig.g_hat.values.size() - 1);
+      std::printf(" %+.2f", sig.g_hat.values[i]);
+    }
+    std::printf("\n   minima (tip - x, g_hat, kept):");
+    const auto& g = sig.g_hat.values;
+    for (std::size_t i = 1; i + 1 < g.size(); ++i)
+      if (g[i] < g[i - 1] && g[i] <= g[i + 1])
+        std::printf(" [%.3f %+.3f %s]", top - sig.g_hat.position(i), g[i],
+                    std::find(sig.minima.begin(), sig.minima.end(), i) != sig.minima.end() ? "K" : g[i] < 0 ? "n" : "-");
+    // Raw g: spread of the contour mean curvature index around its smoothed value (the noise left in g).
+    double rs = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) rs += (sig.g.values[i] - g[i]) * (sig.g.values[i] - g[i]);
+    std::printf("\n   rms(g - g_hat) %.3f; true joints (tip - x):", std::sqrt(rs / std::max<std::size_t>(g.size(), 1)));
+    for (const auto& j : tr.joints) {
+      int pv = -1;
+      double pd = 1e300;
+      for (int v : arc.vertices)
+        if ((a.graph.contour_barycenter[v] - j.position).norm() < pd) pd = (a.graph.contour_barycenter[v] - j.position).norm(), pv = v;
+      if (pv < 0 || pd > 0.05 * a.diag) continue;
+      std::printf(" %s %.3f", j.name.c_str(), top - fprop[VertexHandle(pv)]);
+    }
+    std::printf("\n");
   }
 }
 
@@ -259,6 +331,7 @@ int main(int argc, char** argv) {
   bool diagnose = false;
   std::string rules_kind;  // --rules KIND: compare constriction selection rules on that kind and stop
   std::string arcs_kind;  // --arcs KIND: dump every arc's minima of that kind and stop
+  std::string profile;    // --profile KIND:TIP: g_hat along the arc ending at that tip, every pose
   SkeletonParams base;  // the evaluated setting (defaults unless --junction is given)  // print every miss and false joint, skip the parameter sweeps
   std::string json_out;
   for (int i = 1; i < argc; ++i) {
@@ -274,8 +347,15 @@ int main(int argc, char** argv) {
     else if (a == "--rules") rules_kind = next();
     else if (a == "--junction") base.junction_offset = std::stod(next());
     else if (a == "--perimeter") base.perimeter_prominence = std::stod(next());
+    else if (a == "--denoise" || a == "--pos-smooth") g_position_passes = std::stoi(next());
+    else if (a == "--curv-smooth") g_curvature.smoothing_passes = std::stoi(next());
+    else if (a == "--curv-weight") g_curvature.smoothing_weight = std::stod(next());
+    else if (a == "--cutoff") base.cutoff = std::stod(next());
+    else if (a == "--delta") base.delta = std::stod(next());
+    else if (a == "--min-depth") base.min_depth = std::stod(next());
+    else if (a == "--profile") profile = next();
     else {
-      std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json] [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--rules KIND|all]\n");
+      std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json] [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--rules KIND|all] [--denoise N] [--curv-smooth N] [--curv-weight W] [--cutoff F] [--delta D] [--min-depth X] [--profile KIND:TIP]\n");
       return 2;
     }
   }
@@ -296,6 +376,15 @@ int main(int argc, char** argv) {
       compare_rules(kn == "hand" ? shapes::Kind::hand : kn == "humanoid" ? shapes::Kind::humanoid : shapes::Kind::quadruped,
                     first, poses, noise, resolution, base, rules);
     }
+    return 0;
+  }
+  auto kind_of = [](const std::string& k) {
+    return k == "hand" ? shapes::Kind::hand : k == "humanoid" ? shapes::Kind::humanoid : shapes::Kind::quadruped;
+  };
+  if (!profile.empty()) {
+    auto colon = profile.find(':');
+    profile_arc(kind_of(profile.substr(0, colon)), colon == std::string::npos ? "" : profile.substr(colon + 1), first, poses,
+                noise, resolution, base);
     return 0;
   }
   if (!arcs_kind.empty()) {
@@ -349,6 +438,8 @@ int main(int argc, char** argv) {
     }
     std::vector<std::array<double, 4>> var_acc(variants.size(), {0, 0, 0, 0});
     std::vector<std::map<std::string, int>> var_keys(variants.size());
+    std::map<std::string, std::map<std::string, int>> miss_why;  // --diagnose: true joint -> why missed -> poses
+    std::map<std::string, int> false_where;                      // --diagnose: "type near joint" -> count
     double seconds = 0;
     for (int s = first; s < first + poses; ++s) {
       auto t0 = std::chrono::steady_clock::now();
@@ -397,6 +488,11 @@ int main(int argc, char** argv) {
             if ((sk.vertex_point[v] - tj[t].position).norm() < pd) pd = (sk.vertex_point[v] - tj[t].position).norm(), pv = int(v);
           auto fprop = require(a.shape.mesh, attr::morse_f_initial);
           double df = best >= 0 && pv >= 0 ? sk.joints[best].f_initial - fprop[VertexHandle(pv)] : 0;
+          {
+            std::string why = best < 0 ? "none" : joint_type_name(sk.joints[best].type);
+            why += bd <= 0.08 * a.diag ? " at 0.05-0.08" : " beyond 0.08";
+            ++miss_why[tj[t].name][why];
+          }
           std::printf("  miss %-16s nearest %-12s at %.3f diag, df %+.3f; skeleton point at %.3f diag\n", tj[t].name.c_str(),
                       best >= 0 ? joint_type_name(sk.joints[best].type) : "-", bd / a.diag, df, pd / a.diag);
         }
@@ -408,6 +504,7 @@ int main(int argc, char** argv) {
           bool tip = false;
           for (const auto& p : a.shape.truth.tips) tip = tip || (j.position - p).norm() <= radius;
           if (bd <= radius || tip) continue;
+          ++false_where[std::string(joint_type_name(j.type)) + " near " + bn + (bd <= 0.08 * a.diag ? " (0.05-0.08)" : " (beyond 0.08)")];
           std::printf("  false %-12s nearest %-16s at %.3f diag (g_hat %.3f)\n", joint_type_name(j.type), bn.c_str(),
                       bd / a.diag, j.g_hat);
         }
@@ -430,6 +527,16 @@ int main(int argc, char** argv) {
         sp.min_depth = margins[e];
         score(a, sp, v_mar[e]);
       }
+    }
+    if (diagnose) {
+      std::printf("%s misses over %d poses (true joint: nearest skeleton joint's type and distance in diag x poses):\n", kname, poses);
+      for (auto& [name, m] : miss_why) {
+        std::printf("  %-16s", name.c_str());
+        for (auto& [why, n] : m) std::printf(" %s x%d;", why.c_str(), n);
+        std::printf("\n");
+      }
+      std::printf("%s false joints over %d poses (type, nearest true joint, distance):\n", kname, poses);
+      for (auto& [w, n] : false_where) std::printf("  %-48s x%d\n", w.c_str(), n);
     }
     for (std::size_t vi = 0; vi < variants.size() && diagnose; ++vi) {
       int best = 0;

@@ -10,6 +10,7 @@
 #include "reeb/mesh/errors.h"
 #include "reeb/morse/morse.h"
 #include "reeb/reebgraph/reeb_graph.h"
+#include "reeb/skeleton/denoise.h"
 #include "reeb/skeleton/inside.h"
 #include "reeb/skeleton/skeleton.h"
 
@@ -48,6 +49,8 @@ ControlSkeleton extract_skeleton(Mesh& mesh, const PipelineParams& params, Stage
 
   t0 = Clock::now();
   compute_curvature(work);
+  std::vector<double> ci_denoised;  // the contour field when params.curvature_denoise > 0
+  if (params.curvature_denoise > 0) ci_denoised = denoised_curvature_index(work, params.curvature_denoise);
   t.curvature = seconds_since(t0);
 
   t0 = Clock::now();
@@ -60,7 +63,9 @@ ControlSkeleton extract_skeleton(Mesh& mesh, const PipelineParams& params, Stage
   t0 = Clock::now();
   auto ci_prop = require(work, attr::curvature_index);
   std::vector<double> ci(work.n_vertices());
-  for (auto v : work.vertices()) ci[v.idx()] = ci_prop[v];
+  if (!ci_denoised.empty()) ci.swap(ci_denoised);
+  else
+    for (auto v : work.vertices()) ci[v.idx()] = ci_prop[v];
   reebgraph::ReebParams rp;
   rp.fields = {&ci};
   rp.progress = params.progress;

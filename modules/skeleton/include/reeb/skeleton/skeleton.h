@@ -121,6 +121,8 @@ struct PipelineParams {
   SkeletonParams skeleton;      ///< constriction and joint parameters
   double epsilon = 0.05;        ///< feature-vertex radius of the Morse function (SPEC §3, eq. 5.5)
   bool keep_inside = true;      ///< beyond the thesis: move joints and polyline points that fall outside the shape inside (keep_inside, inside.h)
+  int curvature_denoise = 0;    ///< beyond the thesis (0 = thesis, one-ring curvature): Taubin passes on a copy of the positions
+                                ///< before the curvature index that feeds g is computed (denoise.h); the published attributes keep the raw curvature
   ProgressCallback progress;    ///< optional progress report of every stage
 };
 
@@ -137,6 +139,8 @@ struct StageTimes {
 /// for published properties when it was closed; when it had holes, the
 /// analysis runs on a capped copy. With params.keep_inside, joints and
 /// polyline points outside the (capped) surface are moved inside (inside.h).
+/// With params.curvature_denoise > 0 the contour field is the curvature index
+/// of a Taubin-smoothed copy (denoise.h); the published curvature is the raw one.
 /// Fills `times` when given.
 ControlSkeleton extract_skeleton(Mesh& mesh, const PipelineParams& params = {}, StageTimes* times = nullptr);
 
