@@ -243,6 +243,19 @@ int main(int argc, char** argv) {
     kinds.push_back({Kind::humanoid, 5});
     kinds.push_back({Kind::quadruped, 5});
     const char* names[] = {"sphere", "ellipsoid", "torus", "genus", "star", "hand", "humanoid", "quadruped"};
+    // Generates the shape of `sp` as case `family`, pose `p`, unless --only excludes it.
+    auto add_case = [&](const shapes::ShapeParams& sp, std::string family, int p) {
+      if (!only.empty() && family.find(only) == std::string::npos) return;
+      Case c;
+      c.family = std::move(family);
+      c.pose = p;
+      shapes::Shape s = shapes::generate_shape(sp);
+      c.mesh = std::move(s.mesh);
+      c.tips = s.truth.tips;
+      c.face_part = s.truth.face_part;
+      c.part_names = s.truth.part_names;
+      cases.push_back(std::move(c));
+    };
     for (auto [kind, arms] : kinds)
       for (int p = first_pose; p <= last_pose; ++p) {
         shapes::ShapeParams sp;
@@ -251,17 +264,10 @@ int main(int argc, char** argv) {
         sp.random_pose = static_cast<std::uint64_t>(p + 1);
         sp.noise = 0.005;
         sp.seed = static_cast<std::uint64_t>(100 + p);
-        Case c;
-        c.family = std::string("shapes ") + names[static_cast<int>(kind)] +
-                   (kind == Kind::star ? " k=" + std::to_string(arms) : "");
-        c.pose = p;
-        if (!only.empty() && c.family.find(only) == std::string::npos) continue;
-        shapes::Shape s = shapes::generate_shape(sp);
-        c.mesh = std::move(s.mesh);
-        c.tips = s.truth.tips;
-        c.face_part = s.truth.face_part;
-        c.part_names = s.truth.part_names;
-        cases.push_back(std::move(c));
+        add_case(sp,
+                 std::string("shapes ") + names[static_cast<int>(kind)] +
+                     (kind == Kind::star ? " k=" + std::to_string(arms) : ""),
+                 p);
       }
     // The cases of bench_skeleton_eval (issue 6 item 3): same generator calls
     // (random_pose = seed = pose number 1..10, default resolution, noise
@@ -274,16 +280,7 @@ int main(int argc, char** argv) {
         sp.random_pose = static_cast<std::uint64_t>(p + 1);
         sp.noise = 0.005;
         sp.seed = static_cast<std::uint64_t>(p + 1);
-        Case c;
-        c.family = std::string("skel ") + names[static_cast<int>(kind)];
-        c.pose = p;
-        if (!only.empty() && c.family.find(only) == std::string::npos) continue;
-        shapes::Shape s = shapes::generate_shape(sp);
-        c.mesh = std::move(s.mesh);
-        c.tips = s.truth.tips;
-        c.face_part = s.truth.face_part;
-        c.part_names = s.truth.part_names;
-        cases.push_back(std::move(c));
+        add_case(sp, std::string("skel ") + names[static_cast<int>(kind)], p);
       }
   }
 #else
