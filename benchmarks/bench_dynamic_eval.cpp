@@ -1,8 +1,8 @@
 // bench_dynamic_eval: motion segmentation (thesis §8.3) against ground truth (issue 9).
 //
-//   bench_dynamic_eval [--poses N] [--frames F] [--kinds hand,humanoid,quadruped] [--resolution R]
-//                      [--min-relative X] [--merge-ratio M] [--delta D] [--cutoff C] [--band B] [--end-drop E]
-//                      [--barycenter] [--no-fit] [--data DIR] [--skip-generated]
+//   bench_dynamic_eval [--poses N] [--first-pose P] [--frames F] [--kinds hand,humanoid,quadruped] [--resolution R]
+//                      [--min-relative X] [--arc-relative A] [--floor-relative F] [--merge-ratio M] [--merge-span S] [--delta D] [--cutoff C] [--band B] [--end-drop E]
+//                      [--barycenter] [--no-fit] [--rigid-fraction R] [--end-centroid-prior] [--data DIR] [--skip-generated]
 //                      [--skip-cylinder] [--skip-speed] [--repeats K] [--full-load] [--load-threads N]
 //                      [--verbose] [--json out.json]
 //
@@ -15,6 +15,10 @@
 // closer than min(5 % of the bbox diagonal, half the distance from the joint to
 // its nearest other joint). Errors are measured in the first frame, where the
 // nodes live: |node - joint| / bbox diagonal and |dy| / bbox height.
+// Poses P..P+N-1 (--first-pose P, default 1): tune on 1-3, hold out 4-6 with
+// --first-pose 4 --poses 3. "Spurious" elastic nodes have no joint bending
+// more than 5 degrees within that joint's matching radius ("unmatched" =
+// elastic - matched, which counts nodes at joints bending 5-15 degrees too).
 // Item 2 (the rigged cylinder of DIR/anim/cylinder-all): rest + poses-K frames;
 // joints from the .tgf, bends from the per-bone transforms (.Tmat), parts from
 // the largest weight of each vertex (.DMAT), compared with our segments.
@@ -139,6 +143,7 @@ double cpu_now() {
 
 struct Options {
   int poses = 5;
+  int first_pose = 1;
   int frames = 8;
   int resolution = 0;
   int repeats = 5;
@@ -232,11 +237,12 @@ std::vector<double> match_radius(const std::vector<Vec3>& joints, double cap) {
 }
 
 struct Tally {
-  int shapes = 0, targets = 0, matched = 0, elastic = 0, spurious = 0, reachable = 0, matched_reachable = 0;
+  int shapes = 0, targets = 0, matched = 0, elastic = 0, unmatched = 0, spurious = 0, reachable = 0, matched_reachable = 0;
   double sum_err = 0, sum_dy = 0, max_err = 0, max_dy = 0;
   double seconds = 0;
   std::size_t triangles = 0;
   std::map<std::string, std::array<int, 2>> per_joint;  // name -> (matched, targets)
+  std::map<std::string, std::vector<double>> per_joint_err;  // name -> errors / diag of its matches
   void add_match(const Match& m, double diag, double height) {
     ++targets;
     if (m.node < 0) return;
@@ -250,19 +256,19 @@ struct Tally {
 
 // ---------------------------------------------------------------- item 1
 json run_generated(const Options& o) {
-  std::printf("## Item 1: generated animations (%d random poses per kind, %d frames, rest -> pose)\n\n", o.poses,
-              o.frames);
+  std::printf("## Item 1: generated animations (random poses %d..%d per kind, %d frames, rest -> pose)\n\n",
+              o.first_pose, o.first_pose + o.poses - 1, o.frames);
   std::printf("parameters: f_tau %.3g, Delta %.3g, min_relative %.3g, merge_ratio %.3g, epsilon %.3g, position %s%s, "
-              "band %.3g, end_drop %.3g\n\n",
+              "band %.3g, end_drop %.3g, arc_relative %.3g, floor_relative %.3g, merge_span %.3g\n\n",
               o.motion.cutoff, o.motion.delta, o.motion.min_relative, o.motion.merge_ratio, o.motion.epsilon,
-              o.motion.weighted_position ? "weighted" : "barycenter", o.motion.joint_fit ? " + joint fit" : "", o.motion.band, o.motion.end_drop);
+              o.motion.weighted_position ? "weighted" : "barycenter", o.motion.joint_fit ? " + joint fit" : "", o.motion.band, o.motion.end_drop, o.motion.arc_relative, o.motion.floor_relative, o.motion.merge_span);
   json out = json::object();
-  std::printf("| kind | triangles | joints > 15 deg | matched | reachable: matched | mean error / diag | max | mean |dy| / height | max | elastic nodes | unmatched elastic | analysis s |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| kind | triangles | joints > 15 deg | matched | reachable: matched | mean error / diag | max | mean |dy| / height | max | elastic nodes | unmatched elastic | spurious | analysis s |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<std::string> detail;
   for (const auto& kname : o.kinds) {
     Tally tally;
-    for (int pose = 1; pose <= o.poses; ++pose) {
+    for (int pose = o.first_pose; pose < o.first_pose + o.poses; ++pose) {
       shapes::ShapeParams sp;
       sp.kind = shapes::parse_kind(kname);
       sp.random_pose = static_cast<std::uint64_t>(pose);
@@ -319,11 +325,20 @@ json run_generated(const Options& o) {
         tally.add_match(m, box.diagonal(), box.height());
         auto& pj = tally.per_joint[truth0.joints[m.joint].name];
         ++pj[1];
-        if (m.node >= 0) ++pj[0], ++matched_here;
+        if (m.node >= 0) {
+          ++pj[0], ++matched_here;
+          tally.per_joint_err[truth0.joints[m.joint].name].push_back(m.dist / box.diagonal());
+        }
       }
       const int elastic = ms.count(dynamic::NodeType::elastic);
       tally.elastic += elastic;
-      tally.spurious += elastic - matched_here;
+      tally.unmatched += elastic - matched_here;
+      for (const auto& n : ms.nodes) {
+        if (n.type != dynamic::NodeType::elastic) continue;
+        bool near = false;
+        for (int j = 0; j < nj; ++j) near = near || (bend[j] > 5.0 && (n.position - jp[j]).norm() < radius[j]);
+        tally.spurious += !near;
+      }
       ++tally.shapes;
       tally.triangles = anim.original_faces;
       if (o.verbose) {
@@ -345,7 +360,16 @@ json run_generated(const Options& o) {
           if (bend[j] <= 1e-6) continue;
           s << "    " << truth0.joints[j].name << " bend " << bend[j];
           for (const auto& m : matches)
-            if (m.joint == j) s << (m.node >= 0 ? "  matched, err/diag " + std::to_string(m.dist / box.diagonal()) : "  MISSED");
+            if (m.joint == j) {
+              s << (m.node >= 0 ? "  matched, err/diag " + std::to_string(m.dist / box.diagonal()) : "  MISSED");
+              if (m.node >= 0) {
+                const Vec3 d = (ms.nodes[m.node].position - jp[j]) / box.diagonal();
+                char buf[96];
+                std::snprintf(buf, sizeof buf, " (node - joint)/diag %+.4f %+.4f %+.4f%s%s", d[0], d[1], d[2],
+                              ms.nodes[m.node].arc_end ? " [arc end]" : "", ms.nodes[m.node].fitted ? "" : " [not fitted]");
+                s << buf;
+              }
+            }
           s << "\n";
           bool missed = false;
           for (const auto& m : matches) missed = missed || (m.joint == j && m.node < 0);
@@ -359,7 +383,7 @@ json run_generated(const Options& o) {
             if ((jp[j] - n.position).norm() < dn) dn = (jp[j] - n.position).norm(), nearest = j;
           s << "    elastic node " << n.id << " g " << n.measure << " nearest " << truth0.joints[nearest].name
             << " (bend " << bend[nearest] << ") at " << dn / box.diagonal() << " diag"
-            << (n.arc_end ? " [arc end]" : "") << ", its contour barycenter at "
+            << (n.arc_end ? " [arc end]" : "") << (n.fitted ? "" : " [not fitted]") << ", its contour barycenter at "
             << (jp[nearest] - n.contour_barycenter).norm() / box.diagonal() << " diag\n";
         }
         detail.push_back(s.str());
@@ -367,20 +391,22 @@ json run_generated(const Options& o) {
     }
     const double mean_err = tally.matched ? tally.sum_err / tally.matched : NAN;
     const double mean_dy = tally.matched ? tally.sum_dy / tally.matched : NAN;
-    std::printf("| %s | %zu | %d | %d (%.1f %%) | %d / %d | %.2f %% | %.2f %% | %.2f %% | %.2f %% | %d | %d | %.3f |\n", kname.c_str(),
+    std::printf("| %s | %zu | %d | %d (%.1f %%) | %d / %d | %.2f %% | %.2f %% | %.2f %% | %.2f %% | %d | %d | %d | %.3f |\n", kname.c_str(),
                 tally.triangles, tally.targets, tally.matched, 100.0 * tally.matched / std::max(1, tally.targets),
-                tally.matched_reachable, tally.reachable, 100 * mean_err, 100 * tally.max_err, 100 * mean_dy, 100 * tally.max_dy, tally.elastic, tally.spurious,
+                tally.matched_reachable, tally.reachable, 100 * mean_err, 100 * tally.max_err, 100 * mean_dy, 100 * tally.max_dy, tally.elastic, tally.unmatched, tally.spurious,
                 tally.seconds / std::max(1, tally.shapes));
-    json pj = json::object();
+    json pj = json::object(), pe = json::object();
     for (const auto& [name, c] : tally.per_joint) pj[name] = {c[0], c[1]};
+    for (const auto& [name, e] : tally.per_joint_err) pe[name] = e;
     out[kname] = {{"shapes", tally.shapes},          {"triangles", tally.triangles},
                   {"targets", tally.targets},        {"matched", tally.matched},
                   {"reachable", tally.reachable},    {"matched_reachable", tally.matched_reachable},
                   {"mean_error_diag", mean_err},     {"max_error_diag", tally.max_err},
                   {"mean_dy_height", mean_dy},       {"max_dy_height", tally.max_dy},
-                  {"elastic_nodes", tally.elastic},  {"unmatched_elastic", tally.spurious},
+                  {"elastic_nodes", tally.elastic},  {"unmatched_elastic", tally.unmatched},
+                  {"spurious_elastic", tally.spurious},
                   {"analysis_seconds_mean", tally.seconds / std::max(1, tally.shapes)},
-                  {"per_joint", pj}};
+                  {"per_joint", pj}, {"per_joint_errors", pe}};
     std::fflush(stdout);
   }
   std::printf("\nper joint (matched / targets):\n");
@@ -388,6 +414,18 @@ json run_generated(const Options& o) {
     std::printf("- %s:", kname.c_str());
     for (const auto& [name, c] : out[kname]["per_joint"].items())
       std::printf(" %s %d/%d", name.c_str(), c[0].get<int>(), c[1].get<int>());
+    std::printf("\n");
+  }
+  std::printf("\nper joint errors of the matches (%% of the diagonal; mean [min..max]):\n");
+  for (const auto& kname : o.kinds) {
+    std::printf("- %s:", kname.c_str());
+    for (const auto& [name, e] : out[kname]["per_joint_errors"].items()) {
+      const std::vector<double> v = e.get<std::vector<double>>();
+      if (v.empty()) continue;
+      const auto mm = std::minmax_element(v.begin(), v.end());
+      std::printf(" %s %.2f [%.2f..%.2f]", name.c_str(), 100 * std::accumulate(v.begin(), v.end(), 0.0) / v.size(),
+                  100 * *mm.first, 100 * *mm.second);
+    }
     std::printf("\n");
   }
   for (const auto& d : detail) std::printf("%s", d.c_str());
@@ -689,6 +727,7 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     if (a == "--poses") o.poses = std::stoi(next());
+    else if (a == "--first-pose") o.first_pose = std::stoi(next());
     else if (a == "--frames") o.frames = std::stoi(next());
     else if (a == "--resolution") o.resolution = std::stoi(next());
     else if (a == "--repeats") o.repeats = std::max(1, std::stoi(next()));
@@ -697,6 +736,9 @@ int main(int argc, char** argv) {
     else if (a == "--json") o.json_out = next();
     else if (a == "--min-relative") o.motion.min_relative = std::stod(next());
     else if (a == "--merge-ratio") o.motion.merge_ratio = std::stod(next());
+    else if (a == "--merge-span") o.motion.merge_span = std::stod(next());
+    else if (a == "--arc-relative") o.motion.arc_relative = std::stod(next());
+    else if (a == "--floor-relative") o.motion.floor_relative = std::stod(next());
     else if (a == "--delta") o.motion.delta = std::stod(next());
     else if (a == "--cutoff") o.motion.cutoff = std::stod(next());
     else if (a == "--epsilon") o.motion.epsilon = std::stod(next());
@@ -704,6 +746,8 @@ int main(int argc, char** argv) {
     else if (a == "--end-drop") o.motion.end_drop = std::stod(next());
     else if (a == "--barycenter") o.motion.weighted_position = false;
     else if (a == "--no-fit") o.motion.joint_fit = false;
+    else if (a == "--rigid-fraction") o.motion.fit_rigid_fraction = std::stod(next());
+    else if (a == "--end-centroid-prior") o.motion.end_barycenter_prior = false;
     else if (a == "--skip-generated") o.generated = false;
     else if (a == "--skip-cylinder") o.cylinder = false;
     else if (a == "--skip-speed") o.speed = false;

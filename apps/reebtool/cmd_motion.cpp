@@ -42,7 +42,8 @@ json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, con
   j["faces"] = anim.original_faces;
   j["capped_loops"] = anim.cap.loops_capped;
   j["parameters"] = {{"cutoff", o.motion.cutoff}, {"delta", o.motion.delta}, {"min_relative", o.motion.min_relative},
-                     {"merge_ratio", o.motion.merge_ratio},
+                     {"arc_relative", o.motion.arc_relative}, {"floor_relative", o.motion.floor_relative},
+                     {"merge_ratio", o.motion.merge_ratio}, {"merge_span", o.motion.merge_span},
                      {"position", o.motion.joint_fit ? "joint_fit" : o.motion.weighted_position ? "weighted" : "barycenter"},
                      {"band", o.motion.band},
                      {"end_drop", o.motion.end_drop},
@@ -58,7 +59,7 @@ json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, con
               {"f_initial", n.f_initial}, {"component", n.component}};
     if (n.type == dy::NodeType::critical) x["critical"] = n.critical;
     else
-      x["measure"] = n.measure, x["arc"] = n.arc, x["arc_end"] = n.arc_end,
+      x["measure"] = n.measure, x["arc"] = n.arc, x["arc_end"] = n.arc_end, x["fitted"] = n.fitted,
       x["contour_barycenter"] = reebtool::to_json(n.contour_barycenter);
     nodes.push_back(x);
   }
@@ -175,6 +176,14 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
   sub.add_option("--merge-ratio", o->motion.merge_ratio,
                  "Merge consecutive maxima of one arc into one elastic contour when the measure between them stays "
                  "above this fraction of the smaller (0 = every maximum)")->capture_default_str();
+  sub.add_option("--merge-span", o->motion.merge_span,
+                 "Largest f_I span of one merged band of maxima (0 = unbounded)")->capture_default_str();
+  sub.add_option("--arc-relative", o->motion.arc_relative,
+                 "Per-arc threshold: an arc's maxima also count above this fraction of the arc's own largest "
+                 "measure, down to --floor-relative of the mesh's largest (0 = global threshold only)")
+      ->capture_default_str();
+  sub.add_option("--floor-relative", o->motion.floor_relative,
+                 "Lowest per-arc threshold, fraction of the mesh's largest measure")->capture_default_str();
   sub.add_option("--band", o->motion.band, "f_I half-width of the band whose L_d centroid places an elastic node")
       ->capture_default_str();
   sub.add_option("--end-drop", o->motion.end_drop,

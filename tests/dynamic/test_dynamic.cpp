@@ -376,6 +376,96 @@ TEST_CASE("tube bent at one joint: the joint fit lands on the joint, the contour
   CHECK(fit < plain);
 }
 
+namespace {
+
+/// Two tubes in one mesh (two components): a thick one (radius 0.3) bent by `big` degrees at x = 1,
+/// and a thin one (radius 0.08, offset by 3 in y) bent by `small` degrees at x = 1.
+Animation two_tubes(double big, double small) {
+  const Mesh a = tube(121, 20, 4.0, 0.3), b = tube(121, 12, 4.0, 0.08);
+  const auto fa = bend_frames(a, 1.0, 0.12, big, 8), fb = bend_frames(b, 1.0, 0.12, small, 8);
+  std::vector<Mesh> frames;
+  for (std::size_t t = 0; t < fa.size(); ++t) {
+    Mesh m = fa[t];
+    std::vector<VertexHandle> vh;
+    for (auto v : fb[t].vertices()) vh.push_back(m.add_vertex(fb[t].point(v) + Vec3(0, 3, 0)));
+    for (auto f : fb[t].faces()) {
+      std::vector<VertexHandle> c;
+      for (auto v : fb[t].fv_range(f)) c.push_back(vh[v.idx()]);
+      m.add_face(c);
+    }
+    frames.push_back(std::move(m));
+  }
+  return animation_from_meshes(frames);
+}
+
+double nearest_elastic(const MotionSegmentation& m, const Vec3& p) {
+  double best = 1e9;
+  for (const auto& n : m.nodes)
+    if (n.type == NodeType::elastic) best = std::min(best, (n.position - p).norm());
+  return best;
+}
+
+}  // namespace
+
+TEST_CASE("arc_relative: a thin, slightly bent tube is judged on its own arc's scale", "[dynamic]") {
+  const Vec3 thick_joint(1, 0, 0), thin_joint(1, 3, 0);
+  MotionParams global;  // arc_relative = 0: min_relative of the whole mesh's largest measure
+  global.arc_relative = 0;
+  Animation a1 = two_tubes(80, 20);
+  const MotionSegmentation m1 = analyze_motion(a1, global);
+  CHECK(nearest_elastic(m1, thick_joint) < 0.15);
+  const double thin_global = nearest_elastic(m1, thin_joint);
+  MotionParams local = global;
+  local.arc_relative = 0.1;
+  local.floor_relative = 0.001;
+  Animation a2 = two_tubes(80, 20);
+  const MotionSegmentation m2 = analyze_motion(a2, local);
+  const double thin_local = nearest_elastic(m2, thin_joint);
+  INFO("thin tube's joint: nearest elastic node " << thin_global << " (global threshold), " << thin_local
+                                                  << " (arc_relative)");
+  CHECK(thin_global > 0.5);  // below 1 % of the thick tube's measure: missed with the global threshold
+  CHECK(thin_local < 0.15);
+  CHECK(nearest_elastic(m2, thick_joint) < 0.15);
+  // A rigid thin tube gets no node from the per-arc scale: the floor holds.
+  Animation a3 = two_tubes(80, 0);
+  CHECK(nearest_elastic(analyze_motion(a3, local), thin_joint) > 0.5);
+}
+
+TEST_CASE("two joints of one arc with wide blend zones: one node each", "[dynamic]") {
+  // Joints at x = J0 and x = J1 of one tube, each bent by 40 degrees, overlapping blend zones (defaults;
+  // this tube's dip between the joints stays deep, so merge_span is not what separates them here).
+  const double J0 = 0.0, J1 = 0.75, W = 0.4;
+  const Mesh rest = tube(121, 20, 4.0, 0.3);
+  const auto f1 = bend_frames(rest, J0, W, 40.0, 8);
+  std::vector<Mesh> frames;
+  for (int t = 0; t < 8; ++t) {
+    Mesh m = f1[t];
+    const double ang = 40.0 * kPi / 180 * t / 7;
+    const Vec3 c = rotate_z(Vec3(J1, 0, 0), Vec3(J0, 0, 0), ang);  // the second joint, carried by the first
+    for (auto v : m.vertices()) {
+      const double s = std::clamp((rest.point(v)[0] - (J1 - W)) / (2 * W), 0.0, 1.0);
+      const Vec3 p = m.point(v);
+      m.set_point(v, p * (1 - s) + rotate_z(p, c, ang) * s);
+    }
+    frames.push_back(std::move(m));
+  }
+  auto count_near = [&] {
+    Animation anim = animation_from_meshes(frames);
+    const MotionSegmentation m = analyze_motion(anim);
+    int near0 = 0, near1 = 0;
+    for (const auto& n : m.nodes) {
+      if (n.type != NodeType::elastic) continue;
+      near0 += (n.position - Vec3(J0, 0, 0)).norm() < 0.15;
+      near1 += (n.position - Vec3(J1, 0, 0)).norm() < 0.15;
+    }
+    return std::make_pair(near0, near1);
+  };
+  const auto [a, b] = count_near();
+  INFO("nodes near the joints: " << a << ", " << b);
+  CHECK(a == 1);
+  CHECK(b == 1);
+}
+
 #ifdef TEST_HAS_SHAPES
 TEST_CASE("generated humanoid raising one shoulder: a saddle-end elastic node near the shoulder", "[dynamic]") {
   // The shoulder sits where the arm's arc ends at a saddle: no interior maximum of the measure.

@@ -93,8 +93,11 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     fail("an animation needs at least 2 frames (" + std::to_string(anim.frames.size()) + " given)");
   if (mesh.n_faces() == 0) fail("the mesh has no faces");
   if (!(params.cutoff >= 0) || !(params.delta >= 0) || !(params.min_relative >= 0) || !(params.min_relative <= 1) ||
-      !(params.samples_per_unit > 0) || params.min_arc_vertices < 0)
-    fail("cutoff and delta must be >= 0, min_relative in [0, 1], samples_per_unit > 0, min_arc_vertices >= 0");
+      !(params.samples_per_unit > 0) || params.min_arc_vertices < 0 || !(params.arc_relative >= 0) ||
+      !(params.arc_relative <= 1) || !(params.floor_relative >= 0) || !(params.floor_relative <= 1) ||
+      !(params.merge_span >= 0) || !(params.fit_rigid_fraction > 0) || !(params.fit_rigid_fraction <= 1))
+    fail("cutoff, delta and merge_span must be >= 0, min_relative, arc_relative and floor_relative in [0, 1], "
+         "samples_per_unit > 0, min_arc_vertices >= 0, fit_rigid_fraction in (0, 1]");
 
   MotionSegmentation res;
   // --- 1. L_d (eq. 8.2).
@@ -176,6 +179,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
   std::vector<double> pos, val;
   std::vector<std::vector<double>> mono(n_arcs);  // running max of f_I along each arc (monotone positions)
   double gmax = 0;
+  std::vector<double> arc_max(n_arcs, 0.0);  // largest g_hat of each arc
   for (int ai = 0; ai < n_arcs; ++ai) {
     const auto& a = arcs[ai];
     report_progress(params.progress, "elastic contours", 0.5 * ai / std::max(1, n_arcs));
@@ -197,16 +201,24 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     }
     sig.g = skeleton::resample_arc(pos, val, params.samples_per_unit);
     sig.g_hat = filter.apply(sig.g, params.cutoff);
-    if (static_cast<int>(m) >= params.min_arc_vertices)
-      for (double x : sig.g_hat.values)
-        if (std::isfinite(x)) gmax = std::max(gmax, x);
+    for (double x : sig.g_hat.values)
+      if (std::isfinite(x)) arc_max[ai] = std::max(arc_max[ai], x);
+    if (static_cast<int>(m) >= params.min_arc_vertices) gmax = std::max(gmax, arc_max[ai]);
   }
   // Floor against round-off: a rigid sequence has |d_t - d_t+1| ~ 1e-16 of an edge.
   double mean_edge = 0;
   for (auto e : mesh.edges()) mean_edge += mesh.calc_edge_length(e);
   mean_edge /= std::max<std::size_t>(1, mesh.n_edges());
   const double floor = 1e-20 * mean_edge * mean_edge;
-  const double thr = std::max(params.min_relative * gmax, floor);
+  // Threshold of arc ai: min_relative of the mesh's largest g_hat; with arc_relative > 0, an arc whose own
+  // largest g_hat is small (a finger: little absolute deformation) is judged on its own scale, down to
+  // floor_relative of the mesh's largest.
+  auto arc_threshold = [&](int ai) {
+    double t = params.min_relative * gmax;
+    if (params.arc_relative > 0)
+      t = std::max(params.floor_relative * gmax, std::min(t, params.arc_relative * arc_max[ai]));
+    return std::max(t, floor);
+  };
 
   // Flat first-frame data for the weighted node positions: CSR adjacency, positions, vertex areas.
   const std::vector<Vec3>& p0 = anim.frames.front();
@@ -261,7 +273,8 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
   //   the point of the axis nearest the prior).
   // Sides flagged in `own` (bit 0: below, bit 1: above) only take vertices of arc `ai` (so that a
   // side does not run from one limb across the body into its neighbour).
-  auto place_node = [&](int v, double flo, double fhi, double radius, int ai, int own) -> Vec3 {
+  auto place_node = [&](int v, double flo, double fhi, double radius, int ai, int own, bool& fitted) -> Vec3 {
+    fitted = false;
     const Vec3 c0 = graph.contour_barycenter[v];
     const reebgraph::Contour c = reebgraph::extract_contour(mesh, f, VertexHandle(v));
     ++stamp;
@@ -298,8 +311,24 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         queue.push_back(x);
       }
     }
-    const Vec3 prior = params.weighted_position && mass > 0 ? Vec3(acc / mass) : c0;
+    // Prior (and the point chosen along a hinge's axis): the L_d centroid, or for an arc-end node with
+    // end_barycenter_prior the limb contour's barycenter (the L_d centroid of a limb-body band leans to the
+    // flank; a hip swinging about a lateral axis keeps that offset).
+    const bool bary_prior = params.end_barycenter_prior && own != 3;
+    const Vec3 prior = params.weighted_position && mass > 0 && !bary_prior ? Vec3(acc / mass) : c0;
     if (!params.joint_fit || side[0].size() < 4 || side[1].size() < 4) return prior;
+    // The rigid fits take the most rigid part of each side: the fraction fit_rigid_fraction of its
+    // vertices with the lowest L_d (LBS blend zones reach into the sides).
+    if (params.fit_rigid_fraction < 1)
+      for (auto& sd : side) {
+        const std::size_t keep = std::max<std::size_t>(
+            4, static_cast<std::size_t>(std::ceil(params.fit_rigid_fraction * static_cast<double>(sd.size()))));
+        if (keep >= sd.size()) continue;
+        std::nth_element(sd.begin(), sd.begin() + static_cast<std::ptrdiff_t>(keep), sd.end(), [&](int x, int y) {
+          return res.deviation[x] < res.deviation[y] || (res.deviation[x] == res.deviation[y] && x < y);
+        });
+        sd.resize(keep);
+      }
     Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
     Eigen::Vector3d atb = Eigen::Vector3d::Zero();
     Eigen::Matrix3d ra, rb;
@@ -315,6 +344,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     const Eigen::Vector3d pr(prior[0], prior[1], prior[2]);
     const Eigen::Vector3d x = (ata + lambda * Eigen::Matrix3d::Identity()).ldlt().solve(atb + lambda * pr);
     if (!x.allFinite() || (Vec3(x[0], x[1], x[2]) - c0).norm() > radius) return prior;
+    fitted = true;
     return Vec3(x[0], x[1], x[2]);
   };
   auto is_saddle = [&](int node) {
@@ -340,6 +370,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     const std::size_t m = a.vertices.size();
     if (gmax <= floor || static_cast<int>(m) < params.min_arc_vertices || sig.g_hat.values.size() < 3) continue;
     const std::vector<double>& gh = sig.g_hat.values;
+    const double thr = arc_threshold(ai);
     skeleton::UniformSignal inv = sig.g_hat;
     for (double& x : inv.values) x = std::isfinite(x) ? thr - x : 0.0;
     // Consecutive maxima with no deep dip between them bound one elastic band: merged at their midpoint.
@@ -350,7 +381,9 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         const std::size_t g0 = groups.back().second;
         double dip = INFINITY;
         for (std::size_t i = g0; i <= k; ++i) dip = std::min(dip, gh[i]);
-        if (dip >= params.merge_ratio * std::min(gh[g0], gh[k])) {
+        const bool close = params.merge_span <= 0 ||
+                           sig.g_hat.position(k) - sig.g_hat.position(groups.back().first) <= params.merge_span;
+        if (close && dip >= params.merge_ratio * std::min(gh[g0], gh[k])) {
           groups.back().second = k;
           continue;
         }
@@ -394,6 +427,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       Candidate c;
       Vec3 position;
       double r;
+      bool fitted;
     };
     std::vector<Placed> placed;
     for (const Candidate& c : cand) {
@@ -401,7 +435,8 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       const int v = a.vertices[c.idx];
       const double r = graph.contour_perimeter[v] / (2.0 * kPi);
       Vec3 pos = graph.contour_barycenter[v];
-      if (need_band) pos = place_node(v, c.flo, c.fhi, 3.0 * r, ai, !c.end ? 3 : (c.idx == 1 ? 2 : 1));
+      bool fitted = false;
+      if (need_band) pos = place_node(v, c.flo, c.fhi, 3.0 * r, ai, !c.end ? 3 : (c.idx == 1 ? 2 : 1), fitted);
       if (params.joint_fit && !placed.empty() && !c.end && !placed.back().c.end &&
           (placed.back().position - pos).norm() < std::min(r, placed.back().r)) {
         Placed& q = placed.back();
@@ -409,9 +444,10 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         q.c.idx = (q.c.idx + c.idx) / 2;
         if (gh[c.k] > gh[q.c.k]) q.c.k = c.k;
         q.r = graph.contour_perimeter[a.vertices[q.c.idx]] / (2.0 * kPi);
+        q.fitted = q.fitted && fitted;
         continue;
       }
-      placed.push_back({c, pos, r});
+      placed.push_back({c, pos, r, fitted});
     }
     for (const Placed& pl : placed) {
       const Candidate& c = pl.c;
@@ -420,6 +456,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       node.vertex = a.vertices[c.idx];
       node.contour_barycenter = graph.contour_barycenter[node.vertex];
       node.position = pl.position;
+      node.fitted = pl.fitted;
       if (c.end) {
         // One arc-end node per joint: arcs meeting at a saddle whose arc-end nodes fall within the
         // smaller contour radius of each other are one joint (kept: the larger measure).
@@ -429,7 +466,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
           Node& o = res.nodes[en];
           const double ro = graph.contour_perimeter[o.vertex] / (2.0 * kPi);
           if ((o.position - node.position).norm() < std::min(pl.r, ro)) {
-            if (gh[c.k] > o.measure) o.position = node.position, o.measure = gh[c.k];
+            if (gh[c.k] > o.measure) o.position = node.position, o.measure = gh[c.k], o.fitted = node.fitted;
             dup = true;
             break;
           }

@@ -36,11 +36,20 @@ struct MotionParams {
   /// largest filtered measure of the whole mesh (not in the thesis: L_d >= 0 has
   /// no sign to threshold, unlike the curvature index; see docs/dynamic.md).
   double min_relative = 0.01;
+  /// Per-arc scale (not in the thesis): when > 0, an arc's threshold is
+  /// max(floor_relative * G, min(min_relative * G, arc_relative * A)), G the mesh's and A the arc's
+  /// largest filtered measure, so that a small joint (a finger) is judged on its own arc's scale.
+  /// 0 = the global threshold min_relative * G alone.
+  double arc_relative = 0.1;
+  double floor_relative = 0.001;  ///< lowest threshold with arc_relative, fraction of the mesh's largest measure
   /// Two consecutive maxima of one arc whose filtered measure never falls below merge_ratio times the
   /// smaller of the two between them bound one elastic band, whose elastic contour is taken at their
   /// midpoint (in f_I). 0 = every maximum is an elastic contour (thesis literal). Not in the thesis:
   /// linear blend skinning deforms most at both ends of the blend zone (docs/dynamic.md).
   double merge_ratio = 0.1;
+  /// Largest f_I span of one merged band (first to last maximum); 0 = unbounded. Keeps two neighbouring
+  /// joints (a finger's PIP and DIP) apart while the two peaks of one blend zone still merge.
+  double merge_span = 0.15;
   /// Node position: false = barycenter of the elastic contour (thesis); true = centroid of L_d
   /// (times vertex area) over the band of f_I within `band` of the elastic contour(s), grown over the
   /// surface from the contour and kept within 3 contour radii of its barycenter (not in the thesis:
@@ -54,6 +63,11 @@ struct MotionParams {
   /// position above when a side has fewer than 4 vertices or the fit leaves the neighbourhood.
   bool joint_fit = true;
   double band = 0.03;             ///< f_I half-width of that band beyond the elastic contour(s)
+  /// Fraction of each side's vertices, lowest L_d first, that the rigid fits use (1 = all).
+  double fit_rigid_fraction = 1.0;
+  /// Arc-end (limb-body) nodes take their contour's barycenter as the fit's prior, i.e. as the point
+  /// chosen along a hinge axis, instead of the L_d centroid of the band.
+  bool end_barycenter_prior = true;
   /// Maxima of the filtered measure at the saddle end of an arc (where the arc's band is cut by the
   /// topological boundary, so no interior maximum exists) are elastic contours too: the end value must be
   /// at least the threshold, the largest within `delta` of the end, and at least 1 / end_drop times the
@@ -87,6 +101,7 @@ struct Node {
   double f_initial = 0;     ///< f_I at the node (position along the graph)
   double measure = 0;       ///< elastic: filtered length-weighted mean of L_d on the contour; critical: 0
   bool arc_end = false;     ///< elastic: found at the saddle end of its arc (MotionParams::end_drop)
+  bool fitted = false;      ///< elastic: position from the joint fit (false: the fit fell back, or is off)
   Vec3 contour_barycenter{0, 0, 0};  ///< barycenter of the node's contour (= position unless weighted)
   /// critical: "minimum", "maximum", "saddle" (an unfolded degenerate saddle is one node); elastic: "elastic".
   std::string critical;
