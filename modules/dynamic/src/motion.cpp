@@ -315,8 +315,9 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     // end_barycenter_prior the limb contour's barycenter (the L_d centroid of a limb-body band leans to the
     // flank; a hip swinging about a lateral axis keeps that offset).
     const bool bary_prior = params.end_barycenter_prior && own != 3;
-    const Vec3 prior = params.weighted_position && mass > 0 && !bary_prior ? Vec3(acc / mass) : c0;
-    if (!params.joint_fit || side[0].size() < 4 || side[1].size() < 4) return prior;
+    const Vec3 centroid = params.weighted_position && mass > 0 ? Vec3(acc / mass) : c0;  // also the fallback
+    const Vec3 prior = bary_prior ? c0 : centroid;
+    if (!params.joint_fit || side[0].size() < 4 || side[1].size() < 4) return centroid;
     // The rigid fits take the most rigid part of each side: the fraction fit_rigid_fraction of its
     // vertices with the lowest L_d (LBS blend zones reach into the sides).
     if (params.fit_rigid_fraction < 1)
@@ -343,7 +344,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     const double lambda = 1e-3 * std::max(ata.trace(), 1e-300);
     const Eigen::Vector3d pr(prior[0], prior[1], prior[2]);
     const Eigen::Vector3d x = (ata + lambda * Eigen::Matrix3d::Identity()).ldlt().solve(atb + lambda * pr);
-    if (!x.allFinite() || (Vec3(x[0], x[1], x[2]) - c0).norm() > radius) return prior;
+    if (!x.allFinite() || (Vec3(x[0], x[1], x[2]) - c0).norm() > radius) return centroid;
     fitted = true;
     return Vec3(x[0], x[1], x[2]);
   };
