@@ -386,13 +386,7 @@ Animation two_tubes(double big, double small) {
   std::vector<Mesh> frames;
   for (std::size_t t = 0; t < fa.size(); ++t) {
     Mesh m = fa[t];
-    std::vector<VertexHandle> vh;
-    for (auto v : fb[t].vertices()) vh.push_back(m.add_vertex(fb[t].point(v) + Vec3(0, 3, 0)));
-    for (auto f : fb[t].faces()) {
-      std::vector<VertexHandle> c;
-      for (auto v : fb[t].fv_range(f)) c.push_back(vh[v.idx()]);
-      m.add_face(c);
-    }
+    test::append(m, fb[t], Vec3(0, 3, 0));
     frames.push_back(std::move(m));
   }
   return animation_from_meshes(frames);
