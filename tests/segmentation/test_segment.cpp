@@ -314,13 +314,18 @@ TEST_CASE("segment: concavity across the necks is negative, for either orientati
   Mesh m = lopsided();
   SegmentParams thesis;
   thesis.max_boundary_cross = std::numeric_limits<double>::infinity();
+  // Counts the constrictions of a result and how many of them are concave across.
+  auto count_concave = [](const SegmentationResult& res, int& concave, int& constrictions) {
+    concave = constrictions = 0;
+    for (const auto& b : res.boundaries)
+      if (!b.topological) {
+        ++constrictions;
+        concave += b.cross < 0;
+      }
+  };
   const auto r = segment_mesh(m, thesis);
   int concave = 0, constrictions = 0;
-  for (const auto& b : r.boundaries)
-    if (!b.topological) {
-      ++constrictions;
-      concave += b.cross < 0;
-    }
+  count_concave(r, concave, constrictions);
   INFO(concave << " of " << constrictions << " constrictions concave");
   CHECK(2 * concave > constrictions);
   // The same surface with every face reversed (inward normals): the same signs.
@@ -337,11 +342,7 @@ TEST_CASE("segment: concavity across the necks is negative, for either orientati
   // orientation ignored, every neck would come out convex here.)
   const auto rf = segment_mesh(flipped, thesis);
   int concave_flipped = 0, constrictions_flipped = 0;
-  for (const auto& b : rf.boundaries)
-    if (!b.topological) {
-      ++constrictions_flipped;
-      concave_flipped += b.cross < 0;
-    }
+  count_concave(rf, concave_flipped, constrictions_flipped);
   INFO(concave_flipped << " of " << constrictions_flipped << " constrictions concave on the flipped mesh");
   CHECK(constrictions_flipped > 0);
   CHECK(2 * concave_flipped > constrictions_flipped);
