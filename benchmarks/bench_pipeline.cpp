@@ -8,9 +8,11 @@
 // With --generate, humanoids of about the given triangle counts are
 // generated (reeb::shapes), written to DIR as OFF and then measured like any
 // other file, so "load" is a real file load. Prints one Markdown row per mesh
-// and writes every figure as JSON. Times are medians over R runs (R defaults
-// to 5, 3 above 1M triangles, 1 above 3M); peak memory is the process's peak
-// resident set during the stage (VmHWM, reset before each stage).
+// and writes every figure as JSON. Times are medians over R recorded runs (R
+// defaults to 5 after one unrecorded warm-up run up to 1.1M triangles, and to
+// 3 without warm-up above, so that every size of the growth series is a
+// median of at least 3); peak memory is the process's peak resident set
+// during the stage (VmHWM, reset before each stage).
 
 #include <algorithm>
 #include <chrono>
@@ -152,11 +154,18 @@ int main(int argc, char** argv) {
     std::map<std::string, std::vector<double>> morse_steps;
     std::size_t faces = 0;
     try {
-      run_once(path, stats, morse_steps, faces);  // also warms the file cache
-      int r = repeats > 0 ? repeats : (faces > 3000000 ? 1 : faces > 1000000 ? 3 : 5);
-      stats.clear();
-      morse_steps.clear();
-      for (int k = 0; k < r; ++k) run_once(path, stats, morse_steps, faces);
+      // Up to 1.1M triangles a first, unrecorded run warms the file cache
+      // and the allocator. Larger meshes were just written by --generate (or
+      // read by the caller): their 3 recorded runs are the whole cost, and
+      // the median of 3 discards one cold or disturbed run.
+      run_once(path, stats, morse_steps, faces);
+      const bool big = faces > 1100000;
+      const int r = repeats > 0 ? repeats : big ? 3 : 5;
+      if (!big || repeats > 0) {
+        stats.clear();
+        morse_steps.clear();
+      }
+      for (int k = big && repeats <= 0 ? 1 : 0; k < r; ++k) run_once(path, stats, morse_steps, faces);
     } catch (const std::exception& e) {
       std::cerr << "bench_pipeline: " << path << ": " << e.what() << '\n';
       continue;

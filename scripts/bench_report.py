@@ -86,10 +86,11 @@ def ms(r, s):
 lines = ["# Benchmark results", "", f"Machine: {machine}.", f"Generated: {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} by `make bench` (scripts/bench.sh).", ""]
 for f in families:
     lines += [f"## Per stage, generated {f} series (median ms)", "",
-              "| triangles | load | cap | curvature | morse | reeb | skeleton | end to end | Mtri/s | peak MB |",
-              "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+              "| triangles | runs | load | cap | curvature | morse | reeb | skeleton | end to end | Mtri/s | peak MB |",
+              "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in by_family[f]:
-        lines.append(f"| {r['triangles']} | " + " | ".join(ms(r, s) for s in stages) +
+        runs = min(r['stages'][s].get('runs', 1) for s in stages)  # runs behind each median
+        lines.append(f"| {r['triangles']} | {runs} | " + " | ".join(ms(r, s) for s in stages) +
                      f" | {r['triangles'] / r['stages']['end_to_end']['median_s'] / 1e6:.2f} | {r['peak_rss_mb']:.0f} |")
     lines += ["", f"Growth exponent of the {f} series (least-squares slope of log time on log triangles):", "",
               "| " + " | ".join(stages) + " |", "|" + "---:|" * len(stages),
