@@ -1,13 +1,16 @@
 // bench_pipeline: time and peak memory of every stage of the skeleton
 // pipeline (load, cap, curvature, Morse function, Reeb graph with contour
-// summaries, skeleton) and end to end, on meshes given on the command line.
+// summaries, skeleton, keep_inside) and end to end, on meshes given on the
+// command line.
 //
 //   bench_pipeline [--repeats R] [--json OUT.json] MESH...
 //   bench_pipeline --generate humanoid:10000,100000,1000000,4000000 --dir DIR ...
 //
 // With --generate, humanoids of about the given triangle counts are
 // generated (reeb::shapes), written to DIR as OFF and then measured like any
-// other file, so "load" is a real file load. Prints one Markdown row per mesh
+// other file, so "load" is a real file load. Each stage records wall time
+// (median_s, the table) and process CPU time (cpu_median_s, which a loaded
+// machine disturbs less). Prints one Markdown row per mesh
 // and writes every figure as JSON. Times are medians over R recorded runs (R
 // defaults to 5 after one unrecorded warm-up run up to 1.1M triangles, and to
 // 3 without warm-up above, so that every size of the growth series is a
@@ -39,6 +42,7 @@
 #include "reeb/morse/morse.h"
 #include "reeb/reebgraph/reeb_graph.h"
 #include "reeb/shapes/shapes.h"
+#include "reeb/skeleton/inside.h"
 #include "reeb/skeleton/skeleton.h"
 
 #include "bench_support.h"
@@ -51,7 +55,8 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 struct StageStats {
-  std::vector<double> seconds;
+  std::vector<double> seconds;      // wall clock
+  std::vector<double> cpu_seconds;  // process CPU time (user + system, page faults included)
   double peak_mb = 0;
 };
 
@@ -60,9 +65,11 @@ void run_once(const std::string& path, std::map<std::string, StageStats>& stats,
               std::map<std::string, std::vector<double>>& morse_steps, std::size_t& faces) {
   auto stage = [&](const std::string& name, const std::function<void()>& fn) {
     reeb::bench::reset_peak_rss();
+    const double c0 = reeb::bench::process_cpu_seconds();
     auto t0 = Clock::now();
     fn();
     stats[name].seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    stats[name].cpu_seconds.push_back(reeb::bench::process_cpu_seconds() - c0);
     stats[name].peak_mb = std::max(stats[name].peak_mb, reeb::bench::peak_rss_mb());
   };
   reeb::morse::MorseResult morse;
@@ -92,7 +99,11 @@ void run_once(const std::string& path, std::map<std::string, StageStats>& stats,
     rp.fields = {&index};
     graph = reeb::reebgraph::compute_reeb_graph(mesh, morse.f, rp);
   });
-  stage("skeleton", [&] { reeb::skeleton::compute_skeleton(mesh, graph); });
+  reeb::skeleton::ControlSkeleton skeleton;
+  stage("skeleton", [&] { skeleton = reeb::skeleton::compute_skeleton(mesh, graph); });
+  // extract_skeleton (end to end) also moves outside joints and polyline
+  // points inside (PipelineParams::keep_inside, on by default): timed apart.
+  stage("inside", [&] { reeb::skeleton::keep_inside(mesh, skeleton); });
 
   // End to end through the public one-call pipeline, load included.
   stage("end_to_end", [&] {
@@ -147,8 +158,8 @@ int main(int argc, char** argv) {
   }
   meshes.insert(meshes.begin(), generated.begin(), generated.end());
 
-  std::printf("| mesh | triangles | load | cap | curvature | morse | reeb | skeleton | end to end | Mtri/s (e2e) | peak MB |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| mesh | triangles | load | cap | curvature | morse | reeb | skeleton | inside | end to end | Mtri/s (e2e) | peak MB |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& path : meshes) {
     std::map<std::string, StageStats> stats;
     std::map<std::string, std::vector<double>> morse_steps;
@@ -177,7 +188,10 @@ int main(int argc, char** argv) {
     row["triangles"] = faces;
     double peak = 0;
     for (auto& [name, s] : stats) {
-      row["stages"][name] = {{"median_s", reeb::bench::median(s.seconds)}, {"runs", s.seconds.size()}, {"peak_rss_mb", s.peak_mb}};
+      row["stages"][name] = {{"median_s", reeb::bench::median(s.seconds)},
+                             {"cpu_median_s", reeb::bench::median(s.cpu_seconds)},
+                             {"runs", s.seconds.size()},
+                             {"peak_rss_mb", s.peak_mb}};
       peak = std::max(peak, s.peak_mb);
     }
     for (auto& [name, s] : morse_steps) row["morse_steps"][name] = reeb::bench::median(s);
@@ -186,9 +200,9 @@ int main(int argc, char** argv) {
     row["triangles_per_second"] = faces / e2e;
     results.push_back(row);
     auto ms = [&](const char* s) { return 1000.0 * reeb::bench::median(stats[s].seconds); };
-    std::printf("| %s | %zu | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.2f | %.0f |\n",
+    std::printf("| %s | %zu | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.2f | %.0f |\n",
                 fs::path(path).filename().c_str(), faces, ms("load"), ms("cap"), ms("curvature"), ms("morse"),
-                ms("reeb"), ms("skeleton"), ms("end_to_end"), faces / e2e / 1e6, peak);
+                ms("reeb"), ms("skeleton"), ms("inside"), ms("end_to_end"), faces / e2e / 1e6, peak);
     std::fflush(stdout);
   }
   if (!json_out.empty()) {

@@ -15,11 +15,13 @@ gen = json.load(open(os.path.join(args.out, "pipeline_generated.json")))
 real = json.load(open(os.path.join(args.out, "pipeline_real.json")))
 tool = os.path.join(args.build, "apps", "reebtool", "reebtool")
 peer = os.path.join(args.build, "benchmarks", "cgal_peer")
-stages = ["load", "cap", "curvature", "morse", "reeb", "skeleton", "end_to_end"]
+stages = ["load", "cap", "curvature", "morse", "reeb", "skeleton", "inside", "end_to_end"]
 
-def fit(rows, stage):
-    pts = [(math.log(r["triangles"]), math.log(r["stages"][stage]["median_s"]))
-           for r in rows if r["stages"][stage]["median_s"] > 0]
+def fit(rows, stage, key="median_s"):
+    if any(key not in r["stages"].get(stage, {}) for r in rows):
+        return None
+    pts = [(math.log(r["triangles"]), math.log(r["stages"][stage][key]))
+           for r in rows if r["stages"][stage][key] > 0]
     if len(pts) < 2:
         return None
     mx = sum(p[0] for p in pts) / len(pts); my = sum(p[1] for p in pts) / len(pts)
@@ -71,6 +73,7 @@ for mesh in candidates:
 families = sorted({r.get("family", "generated") for r in gen})
 by_family = {f: [r for r in gen if r.get("family", "generated") == f] for f in families}
 exps = {f: {s: fit(rows, s) for s in stages} for f, rows in by_family.items()}
+cpu_exps = {f: {s: fit(rows, s, "cpu_median_s") for s in stages} for f, rows in by_family.items()}
 cpu = ""
 try:
     for line in open("/proc/cpuinfo"):
@@ -81,24 +84,27 @@ except OSError:
 machine = f"{cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}; single-threaded stages"
 
 def ms(r, s):
-    return f"{1000 * r['stages'][s]['median_s']:.1f}"
+    return f"{1000 * r['stages'][s]['median_s']:.1f}" if s in r["stages"] else "n/a"
 
 lines = ["# Benchmark results", "", f"Machine: {machine}.", f"Generated: {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} by `make bench` (scripts/bench.sh).", ""]
 for f in families:
     lines += [f"## Per stage, generated {f} series (median ms)", "",
-              "| triangles | runs | load | cap | curvature | morse | reeb | skeleton | end to end | Mtri/s | peak MB |",
-              "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+              "| triangles | runs | load | cap | curvature | morse | reeb | skeleton | inside | end to end | Mtri/s | peak MB |",
+              "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in by_family[f]:
-        runs = min(r['stages'][s].get('runs', 1) for s in stages)  # runs behind each median
+        runs = min(r['stages'][s].get('runs', 1) for s in stages if s in r['stages'])  # runs behind each median
         lines.append(f"| {r['triangles']} | {runs} | " + " | ".join(ms(r, s) for s in stages) +
                      f" | {r['triangles'] / r['stages']['end_to_end']['median_s'] / 1e6:.2f} | {r['peak_rss_mb']:.0f} |")
     lines += ["", f"Growth exponent of the {f} series (least-squares slope of log time on log triangles):", "",
               "| " + " | ".join(stages) + " |", "|" + "---:|" * len(stages),
-              "| " + " | ".join(f"{exps[f][s]:.2f}" if exps[f][s] is not None else "n/a" for s in stages) + " |", ""]
+              "| " + " | ".join(f"{exps[f][s]:.2f}" if exps[f][s] is not None else "n/a" for s in stages) + " |", "",
+              f"The same fit on the medians of process CPU time (user + system) of the same runs:", "",
+              "| " + " | ".join(stages) + " |", "|" + "---:|" * len(stages),
+              "| " + " | ".join(f"{cpu_exps[f][s]:.2f}" if cpu_exps[f][s] is not None else "n/a" for s in stages) + " |", ""]
 if real:
     lines += ["## Per stage, real meshes (median ms)", "",
-              "| mesh | triangles | load | cap | curvature | morse | reeb | skeleton | end to end | peak MB |",
-              "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+              "| mesh | triangles | load | cap | curvature | morse | reeb | skeleton | inside | end to end | peak MB |",
+              "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in real:
         name = os.path.relpath(r["mesh"], data) if r["mesh"].startswith(data) else r["mesh"]
         lines.append(f"| {name} | {r['triangles']} | " + " | ".join(ms(r, s) for s in stages) + f" | {r['peak_rss_mb']:.0f} |")
@@ -121,6 +127,6 @@ for c in compare:
 lines.append("")
 md = "\n".join(lines)
 open(os.path.join(args.out, "results.md"), "w").write(md)
-json.dump({"machine": machine, "generated": gen, "real": real, "exponents": exps, "peer_skeleton": compare},
+json.dump({"machine": machine, "generated": gen, "real": real, "exponents": exps, "cpu_exponents": cpu_exps, "peer_skeleton": compare},
           open(os.path.join(args.out, "results.json"), "w"), indent=2)
 print(md)
