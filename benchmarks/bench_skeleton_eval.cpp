@@ -2,7 +2,7 @@
 // generated characters (issue 6, items 1-3).
 //
 //   bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json]
-//                       [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--rules KIND|all]
+//                       [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--minima KIND] [--rules KIND|all]
 //                       [--denoise N] [--curv-smooth N] [--curv-weight W] [--cutoff F] [--delta D]
 //                       [--min-depth X] [--profile KIND:TIP]
 //
@@ -144,6 +144,56 @@ void dump_arcs(shapes::Kind kind, int first, int poses, double noise, int resolu
   }
 }
 
+
+// --minima KIND: per pose and arc, every strict local minimum of the Gaussian-filtered g (the signal of the
+// min_depth rule) with its distance to the arc's upper end, its dip depth (depth_window), its prominence, its
+// prominence relative to the arc's own range of g_smooth, whether it was kept, and the nearest true joint
+// (the sixth session's pose-invariance study).
+void dump_minima(shapes::Kind kind, int first, int poses, double noise, int resolution, const SkeletonParams& sp) {
+  for (int s = first; s < first + poses; ++s) {
+    Analysed a = analyse(kind, static_cast<std::uint64_t>(s), noise, resolution);
+    ControlSkeleton sk = compute_skeleton(a.shape.mesh, a.graph, sp);
+    const auto& tj = a.shape.truth.joints;
+    auto nearest = [&](const Vec3& p, bool tips) {
+      double bd = 1e300;
+      std::string bn = "-";
+      for (const auto& t : tj)
+        if ((p - t.position).norm() < bd) bd = (p - t.position).norm(), bn = t.name;
+      if (tips)
+        for (std::size_t t = 0; t < a.shape.truth.tips.size(); ++t)
+          if ((p - a.shape.truth.tips[t]).norm() < bd) bd = (p - a.shape.truth.tips[t]).norm(), bn = a.shape.truth.tip_names[t];
+      return std::make_pair(bn, bd / a.diag);
+    };
+    auto fprop = require(a.shape.mesh, attr::morse_f_initial);
+    std::printf("== seed %d counts %s\n", s, counts_key(sk).c_str());
+    for (const auto& arc : a.graph.arcs) {
+      const auto& sig = sk.signals[arc.id];
+      if (arc.vertices.size() < 8 || sig.g_smooth.values.size() < 3) continue;
+      auto hi = nearest(a.graph.contour_barycenter[a.graph.nodes[arc.to].vertex], true);
+      auto lo = nearest(a.graph.contour_barycenter[a.graph.nodes[arc.from].vertex], true);
+      std::vector<double> mono(arc.vertices.size());
+      double run = -1e300;
+      for (std::size_t i = 0; i < arc.vertices.size(); ++i) mono[i] = run = std::max(run, double(fprop[VertexHandle(arc.vertices[i])]));
+      // With --perimeter: the minima of the filtered perimeter instead (prominence relative to the perimeter).
+      const bool per = !sig.perimeter.values.empty();
+      const auto& gs = per ? sig.perimeter.values : sig.g_smooth.values;
+      const double range = *std::max_element(gs.begin(), gs.end()) - *std::min_element(gs.begin(), gs.end());
+      const double end = sig.g_smooth.start + sig.g_smooth.length();
+      for (std::size_t i = 1; i + 1 < gs.size(); ++i) {
+        if (!(gs[i] < gs[i - 1] && gs[i] <= gs[i + 1])) continue;
+        bool kept = std::find(sig.minima.begin(), sig.minima.end(), i) != sig.minima.end();
+        double x = sig.g_smooth.position(i);
+        auto idx = std::min<std::size_t>(std::lower_bound(mono.begin(), mono.end(), x) - mono.begin(), mono.size() - 1);
+        auto nj = nearest(a.graph.contour_barycenter[arc.vertices[idx]], false);
+        double pr = prominence(gs, i);
+        std::printf("M %d %s>%s len %.3f fromtop %.3f g %+.3f dip %.3f prom %.3f rel %.3f range %.3f %s %s %.3f\n", s,
+                    lo.first.c_str(), hi.first.c_str(), end - sig.g_smooth.start, end - x, gs[i],
+                    dip_depth(per ? sig.perimeter : sig.g_smooth, i, sp.depth_window), pr,
+                    pr / std::max(per ? gs[i] : range, 1e-12), range, kept ? "K" : "-", nj.first.c_str(), nj.second);
+      }
+    }
+  }
+}
 
 // --profile KIND:TIP: g and g_hat along the arc that ends at the tip TIP (e.g. humanoid:hand_l_tip) in every pose,
 // on a common grid of distance from the tip in f_I, with the negative minima and where the true joints of that
@@ -331,6 +381,7 @@ int main(int argc, char** argv) {
   bool diagnose = false;
   std::string rules_kind;  // --rules KIND: compare constriction selection rules on that kind and stop
   std::string arcs_kind;  // --arcs KIND: dump every arc's minima of that kind and stop
+  std::string minima_kind;  // --minima KIND: every minimum of the Gaussian g with depth and prominence, and stop
   std::string profile;    // --profile KIND:TIP: g_hat along the arc ending at that tip, every pose
   SkeletonParams base;  // the evaluated setting (defaults unless --junction is given)  // print every miss and false joint, skip the parameter sweeps
   std::string json_out;
@@ -344,6 +395,7 @@ int main(int argc, char** argv) {
     else if (a == "--json") json_out = next();
     else if (a == "--diagnose") diagnose = true;
     else if (a == "--arcs") arcs_kind = next();
+    else if (a == "--minima") minima_kind = next();
     else if (a == "--rules") rules_kind = next();
     else if (a == "--junction") base.junction_offset = std::stod(next());
     else if (a == "--perimeter") base.perimeter_prominence = std::stod(next());
@@ -385,6 +437,10 @@ int main(int argc, char** argv) {
     auto colon = profile.find(':');
     profile_arc(kind_of(profile.substr(0, colon)), colon == std::string::npos ? "" : profile.substr(colon + 1), first, poses,
                 noise, resolution, base);
+    return 0;
+  }
+  if (!minima_kind.empty()) {
+    dump_minima(kind_of(minima_kind), first, poses, noise, resolution, base);
     return 0;
   }
   if (!arcs_kind.empty()) {
