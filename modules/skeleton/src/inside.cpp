@@ -88,12 +88,8 @@ SurfaceIndex::SurfaceIndex(const Mesh& mesh) : pos_(mesh.points()) {
   lo_ -= pad;
   hi_ += pad;
   const Vec3 ext = hi_ - lo_;
-  // About two cells per triangle of the bounding box (a thin or holed shape
-  // such as a torus fills few of them: its surface cells hold ~N^(1/3)
-  // triangles each). One cell per triangle made keep_inside 1.25 s CPU on
-  // the 1M torus (55k points moved), two 0.82 s, three or four no better;
-  // the result does not depend on the grid (same positions on 47 shared meshes).
-  const double side = std::cbrt(ext[0] * ext[1] * ext[2] / (2.0 * n));
+  // About one cell per triangle.
+  const double side = std::cbrt(ext[0] * ext[1] * ext[2] / n);
   for (int k = 0; k < 3; ++k) {
     const double d = std::ceil(ext[k] / std::max(side, 1e-300));
     dims_[k] = d >= 512 ? 512 : d <= 1 ? 1 : static_cast<int>(d);  // compare before the cast (no overflow)

@@ -21,7 +21,7 @@
 
 namespace reeb::skeleton {
 
-/// Uniform grid over the triangles of a closed mesh (about two cells per
+/// Uniform grid over the triangles of a closed mesh (about one cell per
 /// triangle, each triangle listed in every cell its bounding box touches).
 /// Queries are const but not thread-safe (they share a visit stamp). The index
 /// reads the mesh's point array: it must not outlive `mesh` nor see it edited.
