@@ -33,6 +33,8 @@
 #include <string>
 #include <vector>
 
+#include <sys/resource.h>
+
 #include <nlohmann/json.hpp>
 
 #include "reeb/mesh/attributes.h"
@@ -57,19 +59,27 @@ namespace {
 struct StageStats {
   std::vector<double> seconds;      // wall clock
   std::vector<double> cpu_seconds;  // process CPU time (user + system, page faults included)
+  std::vector<double> faults;       // page faults (minor + major) during the stage
   double peak_mb = 0;
 };
+
+double page_faults() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_minflt + ru.ru_majflt);
+}
 
 /// Runs the staged pipeline once, adding each stage's time to `stats`.
 void run_once(const std::string& path, std::map<std::string, StageStats>& stats,
               std::map<std::string, std::vector<double>>& morse_steps, std::size_t& faces) {
   auto stage = [&](const std::string& name, const std::function<void()>& fn) {
     reeb::bench::reset_peak_rss();
-    const double c0 = reeb::bench::process_cpu_seconds();
+    const double c0 = reeb::bench::process_cpu_seconds(), f0 = page_faults();
     auto t0 = Clock::now();
     fn();
     stats[name].seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
     stats[name].cpu_seconds.push_back(reeb::bench::process_cpu_seconds() - c0);
+    stats[name].faults.push_back(page_faults() - f0);
     stats[name].peak_mb = std::max(stats[name].peak_mb, reeb::bench::peak_rss_mb());
   };
   reeb::morse::MorseResult morse;
@@ -191,6 +201,9 @@ int main(int argc, char** argv) {
       row["stages"][name] = {{"median_s", reeb::bench::median(s.seconds)},
                              {"cpu_median_s", reeb::bench::median(s.cpu_seconds)},
                              {"runs", s.seconds.size()},
+                             {"wall_s", s.seconds},
+                             {"cpu_s", s.cpu_seconds},
+                             {"page_faults", reeb::bench::median(s.faults)},
                              {"peak_rss_mb", s.peak_mb}};
       peak = std::max(peak, s.peak_mb);
     }
