@@ -2,7 +2,7 @@
 //
 //   bench_dynamic_eval [--poses N] [--first-pose P] [--frames F] [--kinds hand,humanoid,quadruped] [--resolution R]
 //                      [--min-relative X] [--arc-relative A] [--floor-relative F] [--merge-ratio M] [--merge-span S] [--delta D] [--cutoff C] [--band B] [--end-drop E]
-//                      [--barycenter] [--no-fit] [--rigid-fraction R] [--end-centroid-prior] [--data DIR] [--skip-generated]
+//                      [--barycenter] [--no-fit] [--rigid-fraction R] [--end-centroid-prior] [--refit N] [--refit-any] [--data DIR] [--skip-generated]
 //                      [--skip-cylinder] [--skip-speed] [--repeats K] [--full-load] [--load-threads N]
 //                      [--verbose] [--json out.json]
 //
@@ -94,12 +94,13 @@ std::vector<std::vector<int>> label_pieces(const Mesh& mesh, const std::vector<i
 /// contour barycenter passes nearest to `joint`, in 32 bins, the joint's level
 /// marked with '|', found maxima with '*'. For --verbose diagnostics of misses.
 std::string profile_near(dynamic::Animation& anim, const dynamic::MotionSegmentation& ms, const Vec3& joint,
-                         double diag) {
+                         double diag, int only_arc = -1, double node_f = NAN) {
   const auto& g = ms.graph;
   int best = -1;
   double bd = 1e300;
   for (std::size_t v = 0; v < anim.original_vertices && v < g.vertex_arc.size(); ++v)
-    if (g.vertex_arc[v] >= 0 && (g.contour_barycenter[v] - joint).norm() < bd)
+    if (g.vertex_arc[v] >= 0 && (only_arc < 0 || g.vertex_arc[v] == only_arc) &&
+        (g.contour_barycenter[v] - joint).norm() < bd)
       bd = (g.contour_barycenter[v] - joint).norm(), best = static_cast<int>(v);
   if (best < 0) return "      (no regular vertex)\n";
   const int arc = g.vertex_arc[best];
@@ -113,19 +114,21 @@ std::string profile_near(dynamic::Animation& anim, const dynamic::MotionSegmenta
   const double fv = f[VertexHandle(best)];
   o << "      arc " << arc << " (" << g.arcs[arc].vertices.size() << " vertices, f_I " << sig.start << ".."
     << sig.start + sig.length() << "), nearest barycenter " << bd / diag << " diag at f_I " << fv
-    << "; g_hat / max (%):";
+    << (std::isfinite(node_f) ? "; node at f_I " + std::to_string(node_f) : std::string()) << "; g_hat / max (%):";
   const std::size_t n = sig.values.size(), bins = 32;
   for (std::size_t b = 0; b < bins && n; ++b) {
     const std::size_t i0 = b * n / bins, i1 = std::max(i0 + 1, (b + 1) * n / bins);
     double mx = 0;
-    bool has_max = false, here = false;
+    bool has_max = false, here = false, node_here = false;
     for (std::size_t i = i0; i < i1 && i < n; ++i) {
       if (std::isfinite(sig.values[i])) mx = std::max(mx, sig.values[i]);
       for (std::size_t k : ms.signals[arc].maxima) has_max = has_max || k == i;
       here = here || std::abs(sig.position(i) - fv) <= 0.5 * sig.step;
+      node_here = node_here || (std::isfinite(node_f) && std::abs(sig.position(i) - node_f) <= 0.5 * sig.step);
     }
-    char buf[32];
-    std::snprintf(buf, sizeof buf, " %s%.2g%s", here ? "|" : "", 100 * mx / std::max(gmax, 1e-300), has_max ? "*" : "");
+    char buf[40];
+    std::snprintf(buf, sizeof buf, " %s%s%.2g%s", here ? "|" : "", node_here ? "^" : "", 100 * mx / std::max(gmax, 1e-300),
+                  has_max ? "*" : "");
     o << buf;
   }
   o << "\n";
@@ -374,6 +377,11 @@ json run_generated(const Options& o) {
           bool missed = false;
           for (const auto& m : matches) missed = missed || (m.joint == j && m.node < 0);
           if (missed) s << profile_near(anim, ms, jp[j], box.diagonal());
+          // Large errors: the node's arc profile, the joint's level ('|', nearest contour barycenter on
+          // that arc) and the node's level ('^').
+          for (const auto& m : matches)
+            if (m.joint == j && m.node >= 0 && m.dist > 0.01 * box.diagonal())
+              s << profile_near(anim, ms, jp[j], box.diagonal(), ms.nodes[m.node].arc, ms.nodes[m.node].f_initial);
         }
         for (const auto& n : ms.nodes) {
           if (n.type != dynamic::NodeType::elastic) continue;
@@ -748,6 +756,8 @@ int main(int argc, char** argv) {
     else if (a == "--no-fit") o.motion.joint_fit = false;
     else if (a == "--rigid-fraction") o.motion.fit_rigid_fraction = std::stod(next());
     else if (a == "--end-centroid-prior") o.motion.end_barycenter_prior = false;
+    else if (a == "--refit") o.motion.refit_iterations = std::stoi(next());
+    else if (a == "--refit-any") o.motion.refit_keep_better = false;
     else if (a == "--skip-generated") o.generated = false;
     else if (a == "--skip-cylinder") o.cylinder = false;
     else if (a == "--skip-speed") o.speed = false;

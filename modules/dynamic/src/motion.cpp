@@ -273,8 +273,12 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
   //   the point of the axis nearest the prior).
   // Sides flagged in `own` (bit 0: below, bit 1: above) only take vertices of arc `ai` (so that a
   // side does not run from one limb across the body into its neighbour).
+  // `misfit` (when fitted): the mean squared distance, over the frames, between the two sides' images
+  // of the point, per unit of the rotation difference (trace of the normal matrix).
+  double misfit = INFINITY;
   auto place_node = [&](int v, double flo, double fhi, double radius, int ai, int own, bool& fitted) -> Vec3 {
     fitted = false;
+    misfit = INFINITY;
     const Vec3 c0 = graph.contour_barycenter[v];
     const reebgraph::Contour c = reebgraph::extract_contour(mesh, f, VertexHandle(v));
     ++stamp;
@@ -332,6 +336,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       }
     Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
     Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+    double btb = 0;
     Eigen::Matrix3d ra, rb;
     Eigen::Vector3d ta, tb;
     for (std::size_t t = 1; t < n_frames; ++t) {
@@ -340,12 +345,15 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       const Eigen::Matrix3d m3 = ra - rb;
       ata += m3.transpose() * m3;
       atb += m3.transpose() * (tb - ta);
+      btb += (tb - ta).squaredNorm();
     }
     const double lambda = 1e-3 * std::max(ata.trace(), 1e-300);
     const Eigen::Vector3d pr(prior[0], prior[1], prior[2]);
     const Eigen::Vector3d x = (ata + lambda * Eigen::Matrix3d::Identity()).ldlt().solve(atb + lambda * pr);
     if (!x.allFinite() || (Vec3(x[0], x[1], x[2]) - c0).norm() > radius) return centroid;
     fitted = true;
+    // |A x - b|^2 summed over the frames = x^T ata x - 2 x^T atb + b^T b.
+    misfit = std::max(0.0, x.dot(ata * x) - 2.0 * x.dot(atb) + btb) / std::max(ata.trace(), 1e-300);
     return Vec3(x[0], x[1], x[2]);
   };
   auto is_saddle = [&](int node) {
@@ -438,6 +446,26 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       Vec3 pos = graph.contour_barycenter[v];
       bool fitted = false;
       if (need_band) pos = place_node(v, c.flo, c.fhi, 3.0 * r, ai, !c.end ? 3 : (c.idx == 1 ? 2 : 1), fitted);
+      // Re-centred fits: the band moved to the fitted point's level (the arc's vertex nearest to it).
+      double level = NAN, best_misfit = misfit;
+      for (int it = 0; it < params.refit_iterations && fitted && !c.end; ++it) {
+        int near = -1;
+        double bd = INFINITY;
+        for (int u : a.vertices) {
+          const double d = (p0[u] - pos).sqrnorm();
+          if (d < bd) bd = d, near = u;
+        }
+        if (near < 0 || fi[near] == level) break;
+        level = fi[near];
+        const double rn = graph.contour_perimeter[near] / (2.0 * kPi);
+        bool refitted = false;
+        const double half = 0.5 * (c.fhi - c.flo);  // the first band's half-width, kept
+        const Vec3 q = place_node(near, level - half, level + half, 3.0 * std::max(r, rn), ai, 3, refitted);
+        if (!refitted) break;
+        if (params.refit_keep_better && !(misfit < best_misfit)) break;
+        best_misfit = misfit;
+        pos = q;
+      }
       if (params.joint_fit && !placed.empty() && !c.end && !placed.back().c.end &&
           (placed.back().position - pos).norm() < std::min(r, placed.back().r)) {
         Placed& q = placed.back();

@@ -68,6 +68,16 @@ struct MotionParams {
   /// Arc-end (limb-body) nodes take their contour's barycenter as the fit's prior, i.e. as the point
   /// chosen along a hinge axis, instead of the L_d centroid of the band.
   bool end_barycenter_prior = true;
+  /// Re-centred fits of interior nodes (not in the thesis; sixth session): the fitted point's level
+  /// (f_I of the arc's vertex nearest to it) becomes the middle of a new band of half-width `band`,
+  /// whose two sides are fitted again, up to this many times (0 = off). Linear blend skinning
+  /// deforms most on both sides of a joint, not at it, so a band at one deformation peak has both
+  /// sides on the same side of the joint (or in two overlapping blend zones); a band centred on the
+  /// joint has one side in each bone's part of the blend.
+  int refit_iterations = 1;
+  /// A re-centred fit replaces the previous one only when the two sides carry its point along better
+  /// (smaller mean squared mismatch per unit of rotation difference).
+  bool refit_keep_better = true;
   /// Maxima of the filtered measure at the saddle end of an arc (where the arc's band is cut by the
   /// topological boundary, so no interior maximum exists) are elastic contours too: the end value must be
   /// at least the threshold, the largest within `delta` of the end, and at least 1 / end_drop times the
