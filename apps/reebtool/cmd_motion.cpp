@@ -47,6 +47,7 @@ json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, con
                      {"position", o.motion.joint_fit ? "joint_fit" : o.motion.weighted_position ? "weighted" : "barycenter"},
                      {"band", o.motion.band},
                      {"end_drop", o.motion.end_drop},
+                     {"refit", o.motion.refit_iterations},
                      {"epsilon", o.motion.epsilon}};
   j["L_d"] = {{"min", m.deviation_min}, {"max", m.deviation_max}};
   j["counts"] = {{"critical", m.count(dy::NodeType::critical)},
@@ -188,6 +189,10 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
       ->capture_default_str();
   sub.add_option("--end-drop", o->motion.end_drop,
                  "Saddle-end maxima of the measure count when it falls to this fraction within delta (0 = off)")
+      ->capture_default_str();
+  sub.add_option("--refit", o->motion.refit_iterations,
+                 "Re-centred joint fits of interior elastic nodes (band moved to the fitted point; 0 = off)")
+      ->check(CLI::Range(0, 10))
       ->capture_default_str();
   sub.add_flag("--barycenter", o->barycenter, "Elastic nodes at their contour's barycenter (thesis) instead of the joint fit");
   sub.add_option("--epsilon", o->motion.epsilon, "Feature-vertex radius of the Morse function (eq. 5.5)")->capture_default_str();

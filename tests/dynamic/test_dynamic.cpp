@@ -524,3 +524,36 @@ TEST_CASE("shared data: horse gallop (capped) and rigged cylinder", "[dynamic][d
   const MotionSegmentation cm = analyze_motion(c);
   CHECK(cm.count(NodeType::elastic) >= 1);
 }
+
+TEST_CASE("overlapping blend zones: the re-centred fit lands nearer the joints than the fit at the peaks",
+          "[dynamic]") {
+  // Joints at x = 0 and 0.75, each bent by 40 degrees, blend zones 0.8 wide (overlapping): between the joints the
+  // vertices mix three motions, and a band at a deformation peak has its two sides there. The
+  // re-centred band straddles the joint found by the first fit.
+  const double J0 = 0.0, J1 = 0.75, W = 0.4;
+  const Mesh rest = tube(121, 20, 4.0, 0.3);
+  const auto f1 = bend_frames(rest, J0, W, 40.0, 8);
+  std::vector<Mesh> frames;
+  for (int t = 0; t < 8; ++t) {
+    Mesh m = f1[t];
+    const double ang = 40.0 * kPi / 180 * t / 7;
+    const Vec3 c = rotate_z(Vec3(J1, 0, 0), Vec3(J0, 0, 0), ang);
+    for (auto v : m.vertices()) {
+      const double s = std::clamp((rest.point(v)[0] - (J1 - W)) / (2 * W), 0.0, 1.0);
+      const Vec3 p = m.point(v);
+      m.set_point(v, p * (1 - s) + rotate_z(p, c, ang) * s);
+    }
+    frames.push_back(std::move(m));
+  }
+  auto error = [&](int refits) {
+    Animation anim = animation_from_meshes(frames);
+    MotionParams p;
+    p.refit_iterations = refits;
+    const MotionSegmentation m = analyze_motion(anim, p);
+    return nearest_elastic(m, Vec3(J0, 0, 0)) + nearest_elastic(m, Vec3(J1, 0, 0));
+  };
+  const double first = error(0), refit = error(1);
+  INFO("summed distance of the nearest elastic nodes to the two joints: " << first << " (fits at the peaks), "
+                                                                           << refit << " (re-centred)");
+  CHECK(refit < first);
+}
