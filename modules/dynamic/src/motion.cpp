@@ -445,7 +445,14 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       const double r = graph.contour_perimeter[v] / (2.0 * kPi);
       Vec3 pos = graph.contour_barycenter[v];
       bool fitted = false;
-      if (need_band) pos = place_node(v, c.flo, c.fhi, 3.0 * r, ai, !c.end ? 3 : (c.idx == 1 ? 2 : 1), fitted);
+      int own = !c.end ? 3 : (c.idx == 1 ? 2 : 1);
+      // An interior node whose side reaches past a saddle end of the arc (a thumb's CMC, inside the
+      // palm): that side may take the vertices beyond the saddle (the palm), within the radius.
+      if (!c.end && params.open_saddle_sides) {
+        if (is_saddle(a.from) && c.flo - 2.0 * params.band < fi[gnodes[a.from].vertex]) own &= ~1;
+        if (is_saddle(a.to) && c.fhi + 2.0 * params.band > fi[gnodes[a.to].vertex]) own &= ~2;
+      }
+      if (need_band) pos = place_node(v, c.flo, c.fhi, 3.0 * r, ai, own, fitted);
       // Re-centred fits: the band moved to the fitted point's level (the arc's vertex nearest to it).
       double level = NAN, best_misfit = misfit;
       for (int it = 0; it < params.refit_iterations && fitted && !c.end; ++it) {
