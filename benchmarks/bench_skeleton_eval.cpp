@@ -4,7 +4,12 @@
 //   bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json]
 //                       [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--rules KIND|all]
 //                       [--denoise N] [--curv-smooth N] [--curv-weight W] [--cutoff F] [--delta D]
-//                       [--min-depth X] [--profile KIND:TIP]
+//                       [--min-depth X] [--profile KIND:TIP] [--branches KIND] [--limb-base X] [--limb-min X]
+//                       [--limb-merge R] [--quick]
+//
+// --branches KIND prints where each saddle's candidate joint positions lie against the true joints (sixth session);
+// --limb-base / --limb-min / --limb-merge set SkeletonParams::limb_base_offset / _min_length / _merge; --quick prints
+// only the main table (no f_tau / Delta / min_depth sweeps: their table cells are then 0).
 //
 // --denoise N is PipelineParams::curvature_denoise (curvature index of a Taubin-smoothed copy); --curv-smooth
 // smooths H and K instead (CurvatureParams::smoothing_passes); --profile prints g_hat along the arc that ends at
@@ -26,6 +31,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <string>
@@ -323,6 +329,117 @@ void compare_rules(shapes::Kind kind, int first, int poses, double noise, int re
   }
 }
 
+
+// --branches KIND: where each saddle's branch joint lies against the true joint it should represent (the sixth
+// session's study of branch placement). Per saddle vertex, candidate positions that follow from the shape and the
+// graph: the joint as placed (after keep_inside), the saddle vertex, the saddle contour's barycenter, the contour
+// barycenter S f_I into each child arc (the thin and the wide child by median perimeter over their first 0.1 of f_I)
+// and S back into the parent arc. The target is the true joint nearest to any candidate (an oracle, for the study
+// only); per target, the mean distance of each candidate (diagonals) and how often it lies within 0.05.
+void study_branches(shapes::Kind kind, int first, int poses, double noise, int resolution, const SkeletonParams& sp) {
+  const std::vector<double> steps = {0.0, 0.01, 0.02, 0.03, 0.05, 0.08};
+  std::vector<std::string> cand_names = {"joint", "saddle vertex", "saddle contour"};
+  for (const char* side : {"thin child", "wide child", "parent"})
+    for (double st : steps) cand_names.push_back(std::string(side) + " " + std::to_string(st).substr(0, 4));
+  for (double st : steps) cand_names.push_back("mid children " + std::to_string(st).substr(0, 4));
+  std::map<std::string, std::vector<std::array<double, 3>>> per_target;  // name -> candidate -> {sum d, hits, n}
+  for (int s = first; s < first + poses; ++s) {
+    Analysed a = analyse(kind, static_cast<std::uint64_t>(s), noise, resolution);
+    ControlSkeleton sk = compute_skeleton(a.shape.mesh, a.graph, sp);
+    keep_inside(a.shape.mesh, sk);
+    Mesh& m = a.shape.mesh;
+    auto fprop = require(m, attr::morse_f_initial);
+    const auto& g = a.graph;
+    std::map<int, std::vector<int>> up, down;  // saddle vertex -> child / parent arcs (non-empty)
+    std::vector<int> saddle_vertices;
+    for (const auto& n : g.nodes)
+      if (n.type == reebgraph::NodeType::split_saddle || n.type == reebgraph::NodeType::merge_saddle)
+        if (std::find(saddle_vertices.begin(), saddle_vertices.end(), n.vertex) == saddle_vertices.end())
+          saddle_vertices.push_back(n.vertex);
+    for (const auto& arc : g.arcs) {
+      if (arc.vertices.empty()) continue;
+      up[g.nodes[arc.from].vertex].push_back(arc.id);
+      down[g.nodes[arc.to].vertex].push_back(arc.id);
+    }
+    auto at_step = [&](int arc, double f0, double st, bool upward) {
+      const auto& vs = g.arcs[arc].vertices;
+      if (upward) {
+        for (int v : vs)
+          if (fprop[VertexHandle(v)] - f0 >= st) return g.contour_barycenter[v];
+        return g.contour_barycenter[vs.back()];
+      }
+      for (auto it = vs.rbegin(); it != vs.rend(); ++it)
+        if (f0 - fprop[VertexHandle(*it)] >= st) return g.contour_barycenter[*it];
+      return g.contour_barycenter[vs.front()];
+    };
+    auto girth = [&](int arc, double f0) {
+      std::vector<double> per;
+      for (int v : g.arcs[arc].vertices)
+        if (fprop[VertexHandle(v)] - f0 <= 0.1) per.push_back(g.contour_perimeter[v]);
+      if (per.empty()) return 0.0;
+      std::nth_element(per.begin(), per.begin() + per.size() / 2, per.end());
+      return per[per.size() / 2];
+    };
+    for (int sv : saddle_vertices) {
+      const double f0 = fprop[VertexHandle(sv)];
+      std::vector<Vec3> cand;
+      Vec3 jp = g.contour_barycenter[sv];
+      for (const auto& j : sk.joints)
+        if (j.vertex == sv && j.type != JointType::constriction) jp = j.position;
+      cand.push_back(jp);
+      cand.push_back(m.point(VertexHandle(sv)));
+      cand.push_back(g.contour_barycenter[sv]);
+      std::vector<int> kids = up[sv];
+      std::sort(kids.begin(), kids.end(), [&](int x, int y) { return girth(x, f0) < girth(y, f0); });
+      int thin = kids.empty() ? -1 : kids.front(), wide = kids.empty() ? -1 : kids.back();
+      int par = down[sv].empty() ? -1 : down[sv].front();
+      for (int arc : {thin, wide, par})
+        for (double st : steps)
+          cand.push_back(arc < 0 ? g.contour_barycenter[sv] : at_step(arc, f0, st, arc != par));
+      for (double st : steps)
+        cand.push_back(thin < 0 ? g.contour_barycenter[sv] : 0.5 * (at_step(thin, f0, st, true) + at_step(wide, f0, st, true)));
+      if (std::getenv("BRANCH_VERBOSE")) {
+        auto near = [&](const Vec3& p) {
+          std::string bn;
+          double bd = 1e300;
+          for (const auto& t : a.shape.truth.joints)
+            if ((p - t.position).norm() < bd) bd = (p - t.position).norm(), bn = t.name;
+          return bn + " " + std::to_string(bd / a.diag).substr(0, 5);
+        };
+        std::printf("seed %d saddle v%d fI %.3f kids %zu:", s, sv, f0, kids.size());
+        for (int k : kids)
+          std::printf(" [arc %d n %zu girth %.4f len %.3f start %s | 0.03 %s]", k, g.arcs[k].vertices.size(), girth(k, f0) / a.diag,
+                      fprop[VertexHandle(g.arcs[k].vertices.back())] - f0, near(at_step(k, f0, 0, true)).c_str(),
+                      near(at_step(k, f0, 0.03, true)).c_str());
+        std::printf(" joint %s contour %s vertex %s\n", near(jp).c_str(), near(g.contour_barycenter[sv]).c_str(),
+                    near(m.point(VertexHandle(sv))).c_str());
+      }
+      std::string target;
+      double td = 1e300;
+      for (const auto& p : cand)
+        for (const auto& t : a.shape.truth.joints)
+          if ((p - t.position).norm() < td) td = (p - t.position).norm(), target = t.name;
+      Vec3 tp(0, 0, 0);
+      for (const auto& t : a.shape.truth.joints)
+        if (t.name == target) tp = t.position;
+      auto& acc = per_target[target];
+      acc.resize(cand.size(), {0, 0, 0});
+      for (std::size_t c = 0; c < cand.size(); ++c) {
+        double d = (cand[c] - tp).norm() / a.diag;
+        acc[c][0] += d, acc[c][1] += d <= 0.05, acc[c][2] += 1;
+      }
+    }
+  }
+  std::printf("target (saddles)");
+  for (const auto& [name, acc] : per_target) std::printf(" | %s (%d)", name.c_str(), int(acc[0][2]));
+  std::printf("\n");
+  for (std::size_t c = 0; c < cand_names.size(); ++c) {
+    std::printf("%-18s", cand_names[c].c_str());
+    for (const auto& [name, acc] : per_target) std::printf(" | %.3f %d", acc[c][0] / acc[c][2], int(acc[c][1]));
+    std::printf("\n");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -331,6 +448,8 @@ int main(int argc, char** argv) {
   bool diagnose = false;
   std::string rules_kind;  // --rules KIND: compare constriction selection rules on that kind and stop
   std::string arcs_kind;  // --arcs KIND: dump every arc's minima of that kind and stop
+  bool quick = false;  // --quick: only the main table (no parameter sweeps, no variants)
+  std::string branches_kind;  // --branches KIND: branch placement study of that kind and stop
   std::string profile;    // --profile KIND:TIP: g_hat along the arc ending at that tip, every pose
   SkeletonParams base;  // the evaluated setting (defaults unless --junction is given)  // print every miss and false joint, skip the parameter sweeps
   std::string json_out;
@@ -354,8 +473,13 @@ int main(int argc, char** argv) {
     else if (a == "--delta") base.delta = std::stod(next());
     else if (a == "--min-depth") base.min_depth = std::stod(next());
     else if (a == "--profile") profile = next();
+    else if (a == "--branches") branches_kind = next();
+    else if (a == "--limb-base") base.limb_base_offset = std::stod(next());
+    else if (a == "--limb-min") base.limb_base_min_length = std::stod(next());
+    else if (a == "--quick") quick = true;
+    else if (a == "--limb-merge") base.limb_base_merge = std::stod(next());
     else {
-      std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json] [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--rules KIND|all] [--denoise N] [--curv-smooth N] [--curv-weight W] [--cutoff F] [--delta D] [--min-depth X] [--profile KIND:TIP]\n");
+      std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json] [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--rules KIND|all] [--denoise N] [--curv-smooth N] [--curv-weight W] [--cutoff F] [--delta D] [--min-depth X] [--profile KIND:TIP] [--branches KIND] [--limb-base X] [--limb-min X] [--limb-merge R] [--quick]\n");
       return 2;
     }
   }
@@ -381,6 +505,10 @@ int main(int argc, char** argv) {
   auto kind_of = [](const std::string& k) {
     return k == "hand" ? shapes::Kind::hand : k == "humanoid" ? shapes::Kind::humanoid : shapes::Kind::quadruped;
   };
+  if (!branches_kind.empty()) {
+    study_branches(kind_of(branches_kind), first, poses, noise, resolution, base);
+    return 0;
+  }
   if (!profile.empty()) {
     auto colon = profile.find(':');
     profile_arc(kind_of(profile.substr(0, colon)), colon == std::string::npos ? "" : profile.substr(colon + 1), first, poses,
@@ -463,9 +591,10 @@ int main(int argc, char** argv) {
       InsideCheck ic = inside_check(a.shape.mesh, sk);
       j_in += ic.joints_inside, j_all += ic.joints, p_in += ic.points_inside, p_all += ic.points;
       ++key_count[counts_key(sk)];
+      if (quick && !diagnose) continue;
       if (diagnose) {
         // Candidate settings: recall / precision and the counts of each (summarised after the poses).
-        for (std::size_t vi = 0; vi < variants.size(); ++vi) {
+        for (std::size_t vi = 0; vi < variants.size() && !quick; ++vi) {
           ControlSkeleton k = compute_skeleton(a.shape.mesh, a.graph, variants[vi]);
           keep_inside(a.shape.mesh, k);
           JointMatch m = match_joints(k, joint_positions(a.shape.truth), radius, a.shape.truth.tips);
@@ -538,7 +667,7 @@ int main(int argc, char** argv) {
       std::printf("%s false joints over %d poses (type, nearest true joint, distance):\n", kname, poses);
       for (auto& [w, n] : false_where) std::printf("  %-48s x%d\n", w.c_str(), n);
     }
-    for (std::size_t vi = 0; vi < variants.size() && diagnose; ++vi) {
+    for (std::size_t vi = 0; vi < variants.size() && diagnose && !quick; ++vi) {
       int best = 0;
       std::string bk;
       for (auto& [k, n] : var_keys[vi])

@@ -74,6 +74,47 @@ TEST_CASE("skeleton shapes: humanoid skeleton is a tree with every vertex on a b
   for (int b : sk.vertex_bone) CHECK((b >= 0 && b < static_cast<int>(sk.bones.size())));
 }
 
+TEST_CASE("skeleton shapes: limb_base_offset puts a branch joint at the base of every protrusion", "[skeleton][shapes]") {
+  REEB_REQUIRE_REEBGRAPH();
+  auto s = make(shapes::Kind::humanoid, 1);
+  PipelineParams off, on;
+  off.skeleton.limb_base_offset = -1;
+  on.skeleton.limb_base_offset = 0.01;
+  on.skeleton.limb_base_merge = -1;
+  ControlSkeleton a = extract_skeleton(s.mesh, off);
+  ControlSkeleton b = extract_skeleton(s.mesh, on);
+  int bases = 0;
+  for (const auto& j : b.joints) {
+    if (j.type != JointType::branch || j.arc < 0) continue;
+    ++bases;
+    // Just above its saddle, on an arc that ends at a tip: walking down its arc reaches an extremity.
+    REQUIRE(j.parent >= 0);
+    const Joint& saddle = b.joints[j.parent];
+    CHECK(saddle.type == JointType::branch);
+    CHECK(saddle.arc == -1);
+    CHECK(j.f_initial - saddle.f_initial >= 0.01);
+    CHECK(j.f_initial - saddle.f_initial < 0.03);
+    int k = j.id, steps = 0;
+    while (b.joints[k].type != JointType::extremity && steps++ < 100) {
+      int next = -1;
+      for (int c : b.children(k))
+        if (b.joints[c].arc == j.arc || b.joints[c].type == JointType::extremity) next = c;
+      REQUIRE(next >= 0);
+      k = next;
+    }
+    CHECK(b.joints[k].type == JointType::extremity);
+  }
+  // Two legs, two arms and the head leave saddles; everything else is as without the option.
+  CHECK(bases == b.count(JointType::extremity));
+  CHECK(b.count(JointType::branch) == a.count(JointType::branch) + bases);
+  CHECK(b.count(JointType::extremity) == a.count(JointType::extremity));
+  CHECK(b.count(JointType::root) == 1);
+  CHECK(b.bones.size() + 1 == b.joints.size());
+  for (const auto& bone : b.bones) CHECK(b.joints[bone.to].parent == bone.from);
+  REQUIRE(b.vertex_bone.size() == s.mesh.n_vertices());
+  for (int v : b.vertex_bone) CHECK((v >= 0 && v < static_cast<int>(b.bones.size())));
+}
+
 TEST_CASE("skeleton shapes: rotating one bone moves exactly its subtree (item 5)", "[skeleton][shapes][pose]") {
   REEB_REQUIRE_REEBGRAPH();
   auto s = make(shapes::Kind::humanoid, 2);

@@ -140,6 +140,58 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
     }
   }
 
+  // --- beyond the thesis: protrusion bases. An arc from a saddle to a maximum spanning limb_base_min_length
+  // of f_I gets a branch joint at base_index (its first contour limb_base_offset above the saddle). When every
+  // arc leaving a saddle is such a protrusion, the saddle's own joint moves to the base nearest to it instead.
+  std::vector<std::size_t> base_index(n_arcs, 0);  // 0: no base joint on the arc
+  if (params.limb_base_offset >= 0) {
+    std::vector<int> leaving(sk.joints.size(), 0), protrusions(sk.joints.size(), 0);
+    for (int ai = 0; ai < n_arcs; ++ai) {
+      const auto& a = arcs[ai];
+      const int ja = node_joint[a.from], jb = node_joint[a.to];
+      if (ja == jb) continue;
+      ++leaving[ja];
+      const std::size_t m = a.vertices.size();
+      if (m < 2 || sk.joints[ja].type != JointType::branch || sk.joints[jb].type != JointType::extremity) continue;
+      const double f0 = fi[nodes[a.from].vertex];
+      double top = f0;
+      for (int v : a.vertices) top = std::max(top, fi[v]);
+      if (top - f0 < params.limb_base_min_length) continue;
+      std::size_t idx = 1;
+      while (idx + 1 < m && fi[a.vertices[idx]] - f0 < params.limb_base_offset) ++idx;
+      ++protrusions[ja];
+      base_index[ai] = idx;
+    }
+    if (params.limb_base_merge >= 0) {
+      // Girth of a protrusion: the median perimeter of its contours; per saddle, the thinnest and widest.
+      std::vector<double> girth(n_arcs, 0), thin(sk.joints.size(), INFINITY), wide(sk.joints.size(), 0);
+      std::vector<double> per;
+      for (int ai = 0; ai < n_arcs; ++ai) {
+        if (base_index[ai] == 0) continue;
+        per.clear();
+        for (int v : arcs[ai].vertices) per.push_back(graph.contour_perimeter[v]);
+        std::nth_element(per.begin(), per.begin() + per.size() / 2, per.end());
+        girth[ai] = per[per.size() / 2];
+        const int ja = node_joint[arcs[ai].from];
+        thin[ja] = std::min(thin[ja], girth[ai]), wide[ja] = std::max(wide[ja], girth[ai]);
+      }
+      std::vector<int> nearest(sk.joints.size(), -1);
+      std::vector<double> nearest_d(sk.joints.size(), INFINITY);
+      for (int ai = 0; ai < n_arcs; ++ai) {
+        if (base_index[ai] == 0) continue;
+        const int ja = node_joint[arcs[ai].from];
+        if (protrusions[ja] < 2 || protrusions[ja] != leaving[ja] || thin[ja] < params.limb_base_merge * wide[ja]) continue;
+        double d = (graph.contour_barycenter[arcs[ai].vertices[base_index[ai]]] - sk.joints[ja].position).norm();
+        if (d < nearest_d[ja]) nearest_d[ja] = d, nearest[ja] = ai;
+      }
+      for (std::size_t j = 0; j < nearest.size(); ++j) {
+        if (nearest[j] < 0) continue;
+        sk.joints[j].position = graph.contour_barycenter[arcs[nearest[j]].vertices[base_index[nearest[j]]]];
+        base_index[nearest[j]] = 0;
+      }
+    }
+  }
+
   // --- per-arc signals and constrictions.
   sk.signals.resize(n_arcs);
   LowPassFilter filter;
@@ -167,6 +219,19 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
       mono[i] = run;
     }
     std::vector<std::size_t> cuts;  // arc vertex indices where a constriction joint starts a new segment
+    if (base_index[ai] > 0) {  // the protrusion's base (see above)
+      const std::size_t idx = base_index[ai];
+      cuts.push_back(idx);
+      Joint j;
+      j.id = static_cast<int>(sk.joints.size());
+      j.type = JointType::branch;
+      j.vertex = a.vertices[idx];
+      j.arc = ai;
+      j.component = nodes[a.from].component;
+      j.f_initial = fi[j.vertex];
+      j.position = graph.contour_barycenter[j.vertex];
+      sk.joints.push_back(j);
+    }
     if (m > 0) {
       double lo = *std::min_element(pos.begin(), pos.end()), hi = *std::max_element(pos.begin(), pos.end());
       sig.g = resample_arc(pos, val, params.samples_per_unit);

@@ -37,7 +37,7 @@ struct Joint {
   Vec3 position{0, 0, 0};
   int component = 0;    ///< mesh component (one hierarchy per component)
   int vertex = -1;      ///< the mesh vertex whose contour defines the joint (node vertex or constriction vertex)
-  int arc = -1;         ///< for a constriction: its Reeb arc; -1 for node joints
+  int arc = -1;         ///< for a constriction or a protrusion base (SkeletonParams::limb_base_offset): its Reeb arc; -1 for node joints
   double f_initial = 0; ///< f_I at the joint (position along the graph, SPEC §3)
   double g_hat = 0;     ///< filtered contour measure at a constriction (0 for node joints)
 };
@@ -79,6 +79,12 @@ struct SkeletonParams {
   double junction_offset = -1;  ///< beyond the thesis (<0: off, thesis): a branch joint with exactly one protrusion (all incident
                                 ///< arcs but the widest) moves to that protrusion's first full cross-section this far (f_I) from the saddle
   double junction_ratio = 1.0;  ///< ... only when the protrusion's median perimeter is at most this fraction of the widest arc's
+  double limb_base_offset = -1; ///< beyond the thesis (<0: off, thesis): an arc from a saddle to a maximum (a protrusion) gets a
+                                ///< branch joint at its base, the barycenter of its first contour this far (f_I) above the saddle
+  double limb_base_min_length = 0.1; ///< ... only when the protrusion's arc spans at least this much f_I
+  double limb_base_merge = -1;  ///< ... and when every arc leaving a saddle is such a protrusion and the thinnest one's median contour
+                                ///< perimeter is at least this fraction of the widest one's (limbs of one pair), the saddle's joint
+                                ///< moves to the base nearest to it instead of keeping its contour barycenter (< 0: never)
   double perimeter_prominence = 0; ///< beyond the thesis (<= 0: off, the thesis' g minima): constrictions are instead the local
                                 ///< minima of the Gaussian-filtered contour perimeter (f_tau) whose prominence reaches this
                                 ///< fraction of their perimeter (Hetroy's locally shortest contour); see docs/skeleton.md
@@ -106,7 +112,10 @@ struct ControlSkeleton {
 /// its negative minima at least `delta` apart become constriction joints.
 /// Node joints: the minimum is the root, saddles are branches, maxima are
 /// extremities; the nodes of an unfolded degenerate saddle (same vertex,
-/// zero-length arcs) collapse into one branch joint. Bones join consecutive
+/// zero-length arcs) collapse into one branch joint. With limb_base_offset >= 0
+/// (beyond the thesis, off by default) every long arc from a saddle to a maximum
+/// also gets a branch joint at its first contour that far above the saddle
+/// (docs/skeleton.md, "Sixth session"). Bones join consecutive
 /// joints along each arc; the hierarchy is a breadth-first tree from each
 /// component's root. Every vertex maps to the bone of its arc segment (node
 /// vertices to the bone that reaches them from the root side).
