@@ -7,6 +7,7 @@
 #include <array>
 #include <ctime>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -23,6 +24,23 @@ using namespace reeb;
 namespace {
 
 int g_threads = 2;
+
+// FNV-1a over the bits of f_I, the flood order and the features: two builds
+// that print the same value computed the same Morse function.
+std::uint64_t fingerprint(const morse::MorseResult& r) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* data, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  };
+  mix(r.f_initial.data(), r.f_initial.size() * sizeof(double));
+  mix(r.order.data(), r.order.size() * sizeof(int));
+  for (auto v : r.features) {
+    const int i = v.idx();
+    mix(&i, sizeof i);
+  }
+  return h;
+}
 
 void run(const std::string& name, Mesh& mesh, int repeats, geodesics::Method method) {
   morse::MorseParams p;
@@ -61,6 +79,8 @@ void run(const std::string& name, Mesh& mesh, int repeats, geodesics::Method met
   row("wall", w, bench::median(w[7]));
   std::printf("%-28s calling thread CPU %.1f ms (all threads %.1f ms), wall %.1f ms\n", "", bench::median(t[8]),
               bench::median(t[7]), bench::median(w[7]));
+  std::printf("%-28s result fingerprint %016llx (f_I, order, features: equal fingerprints = bit-identical)\n", "",
+              static_cast<unsigned long long>(fingerprint(r)));
   std::fflush(stdout);
 }
 

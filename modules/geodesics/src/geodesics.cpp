@@ -27,25 +27,52 @@ double thread_cpu_seconds() {
 
 using HeapItem = std::pair<double, int>;
 
-// Quaternary min-heap on (distance, vertex) pairs (lazy deletion: stale
-// entries are skipped when popped). Shallower than a binary heap, so fewer
-// cache misses per operation; the keys are unique pairs, so the pop order, and
-// therefore every result, is the same as with std::push_heap / std::pop_heap.
-inline void heap_push(std::vector<HeapItem>& heap, double d, int v) {
-  const HeapItem x(d, v);
-  std::size_t i = heap.size();
-  heap.push_back(x);
+// Per-vertex search state (GeodesicSolver::slot_): position in the heap, or
+// one of these two.
+constexpr int kUnqueued = -1;  // not in the heap, not frozen
+constexpr int kFrozen = -2;    // distance final
+
+// (distance, vertex) order without branches: the comparisons of the heap's
+// sift-down are data-dependent coin flips, and mispredicted branches were the
+// largest cost of a search.
+inline bool item_less(const HeapItem& a, const HeapItem& b) {
+  return (a.first < b.first) | ((a.first == b.first) & (a.second < b.second));
+}
+
+// Indexed quaternary min-heap on (distance, vertex) pairs: every vertex is in
+// it at most once (slot[v] = its position), a shorter tentative distance moves
+// its entry up (decrease-key) instead of adding a second one. The entries are
+// the same as the valid entries of a lazy-deletion heap and the keys are
+// unique pairs, so the pop order, and therefore every result, is the same as
+// with std::push_heap / std::pop_heap; but there are no stale entries to pop.
+inline void heap_place(std::vector<HeapItem>& heap, int* slot, std::size_t i, const HeapItem& x) {
   while (i > 0) {
     const std::size_t parent = (i - 1) / 4;
-    if (!(x < heap[parent])) break;
+    if (!item_less(x, heap[parent])) break;
     heap[i] = heap[parent];
+    slot[heap[i].second] = static_cast<int>(i);
     i = parent;
   }
   heap[i] = x;
+  slot[x.second] = static_cast<int>(i);
 }
 
-inline HeapItem heap_pop(std::vector<HeapItem>& heap) {
+// Inserts v with distance d, or lowers its entry to d (d must not be above it).
+inline void heap_push(std::vector<HeapItem>& heap, int* slot, double d, int v) {
+  std::size_t i;
+  if (slot[v] >= 0) {
+    i = static_cast<std::size_t>(slot[v]);
+  } else {
+    i = heap.size();
+    heap.emplace_back();
+  }
+  heap_place(heap, slot, i, HeapItem(d, v));
+}
+
+// Removes and returns the smallest entry; its vertex's slot becomes kFrozen.
+inline HeapItem heap_pop(std::vector<HeapItem>& heap, int* slot) {
   const HeapItem top = heap.front();
+  slot[top.second] = kFrozen;
   const HeapItem x = heap.back();
   heap.pop_back();
   const std::size_t n = heap.size();
@@ -54,15 +81,23 @@ inline HeapItem heap_pop(std::vector<HeapItem>& heap) {
   for (;;) {
     const std::size_t first = 4 * i + 1;
     if (first >= n) break;
-    const std::size_t last = std::min(first + 4, n);
-    std::size_t m = first;
-    for (std::size_t j = first + 1; j < last; ++j)
-      if (heap[j] < heap[m]) m = j;
-    if (!(heap[m] < x)) break;
+    std::size_t m;
+    if (first + 4 <= n) {
+      // Tournament of the four children: two independent selections, then one.
+      const std::size_t a = item_less(heap[first + 1], heap[first]) ? first + 1 : first;
+      const std::size_t b = item_less(heap[first + 3], heap[first + 2]) ? first + 3 : first + 2;
+      m = item_less(heap[b], heap[a]) ? b : a;
+    } else {
+      m = first;
+      for (std::size_t j = first + 1; j < n; ++j) m = item_less(heap[j], heap[m]) ? j : m;
+    }
+    if (!item_less(heap[m], x)) break;
     heap[i] = heap[m];
+    slot[heap[i].second] = static_cast<int>(i);
     i = m;
   }
   heap[i] = x;
+  slot[x.second] = static_cast<int>(i);
   return top;
 }
 
@@ -163,14 +198,14 @@ GeodesicSolver::GeodesicSolver(const Mesh& mesh, const GeodesicParams& params)
   adj_ = std::move(adj);
   dist_.assign(nv, kInf);
   source_.assign(nv, -1);
-  frozen_.assign(nv, 0);
+  slot_.assign(nv, kUnqueued);
 }
 
 void GeodesicSolver::reset() {
   for (int v : touched_) {
     dist_[v] = kInf;
     source_[v] = -1;
-    frozen_[v] = 0;
+    slot_[v] = kUnqueued;
   }
   touched_.clear();
   reached_.clear();
@@ -193,7 +228,7 @@ void GeodesicSolver::solve(const std::vector<int>& sources, double radius) {
     dist_[s] = 0;
     source_[s] = static_cast<int>(i);
     touched_.push_back(s);
-    heap_push(heap_, 0.0, s);
+    heap_push(heap_, slot_.data(), 0.0, s);
   }
   if (method_ == Method::dijkstra)
     dijkstra(sources, radius);
@@ -201,7 +236,7 @@ void GeodesicSolver::solve(const std::vector<int>& sources, double radius) {
     fast_marching(sources, radius);
   // Tentative values beyond the radius are not distances: clear them.
   for (int v : touched_)
-    if (!frozen_[v]) {
+    if (slot_[v] != kFrozen) {
       dist_[v] = kInf;
       source_[v] = -1;
     }
@@ -211,21 +246,22 @@ void GeodesicSolver::dijkstra(const std::vector<int>&, double radius) {
   const int* offset_ = adj_->offset.data();
   const int* nbr_ = adj_->nbr.data();
   const double* len_ = adj_->len.data();
+  double* dist = dist_.data();
+  int* source = source_.data();
+  int* slot = slot_.data();
   while (!heap_.empty()) {
-    const auto [d, v] = heap_pop(heap_);
-    if (frozen_[v] || d > dist_[v]) continue;
-    if (d > radius) break;
-    frozen_[v] = 1;
+    if (heap_.front().first > radius) break;
+    const auto [d, v] = heap_pop(heap_, slot);
     reached_.push_back(v);
     for (int k = offset_[v]; k < offset_[v + 1]; ++k) {
       const int n = nbr_[k];
-      if (frozen_[n]) continue;
+      if (slot[n] == kFrozen) continue;
       const double nd = d + len_[k];
-      if (nd < dist_[n]) {
-        if (dist_[n] == kInf) touched_.push_back(n);
-        dist_[n] = nd;
-        source_[n] = source_[v];
-        heap_push(heap_, nd, n);
+      if (nd < dist[n]) {
+        if (dist[n] == kInf) touched_.push_back(n);
+        dist[n] = nd;
+        source[n] = source[v];
+        heap_push(heap_, slot, nd, n);
       }
     }
   }
@@ -238,29 +274,30 @@ void GeodesicSolver::fast_marching(const std::vector<int>&, double radius) {
   const int* left_ = adj_->left.data();
   const int* right_ = adj_->right.data();
   const double* len_ = adj_->len.data();
+  double* dist = dist_.data();
+  int* source = source_.data();
+  int* slot = slot_.data();
   while (!heap_.empty()) {
-    const auto [d, v] = heap_pop(heap_);
-    if (frozen_[v] || d > dist_[v]) continue;
-    if (d > radius) break;
-    frozen_[v] = 1;
+    if (heap_.front().first > radius) break;
+    const auto [d, v] = heap_pop(heap_, slot);
     reached_.push_back(v);
+    const int src = source[v];
     for (int k = offset_[v]; k < offset_[v + 1]; ++k) {
       const int n = nbr_[k];
-      if (frozen_[n]) continue;
+      if (slot[n] == kFrozen) continue;
       double nd = d + len_[k];
-      int src = source_[v];
       for (int w : {left_[k], right_[k]}) {
         // Two fronts of different sources are never combined in one triangle:
         // their virtual sources differ, and mixing them underestimates.
-        if (w < 0 || !frozen_[w] || source_[w] != source_[v]) continue;
-        const double t = triangle_update(pos, n, v, w, d, dist_[w]);
+        if (w < 0 || slot[w] != kFrozen || source[w] != src) continue;
+        const double t = triangle_update(pos, n, v, w, d, dist[w]);
         if (t < nd) nd = t;
       }
-      if (nd < dist_[n]) {
-        if (dist_[n] == kInf) touched_.push_back(n);
-        dist_[n] = nd;
-        source_[n] = src;
-        heap_push(heap_, nd, n);
+      if (nd < dist[n]) {
+        if (dist[n] == kInf) touched_.push_back(n);
+        dist[n] = nd;
+        source[n] = src;
+        heap_push(heap_, slot, nd, n);
       }
     }
   }

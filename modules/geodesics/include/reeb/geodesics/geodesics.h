@@ -101,9 +101,9 @@ class GeodesicSolver {
   std::shared_ptr<const Adjacency> adj_;
   std::vector<double> dist_;
   std::vector<int> source_;
-  std::vector<char> frozen_;
+  std::vector<int> slot_;  // per vertex: position in heap_, or unqueued / frozen (see geodesics.cpp)
   std::vector<int> touched_, reached_;
-  std::vector<std::pair<double, int>> heap_;
+  std::vector<std::pair<double, int>> heap_;  // indexed quaternary min-heap of (distance, vertex)
 };
 
 /// One-call form: distances from `sources` on `mesh`. O(V log V) (O(k log k)
