@@ -9,6 +9,7 @@
 #include <string>
 #include <thread>
 
+#include "reeb/geodesics/heap.h"
 #include "reeb/mesh/errors.h"
 
 namespace reeb::geodesics {
@@ -32,12 +33,8 @@ using HeapItem = std::pair<double, int>;
 constexpr int kUnqueued = -1;  // not in the heap, not frozen
 constexpr int kFrozen = -2;    // distance final
 
-// (distance, vertex) order without branches: the comparisons of the heap's
-// sift-down are data-dependent coin flips, and mispredicted branches were the
-// largest cost of a search.
-inline bool item_less(const HeapItem& a, const HeapItem& b) {
-  return (a.first < b.first) | ((a.first == b.first) & (a.second < b.second));
-}
+// (distance, vertex) order without branches (see heap.h).
+inline bool item_less(const HeapItem& a, const HeapItem& b) { return heap_item_less(a, b); }
 
 // Indexed quaternary min-heap on (distance, vertex) pairs: every vertex is in
 // it at most once (slot[v] = its position), a shorter tentative distance moves

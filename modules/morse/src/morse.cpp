@@ -11,6 +11,7 @@
 #include <string>
 #include <thread>
 
+#include "reeb/geodesics/heap.h"
 #include "reeb/mesh/attributes.h"
 #include "reeb/mesh/errors.h"
 
@@ -145,18 +146,14 @@ bool has_spurious_minima(const geodesics::GeodesicSolver& adj, const std::vector
 // any pit keep their value. Returns the number of raised vertices. O(V log V).
 int fill_spurious_minima(const geodesics::GeodesicSolver& adj, const std::vector<int>& sources,
                          std::vector<char>& visited, std::vector<double>& d, double step) {
-  using Item = std::pair<double, int>;
-  std::vector<Item> heap;
+  geodesics::QuaternaryHeap<double> heap;
   for (int s : sources) {
     visited[s] = 1;
-    heap.emplace_back(d[s], s);
+    heap.push(d[s], s);
   }
-  std::make_heap(heap.begin(), heap.end(), std::greater<Item>());
   int raised = 0;
   while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), std::greater<Item>());
-    const int u = heap.back().second;
-    heap.pop_back();
+    const int u = heap.pop().second;
     for (int k = adj.begin(u); k < adj.end(u); ++k) {
       const int n = adj.neighbor(k);
       if (visited[n]) continue;
@@ -165,8 +162,7 @@ int fill_spurious_minima(const geodesics::GeodesicSolver& adj, const std::vector
         d[n] = d[u] + step;
         ++raised;
       }
-      heap.emplace_back(d[n], n);
-      std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
+      heap.push(d[n], n);
     }
   }
   return raised;
@@ -174,29 +170,24 @@ int fill_spurious_minima(const geodesics::GeodesicSolver& adj, const std::vector
 
 void reflood(const geodesics::GeodesicSolver& adj, const std::vector<int>& seeds, bool upward, int connected,
              std::vector<int>& order) {
-  using Item = std::pair<int, int>;  // (key, vertex): key = rank (upward) or -rank (downward)
   const int n = adj.num_vertices();
-  std::vector<Item> heap;
+  geodesics::QuaternaryHeap<int> heap;  // (key, vertex): key = rank (upward) or -rank (downward)
   std::vector<char> queued(n, 0);
   for (int s : seeds)
     if (!queued[s]) {
       queued[s] = 1;
-      heap.emplace_back(upward ? order[s] : -order[s], s);
+      heap.push(upward ? order[s] : -order[s], s);
     }
-  std::make_heap(heap.begin(), heap.end(), std::greater<Item>());
   std::vector<int> next(order);
   int rank = upward ? 0 : connected - 1;
   while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), std::greater<Item>());
-    const int v = heap.back().second;
-    heap.pop_back();
+    const int v = heap.pop().second;
     next[v] = upward ? rank++ : rank--;
     for (int k = adj.begin(v); k < adj.end(v); ++k) {
       const int u = adj.neighbor(k);
       if (queued[u]) continue;
       queued[u] = 1;
-      heap.emplace_back(upward ? order[u] : -order[u], u);
-      std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
+      heap.push(upward ? order[u] : -order[u], u);
     }
   }
   order.swap(next);
@@ -444,30 +435,25 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
   res.order.assign(nv, -1);
   res.f.assign(nv, 0.0);
   {
-    using Item = std::pair<double, int>;
-    std::vector<Item> heap;
+    geodesics::QuaternaryHeap<double> heap;
     std::vector<char> queued(nv, 0);
     for (auto& cm : res.components) {
       int m = cm.diameter.vertices.front();
       for (int v : cm.diameter.vertices)
         if (below(res.f_initial, v, m)) m = v;
       cm.minimum = m;
-      heap.emplace_back(res.f_initial[m], m);
+      heap.push(res.f_initial[m], m);
       queued[m] = 1;
     }
-    std::make_heap(heap.begin(), heap.end(), std::greater<Item>());
     int rank = 0;
     while (!heap.empty()) {
-      std::pop_heap(heap.begin(), heap.end(), std::greater<Item>());
-      const int v = heap.back().second;
-      heap.pop_back();
+      const int v = heap.pop().second;
       res.order[v] = rank++;
       for (int k = solver.begin(v); k < solver.end(v); ++k) {
         const int n = solver.neighbor(k);
         if (queued[n]) continue;
         queued[n] = 1;
-        heap.emplace_back(res.f_initial[n], n);
-        std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
+        heap.push(res.f_initial[n], n);
       }
     }
     const int connected = rank;
