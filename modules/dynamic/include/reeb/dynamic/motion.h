@@ -78,8 +78,9 @@ struct MotionParams {
   /// A re-centred fit replaces the previous one only when the two sides carry its point along better
   /// (smaller mean squared mismatch per unit of rotation difference).
   bool refit_keep_better = true;
-  /// Interior nodes within two band widths of a saddle end: the side towards the saddle may take
-  /// vertices of other arcs (the body beyond the saddle), within the neighbourhood radius.
+  /// Interior nodes within two band widths of a saddle end: in the first fit, the side towards the
+  /// saddle may take vertices of other arcs (the body beyond the saddle), within the neighbourhood
+  /// radius, and the prior is the contour's barycenter (as for arc-end nodes, end_barycenter_prior).
   bool open_saddle_sides = true;
   /// Maxima of the filtered measure at the saddle end of an arc (where the arc's band is cut by the
   /// topological boundary, so no interior maximum exists) are elastic contours too: the end value must be
