@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -148,7 +149,7 @@ void dump_arcs(shapes::Kind kind, int first, int poses, double noise, int resolu
 // --minima KIND: per pose and arc, every strict local minimum of the Gaussian-filtered g (the signal of the
 // min_depth rule) with its distance to the arc's upper end, its dip depth (depth_window), its prominence, its
 // prominence relative to the arc's own range of g_smooth, whether it was kept, and the nearest true joint
-// (the sixth session's pose-invariance study).
+// (the sixth session's pose-invariance study); `A seed joint bend X` lines give each true joint's bend in degrees.
 void dump_minima(shapes::Kind kind, int first, int poses, double noise, int resolution, const SkeletonParams& sp) {
   for (int s = first; s < first + poses; ++s) {
     Analysed a = analyse(kind, static_cast<std::uint64_t>(s), noise, resolution);
@@ -166,6 +167,17 @@ void dump_minima(shapes::Kind kind, int first, int poses, double noise, int reso
     };
     auto fprop = require(a.shape.mesh, attr::morse_f_initial);
     std::printf("== seed %d counts %s\n", s, counts_key(sk).c_str());
+    // Bend of every true joint with one parent and one child: the angle between its two bones (0 = straight).
+    for (std::size_t j = 0; j < tj.size(); ++j) {
+      int parent = -1, child = -1, children = 0;
+      for (const auto& b : a.shape.truth.bones) {
+        if (b[1] == static_cast<int>(j)) parent = b[0];
+        if (b[0] == static_cast<int>(j)) child = b[1], ++children;
+      }
+      if (parent < 0 || children != 1) continue;
+      const Vec3 u = (tj[j].position - tj[parent].position).normalized(), w = (tj[child].position - tj[j].position).normalized();
+      std::printf("A %d %s bend %.1f\n", s, tj[j].name.c_str(), std::acos(std::clamp(double(OpenMesh::dot(u, w)), -1.0, 1.0)) * 180 / 3.14159265358979323846);
+    }
     for (const auto& arc : a.graph.arcs) {
       const auto& sig = sk.signals[arc.id];
       if (arc.vertices.size() < 8 || sig.g_smooth.values.size() < 3) continue;
