@@ -425,24 +425,36 @@ TEST_CASE("arc_relative: a thin, slightly bent tube is judged on its own arc's s
   CHECK(nearest_elastic(analyze_motion(a3, local), thin_joint) > 0.5);
 }
 
-TEST_CASE("two joints of one arc with wide blend zones: one node each", "[dynamic]") {
-  // Joints at x = J0 and x = J1 of one tube, each bent by 40 degrees, overlapping blend zones (defaults;
-  // this tube's dip between the joints stays deep, so merge_span is not what separates them here).
-  const double J0 = 0.0, J1 = 0.75, W = 0.4;
+namespace {
+
+// 8 frames of a tube bent by 40 degrees at x = j0 and, carried by that bend, at x = j1; each joint
+// blends over [j - 0.4, j + 0.4] (overlapping zones when the joints are less than 0.8 apart).
+std::vector<Mesh> two_joint_tube_frames(double j0, double j1) {
+  const double w = 0.4;
   const Mesh rest = tube(121, 20, 4.0, 0.3);
-  const auto f1 = bend_frames(rest, J0, W, 40.0, 8);
+  const auto f1 = bend_frames(rest, j0, w, 40.0, 8);
   std::vector<Mesh> frames;
   for (int t = 0; t < 8; ++t) {
     Mesh m = f1[t];
     const double ang = 40.0 * kPi / 180 * t / 7;
-    const Vec3 c = rotate_z(Vec3(J1, 0, 0), Vec3(J0, 0, 0), ang);  // the second joint, carried by the first
+    const Vec3 c = rotate_z(Vec3(j1, 0, 0), Vec3(j0, 0, 0), ang);  // the second joint, carried by the first
     for (auto v : m.vertices()) {
-      const double s = std::clamp((rest.point(v)[0] - (J1 - W)) / (2 * W), 0.0, 1.0);
+      const double s = std::clamp((rest.point(v)[0] - (j1 - w)) / (2 * w), 0.0, 1.0);
       const Vec3 p = m.point(v);
       m.set_point(v, p * (1 - s) + rotate_z(p, c, ang) * s);
     }
     frames.push_back(std::move(m));
   }
+  return frames;
+}
+
+}  // namespace
+
+TEST_CASE("two joints of one arc with wide blend zones: one node each", "[dynamic]") {
+  // Joints at x = J0 and x = J1 of one tube, each bent by 40 degrees, overlapping blend zones (defaults;
+  // this tube's dip between the joints stays deep, so merge_span is not what separates them here).
+  const double J0 = 0.0, J1 = 0.75;
+  const std::vector<Mesh> frames = two_joint_tube_frames(J0, J1);
   auto count_near = [&] {
     Animation anim = animation_from_meshes(frames);
     const MotionSegmentation m = analyze_motion(anim);
@@ -530,21 +542,8 @@ TEST_CASE("overlapping blend zones: the re-centred fit lands nearer the joints t
   // Joints at x = 0 and 0.75, each bent by 40 degrees, blend zones 0.8 wide (overlapping): between the joints the
   // vertices mix three motions, and a band at a deformation peak has its two sides there. The
   // re-centred band straddles the joint found by the first fit.
-  const double J0 = 0.0, J1 = 0.75, W = 0.4;
-  const Mesh rest = tube(121, 20, 4.0, 0.3);
-  const auto f1 = bend_frames(rest, J0, W, 40.0, 8);
-  std::vector<Mesh> frames;
-  for (int t = 0; t < 8; ++t) {
-    Mesh m = f1[t];
-    const double ang = 40.0 * kPi / 180 * t / 7;
-    const Vec3 c = rotate_z(Vec3(J1, 0, 0), Vec3(J0, 0, 0), ang);
-    for (auto v : m.vertices()) {
-      const double s = std::clamp((rest.point(v)[0] - (J1 - W)) / (2 * W), 0.0, 1.0);
-      const Vec3 p = m.point(v);
-      m.set_point(v, p * (1 - s) + rotate_z(p, c, ang) * s);
-    }
-    frames.push_back(std::move(m));
-  }
+  const double J0 = 0.0, J1 = 0.75;
+  const std::vector<Mesh> frames = two_joint_tube_frames(J0, J1);
   auto error = [&](int refits) {
     Animation anim = animation_from_meshes(frames);
     MotionParams p;
