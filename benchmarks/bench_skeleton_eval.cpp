@@ -543,7 +543,7 @@ int main(int argc, char** argv) {
     else if (a == "--quick") quick = true;
     else if (a == "--limb-merge") base.limb_base_merge = std::stod(next());
     else {
-      std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json] [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--rules KIND|all] [--denoise N] [--curv-smooth N] [--curv-weight W] [--cutoff F] [--delta D] [--min-depth X] [--profile KIND:TIP] [--branches KIND] [--limb-base X] [--limb-min X] [--limb-merge R] [--quick]\n");
+      std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json] [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--rules KIND|all] [--denoise N] [--curv-smooth N] [--curv-weight W] [--cutoff F] [--delta D] [--min-depth X] [--profile KIND:TIP] [--branches KIND] [--limb-base X] [--limb-min X] [--limb-merge R] [--quick] [--minima KIND]\n");
       return 2;
     }
   }
