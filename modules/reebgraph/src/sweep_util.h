@@ -6,29 +6,16 @@
 #include <cstring>
 #include <vector>
 
-#ifdef __linux__
-#include <sys/mman.h>
-#endif
+#include "reeb/mesh/big_vector.h"
 
 namespace reeb::reebgraph::detail {
 
-// Large arrays are written once, page by page; on Linux, ask for transparent
-// huge pages (a 4 KiB page fault costs ~50 us on virtual machines).
-template <class T>
-void reserve_huge(std::vector<T>& v, std::size_t n) {
-  std::vector<T>().swap(v);
-  v.reserve(n);
-#ifdef __linux__
-  const std::uintptr_t page = std::uintptr_t(1) << 21;
-  const auto p = reinterpret_cast<std::uintptr_t>(v.data());
-  const std::uintptr_t b = (p + page - 1) & ~(page - 1), e = (p + n * sizeof(T)) & ~(page - 1);
-  if (e > b) madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
-#endif
-}
+// Large arrays are written once, page by page: advised for transparent huge
+// pages (reeb/mesh/big_vector.h; a 4 KiB page fault costs ~15 us on the VM).
+using reeb::detail::reserve_huge;
 template <class T>
 void fill_huge(std::vector<T>& v, std::size_t n, const T& x) {
-  reserve_huge(v, n);
-  v.assign(n, x);
+  reeb::detail::assign_huge(v, n, x);
 }
 
 // Sweep order (increasing f, ties by index) into `order`: LSD radix sort
