@@ -193,9 +193,26 @@ GeodesicSolver::GeodesicSolver(const Mesh& mesh, const GeodesicParams& params)
     }
   }
   adj_ = std::move(adj);
-  dist_.assign(nv, kInf);
-  source_.assign(nv, -1);
-  slot_.assign(nv, kUnqueued);
+  // Per-vertex state in memory advised for huge pages; touched_ and reached_
+  // reserved at their bound (#V) so that they never reallocate (untouched
+  // reserved pages cost nothing).
+  detail::assign_huge(dist_, nv, kInf);
+  detail::assign_huge(source_, nv, -1);
+  detail::assign_huge(slot_, nv, kUnqueued);
+  detail::reserve_huge(touched_, nv);
+  detail::reserve_huge(reached_, nv);
+}
+
+GeodesicSolver::GeodesicSolver(const GeodesicSolver& o)
+    : method_(o.method_), radius_(o.radius_), adj_(o.adj_), heap_(o.heap_) {
+  const std::size_t nv = o.dist_.size();
+  detail::copy_huge(dist_, o.dist_.begin(), o.dist_.end());
+  detail::copy_huge(source_, o.source_.begin(), o.source_.end());
+  detail::copy_huge(slot_, o.slot_.begin(), o.slot_.end());
+  detail::reserve_huge(touched_, nv);
+  touched_.assign(o.touched_.begin(), o.touched_.end());
+  detail::reserve_huge(reached_, nv);
+  reached_.assign(o.reached_.begin(), o.reached_.end());
 }
 
 void GeodesicSolver::reset() {
@@ -319,20 +336,25 @@ DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver, i
   if (nv != static_cast<int>(mesh.n_vertices()))
     throw InvalidInputError("approximate_diameters: the solver was built for another mesh");
   DiameterResult r;
-  r.component.assign(nv, -1);
-  r.f1.assign(nv, kInf);
-  r.f2.assign(nv, kInf);
-  std::vector<int> stack;
+  detail::assign_huge(r.component, nv, -1);
+  detail::assign_huge(r.f1, nv, kInf);
+  detail::assign_huge(r.f2, nv, kInf);
+  // Each component's vertices are gathered in one buffer reserved at #V,
+  // then copied to a vector of their exact size (no growth by doubling).
+  std::vector<int> stack, members;
+  detail::reserve_huge(stack, nv);
+  detail::reserve_huge(members, nv);
   for (int s = 0; s < nv; ++s) {
     if (r.component[s] >= 0 || solver.begin(s) == solver.end(s)) continue;
     Diameter d;
     d.component = static_cast<int>(r.components.size());
     r.component[s] = d.component;
     stack.assign(1, s);
+    members.clear();
     while (!stack.empty()) {
       const int v = stack.back();
       stack.pop_back();
-      d.vertices.push_back(v);
+      members.push_back(v);
       for (int k = solver.begin(v); k < solver.end(v); ++k) {
         const int n = solver.neighbor(k);
         if (r.component[n] < 0) {
@@ -341,7 +363,8 @@ DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver, i
         }
       }
     }
-    std::sort(d.vertices.begin(), d.vertices.end());
+    std::sort(members.begin(), members.end());
+    detail::copy_huge(d.vertices, members.begin(), members.end());
     r.components.push_back(std::move(d));
   }
   // Area-weighted centroids of the components.
@@ -407,11 +430,11 @@ DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver, i
       s.solve({sb.b1}, kInf);
       sb.b2 = argmax_of(s.distances(), d.vertices);
       sb.length = s.distances()[sb.b2];
-      sb.f1.resize(d.vertices.size());
+      detail::assign_huge(sb.f1, d.vertices.size(), 0.0);
       for (std::size_t i = 0; i < d.vertices.size(); ++i) sb.f1[i] = s.distances()[d.vertices[i]];
       if (!need_f2(sb.length)) return;
       s.solve({sb.b2}, kInf);
-      sb.f2.resize(d.vertices.size());
+      detail::assign_huge(sb.f2, d.vertices.size(), 0.0);
       for (std::size_t i = 0; i < d.vertices.size(); ++i) sb.f2[i] = s.distances()[d.vertices[i]];
       sb.has_f2 = true;
     };

@@ -1,6 +1,7 @@
 #include <cmath>
 #include <string>
 
+#include "reeb/mesh/big_vector.h"
 #include "reeb/mesh/errors.h"
 #include "reeb/morse/morse.h"
 
@@ -15,8 +16,8 @@ CriticalPoints classify_critical(const geodesics::GeodesicSolver& adj, const std
     if (!std::isfinite(f[v]))
       throw InvalidInputError("classify_critical: value of vertex " + std::to_string(v) + " is not finite");
   CriticalPoints cp;
-  cp.type.assign(nv, CriticalType::regular);
-  cp.multiplicity.assign(nv, 0);
+  detail::assign_huge(cp.type, nv, CriticalType::regular);
+  detail::assign_huge(cp.multiplicity, nv, 0);
   for (int v = 0; v < nv; ++v) {
     const int b = adj.begin(v), e = adj.end(v);
     const int deg = e - b;

@@ -13,6 +13,7 @@
 
 #include "reeb/geodesics/heap.h"
 #include "reeb/mesh/attributes.h"
+#include "reeb/mesh/big_vector.h"
 #include "reeb/mesh/errors.h"
 
 namespace reeb::morse {
@@ -58,7 +59,8 @@ constexpr std::size_t kConcurrentMinVertices = 2000;
 // any distance the later steps compare (f_I differences of 1e-3 and more).
 constexpr double kFillStep = 1e-9;
 
-int find(std::vector<int>& parent, int x) {
+template <class V>
+int find(V& parent, int x) {
   while (parent[x] != x) {
     parent[x] = parent[parent[x]];
     x = parent[x];
@@ -70,10 +72,11 @@ int find(std::vector<int>& parent, int x) {
 // Sorts contiguous (value, index) pairs: no indirection in the comparisons.
 std::vector<int> ascending_order(const std::vector<double>& f, const std::vector<int>& vertices,
                                  const std::vector<int>& local) {
-  std::vector<std::pair<double, int>> keys(vertices.size());
+  detail::BigVector<std::pair<double, int>> keys(vertices.size());
   for (std::size_t i = 0; i < vertices.size(); ++i) keys[i] = {f[vertices[i]], vertices[i]};
   std::sort(keys.begin(), keys.end());
-  std::vector<int> order(vertices.size());
+  std::vector<int> order;
+  detail::assign_huge(order, vertices.size(), 0);
   for (std::size_t i = 0; i < keys.size(); ++i) order[i] = local[keys[i].second];
   return order;
 }
@@ -90,8 +93,8 @@ void sweep(const geodesics::GeodesicSolver& adj, const std::vector<double>& f, c
   auto earlier = [&](int a, int b) {
     return maxima ? below(f, vertices[b], vertices[a]) : below(f, vertices[a], vertices[b]);
   };
-  std::vector<int> parent(n, -1), birth(n, -1);
-  std::vector<int> slot(n, -1);  // index in `out` of the extremum born at local vertex i
+  detail::BigVector<int> parent(n, -1), birth(n, -1);
+  detail::BigVector<int> slot(n, -1);  // index in `out` of the extremum born at local vertex i
   for (int step = 0; step < n; ++step) {
     const int i = maxima ? ascending[n - 1 - step] : ascending[step];
     const int v = vertices[i];
@@ -145,7 +148,7 @@ bool has_spurious_minima(const geodesics::GeodesicSolver& adj, const std::vector
 // to their spill level, with a slope of `step` per vertex). Vertices outside
 // any pit keep their value. Returns the number of raised vertices. O(V log V).
 int fill_spurious_minima(const geodesics::GeodesicSolver& adj, const std::vector<int>& sources,
-                         std::vector<char>& visited, std::vector<double>& d, double step) {
+                         detail::BigVector<char>& visited, std::vector<double>& d, double step) {
   geodesics::QuaternaryHeap<double> heap;
   for (int s : sources) {
     visited[s] = 1;
@@ -172,13 +175,14 @@ void reflood(const geodesics::GeodesicSolver& adj, const std::vector<int>& seeds
              std::vector<int>& order) {
   const int n = adj.num_vertices();
   geodesics::QuaternaryHeap<int> heap;  // (key, vertex): key = rank (upward) or -rank (downward)
-  std::vector<char> queued(n, 0);
+  detail::BigVector<char> queued(n, 0);
   for (int s : seeds)
     if (!queued[s]) {
       queued[s] = 1;
       heap.push(upward ? order[s] : -order[s], s);
     }
-  std::vector<int> next(order);
+  std::vector<int> next;
+  detail::copy_huge(next, order.begin(), order.end());
   int rank = upward ? 0 : connected - 1;
   while (!heap.empty()) {
     const int v = heap.pop().second;
@@ -301,10 +305,11 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
   record(&MorseTimings::diameter, clock.lap());
   res.timings.diameter += dr.helper_cpu_seconds;
 
-  res.f_initial.assign(nv, 0.0);
-  std::vector<char> near1(nv, 0), near2(nv, 0), blocked(nv, 0);
-  std::vector<int> local(nv, -1);
-  std::vector<char> is_feature(nv, 0);
+  detail::assign_huge(res.f_initial, nv, 0.0);
+  std::vector<char> near1, near2, blocked, is_feature;
+  for (auto* a : {&near1, &near2, &blocked, &is_feature}) detail::assign_huge(*a, nv, char(0));
+  std::vector<int> local;
+  detail::assign_huge(local, nv, -1);
   std::vector<double> filled;  // distance to the features with its pits filled (only when it has pits)
   const std::size_t nc = dr.components.size();
   for (std::size_t c = 0; c < nc; ++c) {
@@ -414,8 +419,8 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
     // discrete distance first (they are rare, so the common case copies nothing).
     for (int v : cm.features) is_feature[v] = 1;
     if (params.fill_pits && dmax > 0 && has_spurious_minima(fi_solver, verts, is_feature, *dist)) {
-      filled = *dist;
-      std::vector<char> visited(nv, 0);
+      detail::copy_huge(filled, dist->begin(), dist->end());
+      detail::BigVector<char> visited(nv, 0);
       cm.filled_vertices = fill_spurious_minima(fi_solver, cm.features, visited, filled, kFillStep * dmax);
       dist = &filled;
       for (int v : verts) dmax = std::max(dmax, filled[v]);
@@ -432,11 +437,11 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
 
   // Algorithm 1: f_I-driven flood from argmin f_I of each component.
   report_progress(params.progress, "morse: flood", 0);
-  res.order.assign(nv, -1);
-  res.f.assign(nv, 0.0);
+  detail::assign_huge(res.order, nv, -1);
+  detail::assign_huge(res.f, nv, 0.0);
   {
     geodesics::QuaternaryHeap<double> heap;
-    std::vector<char> queued(nv, 0);
+    detail::BigVector<char> queued(nv, 0);
     for (auto& cm : res.components) {
       int m = cm.diameter.vertices.front();
       for (int v : cm.diameter.vertices)
@@ -468,7 +473,8 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
     // hold; the last pass is always upward. Local: the passes reorder only
     // around the offending vertices.
     if (params.fill_pits) {
-      std::vector<char> feature(nv, 0);
+      std::vector<char> feature;
+      detail::assign_huge(feature, nv, char(0));
       for (auto v : res.features) feature[v.idx()] = 1;
       for (int pass = 0; pass < kRepairPasses && has_extra_maxima(solver, res.order, feature); ++pass) {
         reflood(solver, res.features, false, connected, res.order);

@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "reeb/mesh/big_vector.h"
 #include "reeb/mesh/mesh.h"
 
 namespace reeb::geodesics {
@@ -56,6 +57,11 @@ class GeodesicSolver {
   /// Precomputes adjacency and edge lengths. O(V + E). Throws InvalidInputError
   /// for non-finite coordinates or a custom edge length that is negative or not finite.
   explicit GeodesicSolver(const Mesh& mesh, const GeodesicParams& params = {});
+  /// Shares the adjacency, copies the search state (into memory advised for huge pages).
+  GeodesicSolver(const GeodesicSolver& other);
+  GeodesicSolver(GeodesicSolver&&) noexcept = default;
+  GeodesicSolver& operator=(const GeodesicSolver&) = default;
+  GeodesicSolver& operator=(GeodesicSolver&&) noexcept = default;
 
   /// Multi-source search from `sources` (vertex indices), bounded by `params.radius`.
   void solve(const std::vector<int>& sources);
@@ -85,11 +91,13 @@ class GeodesicSolver {
   int right_vertex(int k) const { return adj_->right[k]; }
 
  private:
-  // Immutable after construction; shared by copies of the solver.
+  // Immutable after construction; shared by copies of the solver. In 2 MiB
+  // pages (detail::BigVector): at 4M triangles these arrays are ~330 MB, and
+  // 4 KiB first-touch faults made up a third of the solver's construction.
   struct Adjacency {
-    std::vector<double> pos;                // 3 * #V
-    std::vector<int> offset, nbr, left, right;
-    std::vector<double> len;
+    detail::BigVector<double> pos;                // 3 * #V
+    detail::BigVector<int> offset, nbr, left, right;
+    detail::BigVector<double> len;
   };
 
   void reset();
