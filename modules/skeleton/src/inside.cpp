@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <limits>
 
+#include "reeb/mesh/big_vector.h"
 #include "reeb/mesh/errors.h"
 
 namespace reeb::skeleton {
@@ -62,7 +63,7 @@ std::vector<Vec3> cube_directions() {
 }  // namespace
 
 SurfaceIndex::SurfaceIndex(const Mesh& mesh) : pos_(mesh.points()) {
-  tri_.reserve(mesh.n_faces());
+  detail::reserve_huge(tri_, mesh.n_faces());
   for (auto f : mesh.faces()) {
     if (mesh.status(f).deleted()) continue;
     auto h = mesh.halfedge_handle(f);
@@ -96,7 +97,7 @@ SurfaceIndex::SurfaceIndex(const Mesh& mesh) : pos_(mesh.points()) {
     cell_[k] = ext[k] / dims_[k];
   }
   const int cells = dims_[0] * dims_[1] * dims_[2];
-  cell_start_.assign(cells + 1, 0);
+  detail::assign_huge(cell_start_, static_cast<std::size_t>(cells) + 1, 0);
   auto cell_range = [&](int i, int lo[3], int hi[3]) {
     for (int k = 0; k < 3; ++k) {
       const double x0 = pos_[tri_[i][0]][k], x1 = pos_[tri_[i][1]][k], x2 = pos_[tri_[i][2]][k];
@@ -110,8 +111,8 @@ SurfaceIndex::SurfaceIndex(const Mesh& mesh) : pos_(mesh.points()) {
     std::vector<int> fill;
     if (pass == 1) {
       for (int c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
-      cell_tri_.resize(cell_start_[cells]);
-      fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+      detail::assign_huge(cell_tri_, static_cast<std::size_t>(cell_start_[cells]), 0);
+      detail::copy_huge(fill, cell_start_.begin(), cell_start_.end() - 1);
     }
     for (int i = 0; i < n; ++i) {
       cell_range(i, lo, hi);
@@ -126,7 +127,7 @@ SurfaceIndex::SurfaceIndex(const Mesh& mesh) : pos_(mesh.points()) {
           }
     }
   }
-  stamp_.assign(n, 0);
+  detail::assign_huge(stamp_, static_cast<std::size_t>(n), std::uint32_t(0));
 }
 
 int SurfaceIndex::clamp_cell(double coordinate, int axis) const {

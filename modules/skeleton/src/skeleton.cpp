@@ -6,6 +6,7 @@
 #include <string>
 
 #include "reeb/mesh/attributes.h"
+#include "reeb/mesh/big_vector.h"
 #include "reeb/mesh/errors.h"
 
 namespace reeb::skeleton {
@@ -68,7 +69,7 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
       std::isnan(params.perimeter_prominence))
     fail("cutoff, delta, end_margin, tip_offset and depth_window must be >= 0, samples_per_unit > 0 and min_depth a number");
   auto f_prop = require(mesh, attr::morse_f_initial);
-  std::vector<double> fi(nv);
+  detail::BigVector<double> fi(nv);
   for (auto v : mesh.vertices()) fi[v.idx()] = f_prop[v];
 
   ControlSkeleton sk;
@@ -83,7 +84,7 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
   for (const auto& a : arcs)
     if (a.vertices.empty() && nodes[a.from].vertex == nodes[a.to].vertex) uf[find(uf, a.from)] = find(uf, a.to);
   {
-    std::vector<int> first_at(nv, -1);
+    detail::BigVector<int> first_at(nv, -1);
     for (const auto& n : nodes) {
       if (n.vertex < 0 || static_cast<std::size_t>(n.vertex) >= nv) fail("a Reeb node has an invalid vertex");
       int& f = first_at[n.vertex];
@@ -441,8 +442,8 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
   }
 
   // --- vertex -> bone.
-  sk.vertex_bone.assign(nv, -1);
-  sk.vertex_point.resize(nv);
+  detail::assign_huge(sk.vertex_bone, nv, -1);
+  detail::assign_huge(sk.vertex_point, nv, Vec3(0, 0, 0));
   for (std::size_t v = 0; v < nv; ++v) sk.vertex_point[v] = graph.contour_barycenter[v];
   for (int s = 0; s < static_cast<int>(segments.size()); ++s) {
     const auto& verts = arcs[segments[s].arc].vertices;
