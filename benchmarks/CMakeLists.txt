@@ -21,6 +21,10 @@ foreach(src IN LISTS bench_sources)
     target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json)
   endif()
 endforeach()
+# bench_pipeline --cli-heap prepares malloc as `reebtool skeleton` does: the
+# app's own source file, compiled in (the libraries never tune the heap).
+target_sources(bench_pipeline PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../apps/reebtool/heap.cpp)
+target_include_directories(bench_pipeline PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../apps/reebtool)
 
 # Peer comparison (CGAL, GPL): a separate program, built only on request and
 # only when Debian's libcgal-dev is found. Never linked into the libraries.

@@ -3,7 +3,7 @@
 // summaries, skeleton, keep_inside) and end to end, on meshes given on the
 // command line.
 //
-//   bench_pipeline [--repeats R] [--json OUT.json] MESH...
+//   bench_pipeline [--repeats R] [--json OUT.json] [--cli-heap] MESH...
 //   bench_pipeline --generate humanoid:10000,100000,1000000,4000000 --dir DIR ...
 //
 // With --generate, humanoids of about the given triangle counts are
@@ -15,7 +15,10 @@
 // defaults to 5 after one unrecorded warm-up run up to 1.1M triangles, and to
 // 3 without warm-up above, so that every size of the growth series is a
 // median of at least 3); peak memory is the process's peak resident set
-// during the stage (VmHWM, reset before each stage).
+// during the stage (VmHWM, reset before each stage). --cli-heap first
+// prepares malloc as `reebtool skeleton` does (apps/reebtool/heap.cpp, sized
+// for the largest mesh measured); without it the process keeps glibc's
+// defaults.
 
 #include <algorithm>
 #include <chrono>
@@ -49,6 +52,7 @@
 
 #include "bench_support.h"
 #include "generated_series.h"
+#include "heap.h"  // apps/reebtool: reebtool::prepare_heap
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -126,6 +130,7 @@ void run_once(const std::string& path, std::map<std::string, StageStats>& stats,
 
 int main(int argc, char** argv) {
   int repeats = 0;
+  bool cli_heap = false;
   std::string json_out, dir = "bench-meshes";
   std::vector<std::string> gen_specs;
   std::vector<std::string> meshes;
@@ -142,9 +147,11 @@ int main(int argc, char** argv) {
     else if (a == "--json") json_out = next();
     else if (a == "--generate") gen_specs.push_back(next());
     else if (a == "--dir") dir = next();
+    else if (a == "--cli-heap") cli_heap = true;
     else if (a == "--help" || a == "-h") {
-      std::cout << "usage: bench_pipeline [--repeats R] [--json OUT] [--generate KIND:N1,N2,... (repeatable) --dir DIR] MESH...\n"
-                   "  sizes below the kind's smallest resolution are generated at that resolution\n";
+      std::cout << "usage: bench_pipeline [--repeats R] [--json OUT] [--cli-heap] [--generate KIND:N1,N2,... (repeatable) --dir DIR] MESH...\n"
+                   "  sizes below the kind's smallest resolution are generated at that resolution\n"
+                   "  --cli-heap: prepare malloc as `reebtool skeleton` does (apps/reebtool/heap.h)\n";
       return 0;
     } else meshes.push_back(a);
   }
@@ -167,6 +174,17 @@ int main(int argc, char** argv) {
     }
   }
   meshes.insert(meshes.begin(), generated.begin(), generated.end());
+  if (cli_heap && !meshes.empty()) {
+    auto size = [](const std::string& m) {
+      std::error_code ec;
+      const auto b = fs::file_size(m, ec);
+      return ec ? std::uintmax_t(0) : b;
+    };
+    std::string largest = meshes.front();
+    for (const auto& m : meshes)
+      if (size(m) > size(largest)) largest = m;
+    reebtool::prepare_heap(largest);
+  }
 
   std::printf("| mesh | triangles | load | cap | curvature | morse | reeb | skeleton | inside | end to end | Mtri/s (e2e) | peak MB |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
@@ -196,6 +214,7 @@ int main(int argc, char** argv) {
     row["generated"] = family.count(path) > 0;
     if (family.count(path)) row["family"] = family[path];
     row["triangles"] = faces;
+    row["heap"] = cli_heap ? "cli" : "glibc default";
     double peak = 0;
     for (auto& [name, s] : stats) {
       row["stages"][name] = {{"median_s", reeb::bench::median(s.seconds)},
