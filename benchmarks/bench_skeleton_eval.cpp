@@ -5,7 +5,8 @@
 //                       [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--minima KIND] [--rules KIND|all]
 //                       [--denoise N] [--curv-smooth N] [--curv-weight W] [--cutoff F] [--delta D]
 //                       [--min-depth X] [--profile KIND:TIP] [--branches KIND] [--limb-base X] [--limb-min X]
-//                       [--limb-merge R] [--quick]
+//                       [--limb-merge R] [--merge-radius R] [--base-merge-radius R] [--try NAME:key=value,...]...
+//                       [--try-kinds KIND|all] [--quick]
 //
 // --branches KIND prints where each saddle's candidate joint positions lie against the true joints (sixth session);
 // --limb-base / --limb-min / --limb-merge set SkeletonParams::limb_base_offset / _min_length / _merge; --quick prints
@@ -35,6 +36,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -502,6 +504,99 @@ void study_branches(shapes::Kind kind, int first, int poses, double noise, int r
   }
 }
 
+// --try SPEC (repeatable): SPEC is "name:key=value,key=value" over the evaluated setting (keys as the options
+// without "--": limb-base, limb-merge, limb-min, min-depth, delta, cutoff, perimeter, junction, merge-radius,
+// base-merge-radius). Every pose is analysed once and every setting scored on it (seventh session's rule study).
+SkeletonParams apply_try(SkeletonParams p, const std::string& spec) {
+  std::size_t colon = spec.find(':');
+  std::string rest = colon == std::string::npos ? spec : spec.substr(colon + 1);
+  std::size_t at = 0;
+  while (at < rest.size()) {
+    std::size_t comma = rest.find(',', at);
+    std::string kv = rest.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+    at = comma == std::string::npos ? rest.size() : comma + 1;
+    if (kv.empty()) continue;
+    std::size_t eq = kv.find('=');
+    if (eq == std::string::npos) throw std::runtime_error("--try: '" + kv + "' is not key=value");
+    std::string k = kv.substr(0, eq);
+    double v = std::stod(kv.substr(eq + 1));
+    if (k == "limb-base") p.limb_base_offset = v;
+    else if (k == "limb-merge") p.limb_base_merge = v;
+    else if (k == "limb-min") p.limb_base_min_length = v;
+    else if (k == "min-depth") p.min_depth = v;
+    else if (k == "delta") p.delta = v;
+    else if (k == "cutoff") p.cutoff = v;
+    else if (k == "perimeter") p.perimeter_prominence = v;
+    else if (k == "junction") p.junction_offset = v;
+    else if (k == "merge-radius") p.joint_merge_radius = v;
+    else if (k == "base-merge-radius") p.base_merge_radius = v;
+    else throw std::runtime_error("--try: unknown key '" + k + "'");
+  }
+  return p;
+}
+
+void compare_tries(shapes::Kind kind, const char* kname, int first, int poses, double noise, int resolution,
+                   const SkeletonParams& base, const std::vector<std::string>& tries) {
+  struct Acc {
+    int truth = 0, found = 0, joints = 0, correct = 0, constr = 0, c_found = 0, elbows = 0, elbows_c = 0, j_in = 0, j_all = 0;
+    std::map<std::string, int> keys, false_by_type;
+  };
+  std::vector<Acc> acc(tries.size());
+  std::vector<SkeletonParams> ps;
+  for (const auto& t : tries) ps.push_back(apply_try(base, t));
+  for (int s = first; s < first + poses; ++s) {
+    Analysed a = analyse(kind, static_cast<std::uint64_t>(s), noise, resolution);
+    const double radius = 0.05 * a.diag;
+    const auto& tj = a.shape.truth.joints;
+    for (std::size_t ti = 0; ti < tries.size(); ++ti) {
+      ControlSkeleton sk = compute_skeleton(a.shape.mesh, a.graph, ps[ti]);
+      keep_inside(a.shape.mesh, sk);
+      JointMatch jm = match_joints(sk, joint_positions(a.shape.truth), radius, a.shape.truth.tips);
+      Acc& c = acc[ti];
+      c.truth += jm.truth, c.found += jm.found, c.joints += jm.joints, c.correct += jm.correct;
+      c.constr += sk.count(JointType::constriction);
+      for (std::size_t t = 0; t < tj.size(); ++t) {
+        const std::string& n = tj[t].name;
+        // The articulations item 1 wants found as constrictions: elbows, knees, finger joints.
+        const bool mid = n.find("elbow") != std::string::npos || n.find("knee") != std::string::npos ||
+                         n.find("pip") != std::string::npos || n.find("dip") != std::string::npos ||
+                         n.find("_ip") != std::string::npos || n == "thumb_mcp";
+        if (!mid) continue;
+        ++c.elbows;
+        if (jm.nearest[t] >= 0 && sk.joints[jm.nearest[t]].type == JointType::constriction) ++c.elbows_c;
+      }
+      for (const auto& j : sk.joints) {
+        bool ok = false;
+        for (const auto& t : tj) ok = ok || (j.position - t.position).norm() <= radius;
+        for (const auto& p : a.shape.truth.tips) ok = ok || (j.position - p).norm() <= radius;
+        if (!ok) ++c.false_by_type[j.type == JointType::branch && j.arc >= 0 ? "base" : joint_type_name(j.type)];
+      }
+      InsideCheck ic = inside_check(a.shape.mesh, sk);
+      c.j_in += ic.joints_inside, c.j_all += ic.joints;
+      ++c.keys[counts_key(sk)];
+    }
+  }
+  std::printf("\n## %s, seeds %d-%d, noise %.3f\n\n", kname, first, first + poses - 1, noise);
+  std::printf("| setting | recall | precision | joints | constrictions | elbows/knees/finger joints as constrictions | false (root/branch/base/extremity/constriction) | joints inside | invariant |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  for (std::size_t ti = 0; ti < tries.size(); ++ti) {
+    const Acc& c = acc[ti];
+    int mode = 0;
+    std::string mk;
+    for (auto& [k, n] : c.keys)
+      if (n > mode) mode = n, mk = k;
+    auto fb = [&](const char* t) {
+      auto it = c.false_by_type.find(t);
+      return it == c.false_by_type.end() ? 0 : it->second;
+    };
+    std::printf("| %s | %.1f %% | %.1f %% | %.1f | %.1f | %d/%d | %d/%d/%d/%d/%d | %d/%d | %d/%d (%s) |\n", tries[ti].c_str(),
+                100.0 * c.found / std::max(1, c.truth), 100.0 * c.correct / std::max(1, c.joints), double(c.joints) / poses,
+                double(c.constr) / poses, c.elbows_c, c.elbows, fb("root"), fb("branch"), fb("base"), fb("extremity"),
+                fb("constriction"), c.j_in, c.j_all, mode, poses, mk.c_str());
+  }
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -516,6 +611,8 @@ int main(int argc, char** argv) {
   std::string profile;    // --profile KIND:TIP: g_hat along the arc ending at that tip, every pose
   SkeletonParams base;  // the evaluated setting (defaults unless --junction is given)  // print every miss and false joint, skip the parameter sweeps
   std::string json_out;
+  std::vector<std::string> tries;  // --try SPEC: settings compared on the same analysed poses
+  std::string try_kinds = "all";   // --try-kinds hand|humanoid|quadruped|all
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
@@ -542,10 +639,22 @@ int main(int argc, char** argv) {
     else if (a == "--limb-min") base.limb_base_min_length = std::stod(next());
     else if (a == "--quick") quick = true;
     else if (a == "--limb-merge") base.limb_base_merge = std::stod(next());
+    else if (a == "--merge-radius") base.joint_merge_radius = std::stod(next());
+    else if (a == "--base-merge-radius") base.base_merge_radius = std::stod(next());
+    else if (a == "--try") tries.push_back(next());
+    else if (a == "--try-kinds") try_kinds = next();
     else {
-      std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json] [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--rules KIND|all] [--denoise N] [--curv-smooth N] [--curv-weight W] [--cutoff F] [--delta D] [--min-depth X] [--profile KIND:TIP] [--branches KIND] [--limb-base X] [--limb-min X] [--limb-merge R] [--quick] [--minima KIND]\n");
+      std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json] [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--rules KIND|all] [--denoise N] [--curv-smooth N] [--curv-weight W] [--cutoff F] [--delta D] [--min-depth X] [--profile KIND:TIP] [--branches KIND] [--limb-base X] [--limb-min X] [--limb-merge R] [--merge-radius R] [--base-merge-radius R] [--try NAME:key=value,...]... [--try-kinds KIND|all] [--quick] [--minima KIND]\n");
       return 2;
     }
+  }
+  if (!tries.empty()) {
+    for (const std::string& kn : {std::string("hand"), std::string("humanoid"), std::string("quadruped")}) {
+      if (try_kinds != "all" && try_kinds.find(kn) == std::string::npos) continue;
+      compare_tries(kn == "hand" ? shapes::Kind::hand : kn == "humanoid" ? shapes::Kind::humanoid : shapes::Kind::quadruped,
+                    kn.c_str(), first, poses, noise, resolution, base, tries);
+    }
+    return 0;
   }
   if (!rules_kind.empty()) {
     std::vector<Rule> rules;
@@ -696,14 +805,26 @@ int main(int argc, char** argv) {
         for (const auto& j : sk.joints) {
           double bd = 1e300;
           std::string bn;
-          for (const auto& t : tj)
-            if ((j.position - t.position).norm() < bd) bd = (j.position - t.position).norm(), bn = t.name;
+          std::size_t bt = 0;
+          for (std::size_t t = 0; t < tj.size(); ++t)
+            if ((j.position - tj[t].position).norm() < bd) bd = (j.position - tj[t].position).norm(), bn = tj[t].name, bt = t;
           bool tip = false;
           for (const auto& p : a.shape.truth.tips) tip = tip || (j.position - p).norm() <= radius;
           if (bd <= radius || tip) continue;
-          ++false_where[std::string(joint_type_name(j.type)) + " near " + bn + (bd <= 0.08 * a.diag ? " (0.05-0.08)" : " (beyond 0.08)")];
-          std::printf("  false %-12s nearest %-16s at %.3f diag (g_hat %.3f)\n", joint_type_name(j.type), bn.c_str(),
-                      bd / a.diag, j.g_hat);
+          // Is that true joint found by another skeleton joint (this one is then an extra joint), or missed (this one
+          // is a misplaced joint)? And the nearest other skeleton joint (duplicates).
+          const bool base_joint = j.type == JointType::branch && j.arc >= 0;
+          const std::string jt = std::string(base_joint ? "base" : joint_type_name(j.type));
+          const std::string fate = jm.nearest[bt] >= 0 ? std::string(" (truth found by ") + joint_type_name(sk.joints[jm.nearest[bt]].type) + ")"
+                                                       : std::string(" (truth missed)");
+          double od = 1e300;
+          int oj = -1;
+          for (const auto& o : sk.joints)
+            if (o.id != j.id && (o.position - j.position).norm() < od) od = (o.position - j.position).norm(), oj = o.id;
+          ++false_where[jt + " near " + bn + (bd <= 0.08 * a.diag ? " (0.05-0.08)" : " (beyond 0.08)") + fate];
+          std::printf("  false %-12s nearest %-16s at %.3f diag (g_hat %.3f)%s; nearest joint %s at %.3f diag\n", jt.c_str(),
+                      bn.c_str(), bd / a.diag, j.g_hat, fate.c_str(), oj >= 0 ? joint_type_name(sk.joints[oj].type) : "-",
+                      od / a.diag);
         }
         continue;
       }
@@ -733,7 +854,7 @@ int main(int argc, char** argv) {
         std::printf("\n");
       }
       std::printf("%s false joints over %d poses (type, nearest true joint, distance):\n", kname, poses);
-      for (auto& [w, n] : false_where) std::printf("  %-48s x%d\n", w.c_str(), n);
+      for (auto& [w, n] : false_where) std::printf("  %-80s x%d\n", w.c_str(), n);
     }
     for (std::size_t vi = 0; vi < variants.size() && diagnose && !quick; ++vi) {
       int best = 0;

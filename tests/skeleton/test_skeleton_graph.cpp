@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "reeb/mesh/attributes.h"
@@ -189,6 +190,39 @@ TEST_CASE("skeleton: a shallow waist with positive g_hat is found by min_depth o
   CHECK(compute_skeleton(plain, g0).count(JointType::constriction) == 0);
 }
 
+TEST_CASE("skeleton: joint_merge_radius drops a constriction within that many contour radii of the previous joint", "[skeleton][graph]") {
+  REEB_REQUIRE_REEBGRAPH();
+  // Two waists 0.2 apart along z: radius 0.092 at z = 0.3 and 0.1 at z = 0.5 (60 % dips of the capsule).
+  Mesh m = revolution(
+      [](double z) {
+        double body = 0.5 * std::sqrt(std::max(0.0, z * (1 - z)));
+        return body * (1 - 0.6 * std::exp(-std::pow((z - 0.3) / 0.04, 2)) - 0.6 * std::exp(-std::pow((z - 0.5) / 0.04, 2)));
+      },
+      48, 160);
+  auto g = height_graph(m);
+  REQUIRE(g.nodes.size() == 2);
+  auto constrictions = [&](double radii) {
+    SkeletonParams p;
+    p.joint_merge_radius = radii;
+    std::vector<double> z;
+    for (const auto& j : compute_skeleton(m, g, p).joints)
+      if (j.type == JointType::constriction) z.push_back(j.position[2]);
+    std::sort(z.begin(), z.end());
+    return z;
+  };
+  auto off = constrictions(-1);
+  REQUIRE(off.size() == 2);
+  CHECK(off[0] == Approx(0.3).margin(0.03));
+  CHECK(off[1] == Approx(0.5).margin(0.03));
+  CHECK(constrictions(1.0) == off);  // 2 radii apart, 3 radii above the root's pole: both kept
+  // 2.5 radii: the upper waist (0.2 from the lower, 2.5 x 0.1 = 0.25) goes, the lower one (0.3 from the
+  // root at the pole, 2.5 x 0.092 = 0.23) stays.
+  auto merged = constrictions(2.5);
+  REQUIRE(merged.size() == 1);
+  CHECK(merged[0] == Approx(off[0]));
+  CHECK(constrictions(5.0).empty());  // both within 5 radii of the previous joint
+}
+
 TEST_CASE("skeleton: signals are kept per arc", "[skeleton][graph]") {
   REEB_REQUIRE_REEBGRAPH();
   Mesh m = peanut(0.5);
@@ -213,6 +247,12 @@ TEST_CASE("skeleton: bad input throws", "[skeleton][graph]") {
   CHECK_THROWS_AS(compute_skeleton(m, g2), InvalidInputError);
   SkeletonParams p;
   p.delta = -1;
+  CHECK_THROWS_AS(compute_skeleton(m, g, p), InvalidInputError);
+  p = {};
+  p.joint_merge_radius = std::nan("");
+  CHECK_THROWS_AS(compute_skeleton(m, g, p), InvalidInputError);
+  p = {};
+  p.base_merge_radius = std::nan("");
   CHECK_THROWS_AS(compute_skeleton(m, g, p), InvalidInputError);
   Mesh bare = peanut(0.5);
   auto gb = g;

@@ -51,6 +51,16 @@ struct Segment {
   std::size_t lo = 0, hi = 0;
 };
 
+/// Beyond the thesis (SkeletonParams::joint_merge_radius, base_merge_radius): whether a joint at the contour of
+/// arc vertex `v` duplicates a joint at `other`, i.e. lies within `radii` radii of that contour (its perimeter over
+/// 2 pi) of it. A cross-section's radius is the scale of one articulation: two joints closer than that cannot bend
+/// the limb independently. Negative `radii`: never.
+bool duplicates_joint(const reebgraph::ReebGraph& graph, int v, const Vec3& other, double radii) {
+  if (radii < 0) return false;
+  const double r = graph.contour_perimeter[v] / (2.0 * M_PI);
+  return (graph.contour_barycenter[v] - other).norm() <= radii * r;
+}
+
 }  // namespace
 
 ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, const SkeletonParams& params) {
@@ -65,7 +75,8 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
   if (!(params.cutoff >= 0) || !(params.delta >= 0) || !(params.end_margin >= 0) || !(params.tip_offset >= 0) ||
       !(params.samples_per_unit > 0) || std::isnan(params.min_depth) || !(params.depth_window >= 0) ||
       std::isnan(params.min_persistence) || std::isnan(params.junction_offset) ||
-      std::isnan(params.perimeter_prominence))
+      std::isnan(params.perimeter_prominence) || std::isnan(params.joint_merge_radius) ||
+      std::isnan(params.base_merge_radius))
     fail("cutoff, delta, end_margin, tip_offset and depth_window must be >= 0, samples_per_unit > 0 and min_depth a number");
   auto f_prop = require(mesh, attr::morse_f_initial);
   std::vector<double> fi(nv);
@@ -219,6 +230,9 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
       mono[i] = run;
     }
     std::vector<std::size_t> cuts;  // arc vertex indices where a constriction joint starts a new segment
+    if (base_index[ai] > 0 &&
+        duplicates_joint(graph, a.vertices[base_index[ai]], sk.joints[ja].position, params.base_merge_radius))
+      base_index[ai] = 0;  // the saddle's joint is already at the protrusion's base
     if (base_index[ai] > 0) {  // the protrusion's base (see above)
       const std::size_t idx = base_index[ai];
       cuts.push_back(idx);
@@ -258,6 +272,11 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
           idx = std::min(idx, m - 1);
           if (!cuts.empty() && idx <= cuts.back()) continue;
           if (idx == 0) continue;  // would give an empty segment
+          if (duplicates_joint(graph, a.vertices[idx], cuts.empty() ? sk.joints[ja].position : sk.joints.back().position,
+                               params.joint_merge_radius) ||
+              (sk.joints[jb].type == JointType::branch &&
+               duplicates_joint(graph, a.vertices[idx], sk.joints[jb].position, params.joint_merge_radius)))
+            continue;  // the same articulation as the previous joint along the arc or the saddle above
           cuts.push_back(idx);
           sig.minima.push_back(k);
           Joint j;

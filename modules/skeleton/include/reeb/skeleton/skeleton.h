@@ -85,6 +85,11 @@ struct SkeletonParams {
   double limb_base_merge = -1;  ///< ... and when every arc leaving a saddle is such a protrusion and the thinnest one's median contour
                                 ///< perimeter is at least this fraction of the widest one's (limbs of one pair), the saddle's joint
                                 ///< moves to the base nearest to it instead of keeping its contour barycenter (< 0: never)
+  double joint_merge_radius = -1; ///< beyond the thesis (< 0: off, thesis): a constriction whose contour barycenter lies within this
+                                ///< many radii of its own contour (perimeter / 2 pi) of the previous joint along its arc, or of the
+                                ///< arc's upper branch joint, is the same articulation and is not added (docs/skeleton.md, "Seventh session")
+  double base_merge_radius = -1; ///< beyond the thesis (< 0: off): a protrusion base (limb_base_offset) within this many radii of its
+                                ///< contour of its saddle's joint duplicates it and is not added
   double perimeter_prominence = 0; ///< beyond the thesis (<= 0: off, the thesis' g minima): constrictions are instead the local
                                 ///< minima of the Gaussian-filtered contour perimeter (f_tau) whose prominence reaches this
                                 ///< fraction of their perimeter (Hetroy's locally shortest contour); see docs/skeleton.md
