@@ -506,7 +506,7 @@ void study_branches(shapes::Kind kind, int first, int poses, double noise, int r
 
 // --try SPEC (repeatable): SPEC is "name:key=value,key=value" over the evaluated setting (keys as the options
 // without "--": limb-base, limb-merge, limb-min, min-depth, delta, cutoff, perimeter, junction, merge-radius,
-// base-merge-radius). Every pose is analysed once and every setting scored on it (seventh session's rule study).
+// merge-distance, base-merge-radius). Every pose is analysed once and every setting scored on it (seventh session's rule study).
 SkeletonParams apply_try(SkeletonParams p, const std::string& spec) {
   std::size_t colon = spec.find(':');
   std::string rest = colon == std::string::npos ? spec : spec.substr(colon + 1);
@@ -530,6 +530,7 @@ SkeletonParams apply_try(SkeletonParams p, const std::string& spec) {
     else if (k == "junction") p.junction_offset = v;
     else if (k == "merge-radius") p.joint_merge_radius = v;
     else if (k == "base-merge-radius") p.base_merge_radius = v;
+    else if (k == "merge-distance") p.joint_merge_distance = v;
     else throw std::runtime_error("--try: unknown key '" + k + "'");
   }
   return p;

@@ -221,6 +221,21 @@ TEST_CASE("skeleton: joint_merge_radius drops a constriction within that many co
   REQUIRE(merged.size() == 1);
   CHECK(merged[0] == Approx(off[0]));
   CHECK(constrictions(5.0).empty());  // both within 5 radii of the previous joint
+  // The same rule in fractions of the bounding-box diagonal (sqrt(0.5^2 + 0.5^2 + 1) = 1.22): 0.1 (0.12) keeps
+  // both, 0.2 (0.245) drops the upper waist (0.2 above the lower one) and keeps the lower (0.3 above the pole).
+  auto by_distance = [&](double d) {
+    SkeletonParams p;
+    p.joint_merge_distance = d;
+    std::vector<double> z;
+    for (const auto& j : compute_skeleton(m, g, p).joints)
+      if (j.type == JointType::constriction) z.push_back(j.position[2]);
+    std::sort(z.begin(), z.end());
+    return z;
+  };
+  CHECK(by_distance(0.1) == off);
+  auto near = by_distance(0.2);
+  REQUIRE(near.size() == 1);
+  CHECK(near[0] == Approx(off[0]));
 }
 
 TEST_CASE("skeleton: signals are kept per arc", "[skeleton][graph]") {
@@ -250,6 +265,9 @@ TEST_CASE("skeleton: bad input throws", "[skeleton][graph]") {
   CHECK_THROWS_AS(compute_skeleton(m, g, p), InvalidInputError);
   p = {};
   p.joint_merge_radius = std::nan("");
+  CHECK_THROWS_AS(compute_skeleton(m, g, p), InvalidInputError);
+  p = {};
+  p.joint_merge_distance = std::nan("");
   CHECK_THROWS_AS(compute_skeleton(m, g, p), InvalidInputError);
   p = {};
   p.base_merge_radius = std::nan("");

@@ -115,6 +115,28 @@ TEST_CASE("skeleton shapes: limb_base_offset puts a branch joint at the base of 
   for (int v : b.vertex_bone) CHECK((v >= 0 && v < static_cast<int>(b.bones.size())));
 }
 
+TEST_CASE("skeleton shapes: base_merge_radius drops the protrusion bases that lie near their saddle's joint", "[skeleton][shapes]") {
+  REEB_REQUIRE_REEBGRAPH();
+  auto s = make(shapes::Kind::humanoid, 1);
+  auto bases = [&](double radii) {
+    PipelineParams p;
+    p.skeleton.limb_base_offset = 0.01;
+    p.skeleton.base_merge_radius = radii;
+    ControlSkeleton sk = extract_skeleton(s.mesh, p);
+    int n = 0;
+    for (const auto& j : sk.joints) n += j.type == JointType::branch && j.arc >= 0;
+    CHECK(sk.bones.size() + 1 == sk.joints.size());  // still a tree
+    return n;
+  };
+  const int all = bases(-1);
+  REQUIRE(all >= 5);  // legs, arms, head
+  CHECK(bases(0) == all);     // no base lies exactly at its saddle's joint
+  CHECK(bases(1e6) == 0);     // every base lies within a million contour radii of its saddle
+  const int some = bases(3);  // the count can only fall as the radius grows
+  CHECK(some <= all);
+  CHECK(bases(6) <= some);
+}
+
 TEST_CASE("skeleton shapes: rotating one bone moves exactly its subtree (item 5)", "[skeleton][shapes][pose]") {
   REEB_REQUIRE_REEBGRAPH();
   auto s = make(shapes::Kind::humanoid, 2);

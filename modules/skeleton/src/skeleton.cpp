@@ -7,6 +7,7 @@
 
 #include "reeb/mesh/attributes.h"
 #include "reeb/mesh/errors.h"
+#include "reeb/skeleton/evaluate.h"
 
 namespace reeb::skeleton {
 
@@ -55,11 +56,13 @@ struct Segment {
 /// arc vertex `v` duplicates a joint at `other`, i.e. lies within `radii` radii of that contour (its perimeter over
 /// 2 pi) of it. A cross-section's radius is the scale of one articulation: two joints closer than that cannot bend
 /// the limb independently. Negative `radii`: never.
-bool duplicates_joint(const reebgraph::ReebGraph& graph, int v, const Vec3& other, double radii) {
+bool duplicates_joint(const reebgraph::ReebGraph& graph, int v, const Vec3& other, double radii, double distance = -1) {
+  const double d = (graph.contour_barycenter[v] - other).norm();
+  if (distance >= 0 && d <= distance) return true;
   if (radii < 0) return false;
-  const double r = graph.contour_perimeter[v] / (2.0 * M_PI);
-  return (graph.contour_barycenter[v] - other).norm() <= radii * r;
+  return d <= radii * graph.contour_perimeter[v] / (2.0 * M_PI);
 }
+
 
 }  // namespace
 
@@ -75,7 +78,7 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
   if (!(params.cutoff >= 0) || !(params.delta >= 0) || !(params.end_margin >= 0) || !(params.tip_offset >= 0) ||
       !(params.samples_per_unit > 0) || std::isnan(params.min_depth) || !(params.depth_window >= 0) ||
       std::isnan(params.min_persistence) || std::isnan(params.junction_offset) ||
-      std::isnan(params.perimeter_prominence) || std::isnan(params.joint_merge_radius) ||
+      std::isnan(params.perimeter_prominence) || std::isnan(params.joint_merge_radius) || std::isnan(params.joint_merge_distance) ||
       std::isnan(params.base_merge_radius))
     fail("cutoff, delta, end_margin, tip_offset and depth_window must be >= 0, samples_per_unit > 0 and min_depth a number");
   auto f_prop = require(mesh, attr::morse_f_initial);
@@ -204,6 +207,7 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
   }
 
   // --- per-arc signals and constrictions.
+  const double merge_distance = params.joint_merge_distance >= 0 ? params.joint_merge_distance * bbox_diagonal(mesh) : -1;
   sk.signals.resize(n_arcs);
   LowPassFilter filter;
   std::vector<Segment> segments;
@@ -272,11 +276,17 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
           idx = std::min(idx, m - 1);
           if (!cuts.empty() && idx <= cuts.back()) continue;
           if (idx == 0) continue;  // would give an empty segment
-          if (duplicates_joint(graph, a.vertices[idx], cuts.empty() ? sk.joints[ja].position : sk.joints.back().position,
-                               params.joint_merge_radius) ||
-              (sk.joints[jb].type == JointType::branch &&
-               duplicates_joint(graph, a.vertices[idx], sk.joints[jb].position, params.joint_merge_radius)))
-            continue;  // the same articulation as the previous joint along the arc or the saddle above
+          {
+            const bool dup_prev = duplicates_joint(graph, a.vertices[idx],
+                                                   cuts.empty() ? sk.joints[ja].position : sk.joints.back().position,
+                                                   params.joint_merge_radius, merge_distance);
+            const bool dup_next = sk.joints[jb].type == JointType::branch &&
+                                  duplicates_joint(graph, a.vertices[idx], sk.joints[jb].position, params.joint_merge_radius,
+                                                   merge_distance);
+            // The earlier joint stays: letting a constriction replace a protrusion base instead was measured
+            // worse (hand seeds 6-10 at 0.75 radii: recall 87.3 -> 80.0 %, docs/skeleton.md, "Seventh session").
+            if (dup_prev || dup_next) continue;  // the same articulation as the previous joint or the saddle above
+          }
           cuts.push_back(idx);
           sig.minima.push_back(k);
           Joint j;

@@ -88,6 +88,8 @@ struct SkeletonParams {
   double joint_merge_radius = -1; ///< beyond the thesis (< 0: off, thesis): a constriction whose contour barycenter lies within this
                                 ///< many radii of its own contour (perimeter / 2 pi) of the previous joint along its arc, or of the
                                 ///< arc's upper branch joint, is the same articulation and is not added (docs/skeleton.md, "Seventh session")
+  double joint_merge_distance = -1; ///< beyond the thesis (< 0: off): the same rule as joint_merge_radius with a distance in fractions
+                                ///< of the mesh's bounding-box diagonal instead of contour radii
   double base_merge_radius = -1; ///< beyond the thesis (< 0: off): a protrusion base (limb_base_offset) within this many radii of its
                                 ///< contour of its saddle's joint duplicates it and is not added
   double perimeter_prominence = 0; ///< beyond the thesis (<= 0: off, the thesis' g minima): constrictions are instead the local
