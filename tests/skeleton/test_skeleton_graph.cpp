@@ -220,7 +220,9 @@ TEST_CASE("skeleton: joint_merge_radius drops a constriction within that many co
   auto merged = constrictions(2.5);
   REQUIRE(merged.size() == 1);
   CHECK(merged[0] == Approx(off[0]));
-  CHECK(constrictions(5.0).empty());  // both within 5 radii of the previous joint
+  // 6 radii: the lower waist goes (0.3 < 6 x 0.092), then the upper one is compared with the previous kept joint,
+  // the root at the pole (0.5 < 6 x 0.1), and goes too.
+  CHECK(constrictions(6.0).empty());
   // The same rule in fractions of the bounding-box diagonal (sqrt(0.5^2 + 0.5^2 + 1) = 1.22): 0.1 (0.12) keeps
   // both, 0.2 (0.245) drops the upper waist (0.2 above the lower one) and keeps the lower (0.3 above the pole).
   auto by_distance = [&](double d) {
