@@ -2,7 +2,7 @@
 //
 //   bench_dynamic_eval [--poses N] [--first-pose P] [--frames F] [--kinds hand,humanoid,quadruped] [--resolution R]
 //                      [--min-relative X] [--arc-relative A] [--floor-relative F] [--merge-ratio M] [--merge-span S] [--delta D] [--cutoff C] [--band B] [--end-drop E]
-//                      [--barycenter] [--no-fit] [--rigid-fraction R] [--end-centroid-prior] [--refit N] [--refit-any] [--closed-saddle-sides] [--data DIR] [--skip-generated]
+//                      [--barycenter] [--no-fit] [--rigid-fraction R] [--end-centroid-prior] [--refit N] [--refit-any] [--closed-saddle-sides] [--merge-cut-midway] [--data DIR] [--skip-generated]
 //                      [--skip-cylinder] [--skip-speed] [--repeats K] [--full-load] [--load-threads N]
 //                      [--verbose] [--json out.json]
 //
@@ -759,6 +759,7 @@ int main(int argc, char** argv) {
     else if (a == "--refit") o.motion.refit_iterations = std::stoi(next());
     else if (a == "--refit-any") o.motion.refit_keep_better = false;
     else if (a == "--closed-saddle-sides") o.motion.open_saddle_sides = false;
+    else if (a == "--merge-cut-midway") o.motion.merge_cut_at_point = false;
     else if (a == "--skip-generated") o.generated = false;
     else if (a == "--skip-cylinder") o.cylinder = false;
     else if (a == "--skip-speed") o.speed = false;

@@ -556,3 +556,75 @@ TEST_CASE("overlapping blend zones: the re-centred fit lands nearer the joints t
                                                                            << refit << " (re-centred)");
   CHECK(refit < first);
 }
+
+#ifdef TEST_HAS_SHAPES
+TEST_CASE("open_saddle_sides: a finger's MCP next to the palm's saddle is fitted with the palm as one side",
+          "[dynamic]") {
+  // The index MCP bent by 60 degrees: its node's band lies within two band widths of the saddle where
+  // the finger's arc meets the palm. With the side kept on the finger's arc, that side holds only the
+  // proximal phalanx's blend and the fit falls back; opened, the palm beyond the saddle is the rigid side.
+  // The PIP, far from any saddle, is unaffected.
+  auto nearest = [](const char* joint, bool open, bool& fitted) {
+    shapes::ShapeParams sp;
+    sp.kind = shapes::Kind::hand;
+    sp.pose[joint] = Vec3(60, 0, 0);
+    auto fr = shapes::generate_animation(sp, 6);
+    Vec3 target(0, 0, 0);
+    for (const auto& j : fr.front().truth.joints)
+      if (j.name == joint) target = j.position;
+    std::vector<Mesh> meshes;
+    for (auto& s : fr) meshes.push_back(std::move(s.mesh));
+    Animation anim = animation_from_meshes(meshes);
+    MotionParams p;
+    p.open_saddle_sides = open;
+    const MotionSegmentation m = analyze_motion(anim, p);
+    Vec3 lo(1e9, 1e9, 1e9), hi(-1e9, -1e9, -1e9);
+    for (const auto& q : anim.frames[0])
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
+    double best = 1e9;
+    for (const auto& n : m.nodes)
+      if (n.type == NodeType::elastic && (n.position - target).norm() < best)
+        best = (n.position - target).norm(), fitted = n.fitted;
+    return best / (hi - lo).norm();  // fraction of the bounding-box diagonal
+  };
+  bool fit_open = false, fit_closed = false;
+  const double open = nearest("index_mcp", true, fit_open), closed = nearest("index_mcp", false, fit_closed);
+  INFO("index MCP: nearest elastic node " << open << " (open, fitted " << fit_open << "), " << closed
+                                          << " (closed, fitted " << fit_closed << ")");
+  CHECK(fit_open);
+  CHECK(open < 0.01);
+  CHECK(open < 0.5 * closed);
+  bool f1 = false, f2 = false;
+  const double pip_open = nearest("index_pip", true, f1), pip_closed = nearest("index_pip", false, f2);
+  CHECK(pip_open == pip_closed);
+  CHECK(pip_open < 0.01);
+}
+#endif
+
+TEST_CASE("shared data: a merged node of the rigged cylinder cuts through its fitted point", "[dynamic][data]") {
+  // poses-2 of the rigged cylinder: the two deformation peaks of joint 4 (x = -0.9, on the x axis) fit
+  // one point and become one node. Its elastic contour is the contour through that point, not the one
+  // midway between the two peaks' contours (merge_cut_at_point = false), which lies farther from the joint.
+  REEB_REQUIRE_SHARED_DATA(data);
+  const std::string cyl = data + "/anim/cylinder-all";
+  std::vector<std::string> paths{cyl + "/cylinder.obj"};
+  for (int k = 1; k <= 4; ++k) paths.push_back(cyl + "/poses-2/cylinder-" + std::to_string(k) + ".obj");
+  auto cut_offset = [&](bool at_point, double& node_x) {
+    Animation c = load_animation(paths);
+    MotionParams p;
+    p.merge_cut_at_point = at_point;
+    const MotionSegmentation m = analyze_motion(c, p);
+    double best = 1e9, cut = NAN;
+    for (const auto& n : m.nodes)
+      if (n.type == NodeType::elastic && std::abs(n.position[0] + 0.9) < best)
+        best = std::abs(n.position[0] + 0.9), cut = n.contour_barycenter[0], node_x = n.position[0];
+    return std::abs(cut - node_x);
+  };
+  double x_point = NAN, x_mid = NAN;
+  const double at_point = cut_offset(true, x_point), midway = cut_offset(false, x_mid);
+  INFO("x of the cut's contour barycenter minus the node's x: " << at_point << " (at the point), " << midway
+                                                                << " (midway); node x " << x_point << ", " << x_mid);
+  CHECK(x_point == x_mid);  // the node itself does not move
+  CHECK(at_point < midway);
+  CHECK(at_point < 0.1);  // rings are 0.2 apart along x
+}

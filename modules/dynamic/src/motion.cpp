@@ -477,7 +477,19 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
           (placed.back().position - pos).norm() < std::min(r, placed.back().r)) {
         Placed& q = placed.back();
         q.position = 0.5 * (q.position + pos);
-        q.c.idx = (q.c.idx + c.idx) / 2;
+        if (params.merge_cut_at_point) {
+          // The cut through the merged point: the contour of the arc's vertex nearest to it, between
+          // the two contours (the joint lies between the two deformation peaks of its blend zone).
+          int best = (q.c.idx + c.idx) / 2;
+          double bd = INFINITY;
+          for (int i = q.c.idx; i <= c.idx; ++i) {
+            const double d = (p0[a.vertices[i]] - q.position).sqrnorm();
+            if (d < bd) bd = d, best = i;
+          }
+          q.c.idx = best;
+        } else {
+          q.c.idx = (q.c.idx + c.idx) / 2;
+        }
         if (gh[c.k] > gh[q.c.k]) q.c.k = c.k;
         q.r = graph.contour_perimeter[a.vertices[q.c.idx]] / (2.0 * kPi);
         q.fitted = q.fitted && fitted;

@@ -82,6 +82,10 @@ struct MotionParams {
   /// saddle may take vertices of other arcs (the body beyond the saddle), within the neighbourhood
   /// radius, and the prior is the contour's barycenter (as for arc-end nodes, end_barycenter_prior).
   bool open_saddle_sides = true;
+  /// Two consecutive nodes of an arc that fit the same point become one node; its cut (elastic contour)
+  /// is the contour of the arc vertex nearest to the merged point, between the two contours (seventh
+  /// session), instead of the contour midway between them in arc order (false).
+  bool merge_cut_at_point = true;
   /// Maxima of the filtered measure at the saddle end of an arc (where the arc's band is cut by the
   /// topological boundary, so no interior maximum exists) are elastic contours too: the end value must be
   /// at least the threshold, the largest within `delta` of the end, and at least 1 / end_drop times the
