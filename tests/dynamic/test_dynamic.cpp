@@ -316,11 +316,13 @@ namespace {
 struct NearestNode {
   double fraction = 1e9;
   bool arc_end = false;
+  bool fitted = false;
 };
 
-NearestNode nearest_elastic_node(const std::string& joint, const Vec3& rotation) {
+NearestNode nearest_elastic_node(const std::string& joint, const Vec3& rotation,
+                                 shapes::Kind kind = shapes::Kind::humanoid, const MotionParams& params = {}) {
   shapes::ShapeParams sp;
-  sp.kind = shapes::Kind::humanoid;
+  sp.kind = kind;
   sp.pose[joint] = rotation;
   auto shapes_frames = shapes::generate_animation(sp, 6);
   Vec3 target(0, 0, 0);
@@ -329,7 +331,7 @@ NearestNode nearest_elastic_node(const std::string& joint, const Vec3& rotation)
   std::vector<Mesh> meshes;
   for (auto& s : shapes_frames) meshes.push_back(std::move(s.mesh));
   Animation anim = animation_from_meshes(meshes);
-  const MotionSegmentation m = analyze_motion(anim);
+  const MotionSegmentation m = analyze_motion(anim, params);
   Vec3 lo(1e9, 1e9, 1e9), hi(-1e9, -1e9, -1e9);
   for (const auto& p : anim.frames[0])
     for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
@@ -337,7 +339,7 @@ NearestNode nearest_elastic_node(const std::string& joint, const Vec3& rotation)
   NearestNode best;
   for (const auto& n : m.nodes)
     if (n.type == NodeType::elastic && (n.position - target).norm() / diag < best.fraction)
-      best = {(n.position - target).norm() / diag, n.arc_end};
+      best = {(n.position - target).norm() / diag, n.arc_end, n.fitted};
   return best;
 }
 
@@ -565,27 +567,11 @@ TEST_CASE("open_saddle_sides: a finger's MCP next to the palm's saddle is fitted
   // proximal phalanx's blend and the fit falls back; opened, the palm beyond the saddle is the rigid side.
   // The PIP, far from any saddle, is unaffected.
   auto nearest = [](const char* joint, bool open, bool& fitted) {
-    shapes::ShapeParams sp;
-    sp.kind = shapes::Kind::hand;
-    sp.pose[joint] = Vec3(60, 0, 0);
-    auto fr = shapes::generate_animation(sp, 6);
-    Vec3 target(0, 0, 0);
-    for (const auto& j : fr.front().truth.joints)
-      if (j.name == joint) target = j.position;
-    std::vector<Mesh> meshes;
-    for (auto& s : fr) meshes.push_back(std::move(s.mesh));
-    Animation anim = animation_from_meshes(meshes);
     MotionParams p;
     p.open_saddle_sides = open;
-    const MotionSegmentation m = analyze_motion(anim, p);
-    Vec3 lo(1e9, 1e9, 1e9), hi(-1e9, -1e9, -1e9);
-    for (const auto& q : anim.frames[0])
-      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
-    double best = 1e9;
-    for (const auto& n : m.nodes)
-      if (n.type == NodeType::elastic && (n.position - target).norm() < best)
-        best = (n.position - target).norm(), fitted = n.fitted;
-    return best / (hi - lo).norm();  // fraction of the bounding-box diagonal
+    const NearestNode n = nearest_elastic_node(joint, Vec3(60, 0, 0), shapes::Kind::hand, p);
+    fitted = n.fitted;
+    return n.fraction;
   };
   bool fit_open = false, fit_closed = false;
   const double open = nearest("index_mcp", true, fit_open), closed = nearest("index_mcp", false, fit_closed);
