@@ -3,11 +3,13 @@
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "command.h"
 #include "common.h"
 #include "heap.h"
+#include "probe.h"
 #include "reeb/mesh/errors.h"
 #include "reeb/mesh/io.h"
 #include "reeb/skeleton/skeleton.h"
@@ -208,53 +210,68 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
   sub.add_option("--view", o->view, "PNG: direction from the object towards the camera (x y z)")->expected(3);
   sub.add_option("--up", o->up, "PNG: world direction shown upwards (x y z)")->expected(3);
   sub.add_option("--size", o->size, "PNG: width and height in pixels")->capture_default_str()->check(CLI::Range(16, 8192));
-  sub.add_flag("--times", o->times, "Print the time of each stage on stderr");
+  sub.add_flag("--times", o->times, "Print the time of each stage, and the process CPU time and page faults of each phase, on stderr");
   sub.add_flag("--thesis-barycenters", o->thesis_barycenters,
                "Keep joints and polyline points at the contour barycenters even where they fall outside the shape");
   return [o] {
+    std::optional<reebtool::PhaseProbe> probe;
+    if (o->times) probe.emplace();
+    auto mark = [&](const char* phase) {
+      if (probe) probe->mark(phase);
+    };
     reebtool::prepare_heap(o->mesh);
-    reeb::LoadReport report;
-    reeb::Mesh mesh = reeb::load_mesh(o->mesh, &report);
-    for (const auto& r : report.repairs) reebtool::note(o->mesh + ": " + r);
-    for (const auto& r : report.drop_reasons) reebtool::note(o->mesh + ": dropped " + r);
-    sk::PipelineParams p;
-    p.epsilon = o->epsilon;
-    p.skeleton.cutoff = o->cutoff;
-    p.skeleton.delta = o->delta;
-    p.skeleton.end_margin = o->end_margin;
-    p.skeleton.min_depth = o->min_depth;
-    p.skeleton.depth_window = o->depth_window;
-    p.skeleton.tip_offset = o->tip_offset;
-    p.skeleton.perimeter_prominence = o->perimeter_prominence;
-    p.keep_inside = !o->thesis_barycenters;
-    p.curvature_denoise = o->curvature_denoise;
-    p.progress = reebtool::make_progress();
-    sk::StageTimes t;
-    sk::ControlSkeleton s;
-    try {
-      s = sk::extract_skeleton(mesh, p, &t);
-    } catch (const reeb::Error& e) {
-      throw reeb::ComputationError(o->mesh + ": " + e.what());
+    mark("heap set-up");
+    {  // scope of the mesh and the skeleton, so that --times can show the cost of freeing them
+      reeb::LoadReport report;
+      reeb::Mesh mesh = reeb::load_mesh(o->mesh, &report);
+      mark("load");
+      for (const auto& r : report.repairs) reebtool::note(o->mesh + ": " + r);
+      for (const auto& r : report.drop_reasons) reebtool::note(o->mesh + ": dropped " + r);
+      sk::PipelineParams p;
+      p.epsilon = o->epsilon;
+      p.skeleton.cutoff = o->cutoff;
+      p.skeleton.delta = o->delta;
+      p.skeleton.end_margin = o->end_margin;
+      p.skeleton.min_depth = o->min_depth;
+      p.skeleton.depth_window = o->depth_window;
+      p.skeleton.tip_offset = o->tip_offset;
+      p.skeleton.perimeter_prominence = o->perimeter_prominence;
+      p.keep_inside = !o->thesis_barycenters;
+      p.curvature_denoise = o->curvature_denoise;
+      p.progress = reebtool::make_progress();
+      sk::StageTimes t;
+      sk::ControlSkeleton s;
+      try {
+        s = sk::extract_skeleton(mesh, p, &t);
+      } catch (const reeb::Error& e) {
+        throw reeb::ComputationError(o->mesh + ": " + e.what());
+      }
+      reebtool::end_progress();
+      mark("pipeline (stages below)");
+      std::ostringstream msg;
+      msg << o->mesh << ": " << s.joints.size() << " joints (" << s.count(sk::JointType::root) << " root, "
+          << s.count(sk::JointType::branch) << " branch, " << s.count(sk::JointType::extremity) << " extremity, "
+          << s.count(sk::JointType::constriction) << " constriction), " << s.bones.size() << " bones";
+      reebtool::note(msg.str());
+      if (o->times) {
+        std::ostringstream tm;
+        tm.precision(4);
+        tm << "times (s): cap " << t.cap << ", curvature " << t.curvature << ", morse " << t.morse << ", reeb graph "
+           << t.reeb << ", skeleton " << t.skeleton;
+        reebtool::note(tm.str());
+      }
+      mark("summary");
+      if (!o->json_out.empty()) reebtool::write_json(skeleton_json(s, *o, mesh), o->json_out);
+      if (o->json_out.empty() && o->obj_out.empty() && o->ply_out.empty() && o->png_out.empty())
+        reebtool::write_json(skeleton_json(s, *o, mesh), "-");
+      mark("json");
+      if (!o->obj_out.empty()) write_obj(s, o->obj_out);
+      if (!o->ply_out.empty()) write_ply(mesh, s, o->ply_out);
+      if (!o->png_out.empty()) write_view(mesh, s, o->png_out, o->view, o->up, o->size);
+      mark("obj/ply/png");
     }
-    reebtool::end_progress();
-    std::ostringstream msg;
-    msg << o->mesh << ": " << s.joints.size() << " joints (" << s.count(sk::JointType::root) << " root, "
-        << s.count(sk::JointType::branch) << " branch, " << s.count(sk::JointType::extremity) << " extremity, "
-        << s.count(sk::JointType::constriction) << " constriction), " << s.bones.size() << " bones";
-    reebtool::note(msg.str());
-    if (o->times) {
-      std::ostringstream tm;
-      tm.precision(4);
-      tm << "times (s): cap " << t.cap << ", curvature " << t.curvature << ", morse " << t.morse << ", reeb graph "
-         << t.reeb << ", skeleton " << t.skeleton;
-      reebtool::note(tm.str());
-    }
-    if (!o->json_out.empty()) reebtool::write_json(skeleton_json(s, *o, mesh), o->json_out);
-    if (!o->obj_out.empty()) write_obj(s, o->obj_out);
-    if (!o->ply_out.empty()) write_ply(mesh, s, o->ply_out);
-    if (!o->png_out.empty()) write_view(mesh, s, o->png_out, o->view, o->up, o->size);
-    if (o->json_out.empty() && o->obj_out.empty() && o->ply_out.empty() && o->png_out.empty())
-      reebtool::write_json(skeleton_json(s, *o, mesh), "-");
+    mark("free");
+    if (probe) reebtool::note(probe->report());
     return 0;
   };
 });
