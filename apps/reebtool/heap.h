@@ -15,7 +15,10 @@ namespace reebtool {
 /// - puts helper threads on the main arena (M_ARENA_MAX = 1);
 /// - grows the heap once by 16 MiB + 16 x the size of `input` (capped at 2 GiB
 ///   of address space, none of it touched here) and advises that range
-///   MADV_HUGEPAGE, so that first touches fault 2 MiB pages instead of 4 KiB.
+///   MADV_HUGEPAGE, so that first touches fault 2 MiB pages instead of 4 KiB;
+///   glibc writes nothing into that range before the advice, and the blocks
+///   allocated afterwards start on a 2 MiB boundary (one block below it is
+///   kept unused), so no 2 MiB region of the range falls back to 4 KiB pages.
 /// Without glibc or Linux it does nothing. Never throws.
 void prepare_heap(const std::string& input);
 
