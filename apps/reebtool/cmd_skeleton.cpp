@@ -1,6 +1,7 @@
 // reebtool skeleton: control skeleton of a mesh (thesis chapter 6).
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <optional>
@@ -85,6 +86,45 @@ json skeleton_json(const sk::ControlSkeleton& s, const Options& o, const reeb::M
   j["bones"] = bones;
   j["vertex_bone"] = s.vertex_bone;
   return j;
+}
+
+/// The text of skeleton_json(s, o, mesh).dump(2), byte for byte, with the one
+/// large member (vertex_bone: one integer per vertex) formatted here instead of
+/// through a json array of #V elements (half the cost of writing the JSON of a
+/// 50k-triangle mesh; tests/reebtool compares both).
+std::string skeleton_json_text(const sk::ControlSkeleton& s, const Options& o, const reeb::Mesh& mesh) {
+  static const std::string placeholder = "\x01vertex_bone\x01";
+  sk::ControlSkeleton head;  // everything but the per-vertex map
+  head.joints = s.joints;
+  head.bones = s.bones;
+  json j = skeleton_json(head, o, mesh);
+  j["vertex_bone"] = placeholder;
+  std::string text = j.dump(2);
+  // Keys are sorted and strings escaped, so the member "vertex_bone" of the
+  // top-level object appears exactly once, at the start of a line indented by 2.
+  const std::string quoted = json(placeholder).dump();
+  const std::string member = "\n  \"vertex_bone\": " + quoted;
+  const auto at = text.find(member);
+  if (at == std::string::npos) return skeleton_json(s, o, mesh).dump(2);  // cannot happen; stay correct
+  std::string array;
+  if (s.vertex_bone.empty()) {
+    array = "[]";
+  } else {
+    // dump(2) of an array at depth 1: "[", each element on its own line
+    // indented by 4, "," between elements, "]" indented by 2.
+    array.reserve(s.vertex_bone.size() * 8 + 8);
+    array += "[\n";
+    char digits[16];
+    for (std::size_t i = 0; i < s.vertex_bone.size(); ++i) {
+      array += "    ";
+      const auto r = std::to_chars(digits, digits + sizeof digits, s.vertex_bone[i]);
+      array.append(digits, r.ptr);
+      array += i + 1 < s.vertex_bone.size() ? ",\n" : "\n";
+    }
+    array += "  ]";
+  }
+  text.replace(at + member.size() - quoted.size(), quoted.size(), array);
+  return text;
 }
 
 std::ofstream open_out(const std::string& path) {
@@ -261,9 +301,9 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
         reebtool::note(tm.str());
       }
       mark("summary");
-      if (!o->json_out.empty()) reebtool::write_json(skeleton_json(s, *o, mesh), o->json_out);
+      if (!o->json_out.empty()) reebtool::write_text(skeleton_json_text(s, *o, mesh), o->json_out);
       if (o->json_out.empty() && o->obj_out.empty() && o->ply_out.empty() && o->png_out.empty())
-        reebtool::write_json(skeleton_json(s, *o, mesh), "-");
+        reebtool::write_text(skeleton_json_text(s, *o, mesh), "-");
       mark("json");
       if (!o->obj_out.empty()) write_obj(s, o->obj_out);
       if (!o->ply_out.empty()) write_ply(mesh, s, o->ply_out);

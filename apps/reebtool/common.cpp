@@ -49,6 +49,17 @@ void write_json(const json& j, const std::string& path) {
   if (!out) throw reeb::InvalidInputError(path + ": write failed");
 }
 
+void write_text(const std::string& text, const std::string& path) {
+  if (path == "-") {
+    std::cout << text << '\n';
+    return;
+  }
+  std::ofstream out(path);
+  if (!out) throw reeb::InvalidInputError(path + ": cannot open for writing");
+  out << text << '\n';
+  if (!out) throw reeb::InvalidInputError(path + ": write failed");
+}
+
 void note(const std::string& line) {
   if (!global_options().quiet) std::cerr << line << '\n';
 }

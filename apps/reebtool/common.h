@@ -26,6 +26,9 @@ json to_json(const reeb::Vec3& p);
 /// Throws reeb::InvalidInputError when the file cannot be written.
 void write_json(const json& j, const std::string& path);
 
+/// Writes `text` (a dumped JSON document) like write_json writes its dump.
+void write_text(const std::string& text, const std::string& path);
+
 /// Prints a line to stderr unless --quiet.
 void note(const std::string& line);
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 
@@ -167,10 +168,16 @@ TEST_CASE("skeleton shapes: reebtool skeleton + pose round trip", "[skeleton][sh
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   std::ifstream in(dir + "/sk.json");
-  nlohmann::json j;
-  in >> j;
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const nlohmann::json j = nlohmann::json::parse(text);
   REQUIRE(j["vertex_bone"].size() == s.mesh.n_vertices());
   REQUIRE(j["joints"].size() >= 2);
+  // The CLI formats vertex_bone itself (apps/reebtool/cmd_skeleton.cpp): the
+  // file must be exactly what nlohmann's dump(2) writes for the same document.
+  CHECK(text == j.dump(2) + "\n");
+  auto r_stdout = test::run_reebtool("-q skeleton '" + dir + "/hand.off'");
+  REQUIRE(r_stdout.exit_code == 0);
+  CHECK(r_stdout.out == text);
   int roots = 0, child = -1;
   for (const auto& jt : j["joints"]) {
     if (jt["parent"] == -1) ++roots;
