@@ -1,13 +1,16 @@
 // reebtool skeleton: control skeleton of a mesh (thesis chapter 6).
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "command.h"
 #include "common.h"
 #include "heap.h"
+#include "probe.h"
 #include "reeb/mesh/errors.h"
 #include "reeb/mesh/io.h"
 #include "reeb/skeleton/skeleton.h"
@@ -83,6 +86,45 @@ json skeleton_json(const sk::ControlSkeleton& s, const Options& o, const reeb::M
   j["bones"] = bones;
   j["vertex_bone"] = s.vertex_bone;
   return j;
+}
+
+/// The text of skeleton_json(s, o, mesh).dump(2), byte for byte, with the one
+/// large member (vertex_bone: one integer per vertex) formatted here instead of
+/// through a json array of #V elements (half the cost of writing the JSON of a
+/// 50k-triangle mesh; tests/reebtool compares both).
+std::string skeleton_json_text(const sk::ControlSkeleton& s, const Options& o, const reeb::Mesh& mesh) {
+  static const std::string placeholder = "\x01vertex_bone\x01";
+  sk::ControlSkeleton head;  // everything but the per-vertex map
+  head.joints = s.joints;
+  head.bones = s.bones;
+  json j = skeleton_json(head, o, mesh);
+  j["vertex_bone"] = placeholder;
+  std::string text = j.dump(2);
+  // Keys are sorted and strings escaped, so the member "vertex_bone" of the
+  // top-level object appears exactly once, at the start of a line indented by 2.
+  const std::string quoted = json(placeholder).dump();
+  const std::string member = "\n  \"vertex_bone\": " + quoted;
+  const auto at = text.find(member);
+  if (at == std::string::npos) return skeleton_json(s, o, mesh).dump(2);  // cannot happen; stay correct
+  std::string array;
+  if (s.vertex_bone.empty()) {
+    array = "[]";
+  } else {
+    // dump(2) of an array at depth 1: "[", each element on its own line
+    // indented by 4, "," between elements, "]" indented by 2.
+    array.reserve(s.vertex_bone.size() * 8 + 8);
+    array += "[\n";
+    char digits[16];
+    for (std::size_t i = 0; i < s.vertex_bone.size(); ++i) {
+      array += "    ";
+      const auto r = std::to_chars(digits, digits + sizeof digits, s.vertex_bone[i]);
+      array.append(digits, r.ptr);
+      array += i + 1 < s.vertex_bone.size() ? ",\n" : "\n";
+    }
+    array += "  ]";
+  }
+  text.replace(at + member.size() - quoted.size(), quoted.size(), array);
+  return text;
 }
 
 std::ofstream open_out(const std::string& path) {
@@ -208,53 +250,68 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
   sub.add_option("--view", o->view, "PNG: direction from the object towards the camera (x y z)")->expected(3);
   sub.add_option("--up", o->up, "PNG: world direction shown upwards (x y z)")->expected(3);
   sub.add_option("--size", o->size, "PNG: width and height in pixels")->capture_default_str()->check(CLI::Range(16, 8192));
-  sub.add_flag("--times", o->times, "Print the time of each stage on stderr");
+  sub.add_flag("--times", o->times, "Print the time of each stage, and the process CPU time and page faults of each phase, on stderr");
   sub.add_flag("--thesis-barycenters", o->thesis_barycenters,
                "Keep joints and polyline points at the contour barycenters even where they fall outside the shape");
   return [o] {
+    std::optional<reebtool::PhaseProbe> probe;
+    if (o->times) probe.emplace();
+    auto mark = [&](const char* phase) {
+      if (probe) probe->mark(phase);
+    };
     reebtool::prepare_heap(o->mesh);
-    reeb::LoadReport report;
-    reeb::Mesh mesh = reeb::load_mesh(o->mesh, &report);
-    for (const auto& r : report.repairs) reebtool::note(o->mesh + ": " + r);
-    for (const auto& r : report.drop_reasons) reebtool::note(o->mesh + ": dropped " + r);
-    sk::PipelineParams p;
-    p.epsilon = o->epsilon;
-    p.skeleton.cutoff = o->cutoff;
-    p.skeleton.delta = o->delta;
-    p.skeleton.end_margin = o->end_margin;
-    p.skeleton.min_depth = o->min_depth;
-    p.skeleton.depth_window = o->depth_window;
-    p.skeleton.tip_offset = o->tip_offset;
-    p.skeleton.perimeter_prominence = o->perimeter_prominence;
-    p.keep_inside = !o->thesis_barycenters;
-    p.curvature_denoise = o->curvature_denoise;
-    p.progress = reebtool::make_progress();
-    sk::StageTimes t;
-    sk::ControlSkeleton s;
-    try {
-      s = sk::extract_skeleton(mesh, p, &t);
-    } catch (const reeb::Error& e) {
-      throw reeb::ComputationError(o->mesh + ": " + e.what());
+    mark("heap set-up");
+    {  // scope of the mesh and the skeleton, so that --times can show the cost of freeing them
+      reeb::LoadReport report;
+      reeb::Mesh mesh = reeb::load_mesh(o->mesh, &report);
+      mark("load");
+      for (const auto& r : report.repairs) reebtool::note(o->mesh + ": " + r);
+      for (const auto& r : report.drop_reasons) reebtool::note(o->mesh + ": dropped " + r);
+      sk::PipelineParams p;
+      p.epsilon = o->epsilon;
+      p.skeleton.cutoff = o->cutoff;
+      p.skeleton.delta = o->delta;
+      p.skeleton.end_margin = o->end_margin;
+      p.skeleton.min_depth = o->min_depth;
+      p.skeleton.depth_window = o->depth_window;
+      p.skeleton.tip_offset = o->tip_offset;
+      p.skeleton.perimeter_prominence = o->perimeter_prominence;
+      p.keep_inside = !o->thesis_barycenters;
+      p.curvature_denoise = o->curvature_denoise;
+      p.progress = reebtool::make_progress();
+      sk::StageTimes t;
+      sk::ControlSkeleton s;
+      try {
+        s = sk::extract_skeleton(mesh, p, &t);
+      } catch (const reeb::Error& e) {
+        throw reeb::ComputationError(o->mesh + ": " + e.what());
+      }
+      reebtool::end_progress();
+      mark("pipeline (stages below)");
+      std::ostringstream msg;
+      msg << o->mesh << ": " << s.joints.size() << " joints (" << s.count(sk::JointType::root) << " root, "
+          << s.count(sk::JointType::branch) << " branch, " << s.count(sk::JointType::extremity) << " extremity, "
+          << s.count(sk::JointType::constriction) << " constriction), " << s.bones.size() << " bones";
+      reebtool::note(msg.str());
+      if (o->times) {
+        std::ostringstream tm;
+        tm.precision(4);
+        tm << "times (s): cap " << t.cap << ", curvature " << t.curvature << ", morse " << t.morse << ", reeb graph "
+           << t.reeb << ", skeleton " << t.skeleton;
+        reebtool::note(tm.str());
+      }
+      mark("summary");
+      if (!o->json_out.empty()) reebtool::write_text(skeleton_json_text(s, *o, mesh), o->json_out);
+      if (o->json_out.empty() && o->obj_out.empty() && o->ply_out.empty() && o->png_out.empty())
+        reebtool::write_text(skeleton_json_text(s, *o, mesh), "-");
+      mark("json");
+      if (!o->obj_out.empty()) write_obj(s, o->obj_out);
+      if (!o->ply_out.empty()) write_ply(mesh, s, o->ply_out);
+      if (!o->png_out.empty()) write_view(mesh, s, o->png_out, o->view, o->up, o->size);
+      mark("obj/ply/png");
     }
-    reebtool::end_progress();
-    std::ostringstream msg;
-    msg << o->mesh << ": " << s.joints.size() << " joints (" << s.count(sk::JointType::root) << " root, "
-        << s.count(sk::JointType::branch) << " branch, " << s.count(sk::JointType::extremity) << " extremity, "
-        << s.count(sk::JointType::constriction) << " constriction), " << s.bones.size() << " bones";
-    reebtool::note(msg.str());
-    if (o->times) {
-      std::ostringstream tm;
-      tm.precision(4);
-      tm << "times (s): cap " << t.cap << ", curvature " << t.curvature << ", morse " << t.morse << ", reeb graph "
-         << t.reeb << ", skeleton " << t.skeleton;
-      reebtool::note(tm.str());
-    }
-    if (!o->json_out.empty()) reebtool::write_json(skeleton_json(s, *o, mesh), o->json_out);
-    if (!o->obj_out.empty()) write_obj(s, o->obj_out);
-    if (!o->ply_out.empty()) write_ply(mesh, s, o->ply_out);
-    if (!o->png_out.empty()) write_view(mesh, s, o->png_out, o->view, o->up, o->size);
-    if (o->json_out.empty() && o->obj_out.empty() && o->ply_out.empty() && o->png_out.empty())
-      reebtool::write_json(skeleton_json(s, *o, mesh), "-");
+    mark("free");
+    if (probe) reebtool::note(probe->report());
     return 0;
   };
 });
