@@ -35,6 +35,7 @@ struct Options {
   double depth_window = sk::SkeletonParams{}.depth_window;
   double tip_offset = 0.02;
   double perimeter_prominence = sk::SkeletonParams{}.perimeter_prominence;
+  double section_prominence = sk::SkeletonParams{}.section_prominence;
   int curvature_denoise = sk::PipelineParams{}.curvature_denoise;
   bool times = false;
   bool thesis_barycenters = false;
@@ -65,7 +66,8 @@ json skeleton_json(const sk::ControlSkeleton& s, const Options& o, const reeb::M
   j["parameters"] = {{"cutoff", o.cutoff}, {"delta", o.delta}, {"epsilon", o.epsilon},
                      {"end_margin", o.end_margin}, {"tip_offset", o.tip_offset},
                      {"min_depth", o.min_depth}, {"depth_window", o.depth_window},
-                     {"perimeter_prominence", o.perimeter_prominence}, {"curvature_denoise", o.curvature_denoise}};
+                     {"perimeter_prominence", o.perimeter_prominence},
+                     {"section_prominence", o.section_prominence}, {"curvature_denoise", o.curvature_denoise}};
   j["counts"] = {{"root", s.count(sk::JointType::root)},
                  {"branch", s.count(sk::JointType::branch)},
                  {"extremity", s.count(sk::JointType::extremity)},
@@ -200,6 +202,11 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
                  "Beyond the thesis: constrictions at the minima of the contour perimeter this prominent (fraction; 0 = thesis g)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  sub.add_option("--section-prominence", o->section_prominence,
+                 "Beyond the thesis: constrictions at the minima of the girth of sections perpendicular to the skeleton this "
+                 "prominent (fraction; 0 = off; overrides --perimeter-prominence)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   sub.add_option("--curvature-denoise", o->curvature_denoise,
                  "Taubin passes on a copy of the positions before the curvature index (0 = thesis; beyond the thesis, for noisy meshes)")
       ->capture_default_str()
@@ -226,6 +233,7 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
     p.skeleton.depth_window = o->depth_window;
     p.skeleton.tip_offset = o->tip_offset;
     p.skeleton.perimeter_prominence = o->perimeter_prominence;
+    p.skeleton.section_prominence = o->section_prominence;
     p.keep_inside = !o->thesis_barycenters;
     p.curvature_denoise = o->curvature_denoise;
     p.progress = reebtool::make_progress();

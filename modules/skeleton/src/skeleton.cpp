@@ -7,6 +7,7 @@
 
 #include "reeb/mesh/attributes.h"
 #include "reeb/mesh/errors.h"
+#include "reeb/skeleton/cross_section.h"
 
 namespace reeb::skeleton {
 
@@ -65,7 +66,7 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
   if (!(params.cutoff >= 0) || !(params.delta >= 0) || !(params.end_margin >= 0) || !(params.tip_offset >= 0) ||
       !(params.samples_per_unit > 0) || std::isnan(params.min_depth) || !(params.depth_window >= 0) ||
       std::isnan(params.min_persistence) || std::isnan(params.junction_offset) ||
-      std::isnan(params.perimeter_prominence))
+      std::isnan(params.perimeter_prominence) || std::isnan(params.section_prominence))
     fail("cutoff, delta, end_margin, tip_offset and depth_window must be >= 0, samples_per_unit > 0 and min_depth a number");
   auto f_prop = require(mesh, attr::morse_f_initial);
   std::vector<double> fi(nv);
@@ -195,6 +196,7 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
   // --- per-arc signals and constrictions.
   sk.signals.resize(n_arcs);
   LowPassFilter filter;
+  SectionScratch section_scratch;  // section_prominence only
   std::vector<Segment> segments;
   std::vector<double> pos, val;
   for (int ai = 0; ai < n_arcs; ++ai) {
@@ -239,7 +241,11 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
       if (params.min_depth > 0) sig.g_smooth = filter.apply_gaussian(sig.g, params.cutoff);
       if (static_cast<int>(m) >= params.min_arc_vertices && !sig.g_hat.values.empty()) {
         std::vector<std::size_t> minima;
-        if (params.perimeter_prominence > 0) {
+        if (params.section_prominence > 0) {
+          sig.section = section_girth(mesh, graph, ai, fi, params.samples_per_unit, params.cutoff, filter, section_scratch);
+          if (sig.section.values.size() == sig.g_hat.values.size())
+            minima = shortest_contour_minima(sig.section, params.delta, params.section_prominence);
+        } else if (params.perimeter_prominence > 0) {
           // Same positions and density as g, hence the same grid: indices are interchangeable.
           std::vector<double> per(m);
           for (std::size_t i = 0; i < m; ++i) per[i] = graph.contour_perimeter[a.vertices[i]];

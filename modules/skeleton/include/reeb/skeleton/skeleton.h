@@ -59,6 +59,7 @@ struct ArcSignal {
   UniformSignal g_hat;  ///< its low-pass filtered version (eq. 6.6)
   UniformSignal g_smooth;  ///< its Gaussian-filtered version (for SkeletonParams::min_depth; empty when min_depth <= 0)
   UniformSignal perimeter;  ///< Gaussian-filtered contour perimeter on the same grid (only when SkeletonParams::perimeter_prominence > 0)
+  UniformSignal section;    ///< Gaussian-filtered perpendicular section girth on the same grid (only when SkeletonParams::section_prominence > 0)
   std::vector<std::size_t> minima;  ///< grid indices of the constrictions found on this arc
 };
 
@@ -88,6 +89,10 @@ struct SkeletonParams {
   double perimeter_prominence = 0; ///< beyond the thesis (<= 0: off, the thesis' g minima): constrictions are instead the local
                                 ///< minima of the Gaussian-filtered contour perimeter (f_tau) whose prominence reaches this
                                 ///< fraction of their perimeter (Hetroy's locally shortest contour); see docs/skeleton.md
+  double section_prominence = 0; ///< beyond the thesis (<= 0: off): constrictions are instead the local minima of the
+                                ///< Gaussian-filtered (f_tau) girth of cross-sections perpendicular to the arc's axis
+                                ///< (cross_section.h) whose prominence reaches this fraction of their girth; overrides
+                                ///< perimeter_prominence; see docs/skeleton.md, "Seventh session"
   int polyline_smoothing = 4;   ///< half-window (points) of the moving average applied to bone polylines (0 = raw barycenters)
   ProgressCallback progress;    ///< optional progress report
 };

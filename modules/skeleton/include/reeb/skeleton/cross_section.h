@@ -1,0 +1,83 @@
+#pragma once
+/// \file
+/// Girth of a limb measured on cross-sections perpendicular to its skeleton
+/// (beyond the thesis, seventh session; docs/skeleton.md "Seventh session").
+/// The thesis measures a limb on the level sets of f_I (its contours); at a
+/// bent joint those cut the limb obliquely. A plane through a skeleton point
+/// with the skeleton's tangent as normal cuts it square instead.
+
+#include <cstdint>
+#include <vector>
+
+#include "reeb/mesh/mesh.h"
+#include "reeb/reebgraph/reeb_graph.h"
+#include "reeb/skeleton/filter.h"
+
+namespace reeb::skeleton {
+
+/// Reusable buffers of section_perimeter (one per thread).
+struct SectionScratch {
+  std::vector<std::uint64_t> keys;   ///< crossing edge of each segment end
+  std::vector<Vec3> ends;            ///< the two end points of each segment
+  std::vector<int> order, uf;
+  std::vector<double> length, angle, area;
+  std::vector<int> face_stamp;       ///< per mesh face: last arc (+1) that collected it (arc_sections)
+};
+
+/// One closed section loop.
+struct SectionLoop {
+  double perimeter = NAN;  ///< length of the loop polygon
+  double area = NAN;       ///< area it encloses (in the plane)
+};
+
+/// The loop of `mesh` ∩ plane(p, normal) that winds around p, the plane being
+/// cut with the triangles `faces` only (face indices). Loops are chained
+/// through the mesh edges they cross; a loop counts when it is closed within
+/// `faces` and its winding angle about p (in the plane) is at least 1.5 pi.
+/// Of several such loops the shortest is returned (the innermost). NaN fields
+/// when there is none (the plane leaves `faces`, or p lies outside).
+/// O(#faces log #faces).
+SectionLoop section_loop(const Mesh& mesh, const std::vector<int>& faces, const Vec3& p, const Vec3& normal,
+                         SectionScratch& scratch);
+/// section_loop(...).perimeter.
+double section_perimeter(const Mesh& mesh, const std::vector<int>& faces, const Vec3& p, const Vec3& normal,
+                         SectionScratch& scratch);
+
+/// The perpendicular cross-sections of one Reeb arc, on the grid of its g signal.
+struct SectionSignal {
+  UniformSignal girth;          ///< section girth 2 sqrt(pi area) (the circumference of a disc of the section's area:
+                                ///< robust to surface noise, unlike the loop's length) on the arc's f_I grid (resample_arc
+                                ///< of its vertices), NaN-free (sections without a loop are interpolated from their neighbours)
+  UniformSignal contour;        ///< the f_I contour perimeter on the same grid (for comparison)
+  std::vector<Vec3> axis;       ///< the smoothed skeleton point at each grid sample
+  int sections = 0;             ///< planes cut
+  int closed = 0;               ///< ... of which gave a loop around the skeleton point
+  long faces_tested = 0;        ///< candidate faces over all planes (the cost)
+};
+
+/// Parameters of arc_sections.
+struct SectionParams {
+  double samples_per_unit = 512;  ///< grid density (as SkeletonParams::samples_per_unit)
+  double axis_cutoff = 8;         ///< Gaussian low-pass (cycles per unit f_I) of the contour barycenters that give the axis
+  double sections_per_unit = 64;  ///< planes per unit of f_I (at most one per grid sample)
+  double window = 2;              ///< candidate faces: those within window x local radius of the plane's point, in f_I
+};
+
+/// Cuts the arc `arc` of `graph` (computed on `mesh`, with f_I = fi) by planes
+/// perpendicular to its smoothed axis: the contour barycenters of its vertices
+/// resampled on the arc's f_I grid and Gaussian-filtered at axis_cutoff; at
+/// every 1/sections_per_unit of f_I a plane through the axis point with the
+/// axis tangent as normal, cut with the arc's faces (faces with a vertex on the
+/// arc) whose f_I lies within window x (contour perimeter / 2 pi) / axis speed
+/// of the point. Each face is cut by O(window x radius x sections_per_unit)
+/// planes, so the whole graph costs O(F) for a fixed shape scale. Empty
+/// signals for arcs with fewer than 3 grid samples.
+SectionSignal arc_sections(const Mesh& mesh, const reebgraph::ReebGraph& graph, int arc, const std::vector<double>& fi,
+                           const SectionParams& params, LowPassFilter& filter, SectionScratch& scratch);
+
+/// The girth of arc_sections (default SectionParams, grid density samples_per_unit, axis filtered at `cutoff`),
+/// Gaussian-filtered at `cutoff`: the signal of SkeletonParams::section_prominence, on the grid of the arc's g.
+UniformSignal section_girth(const Mesh& mesh, const reebgraph::ReebGraph& graph, int arc, const std::vector<double>& fi,
+                            double samples_per_unit, double cutoff, LowPassFilter& filter, SectionScratch& scratch);
+
+}  // namespace reeb::skeleton

@@ -1,0 +1,128 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "reeb/mesh/errors.h"
+#include "reeb/skeleton/cross_section.h"
+#include "reeb/skeleton/skeleton.h"
+#include "reebgraph_available.h"
+#include "test_support.h"
+
+using namespace reeb;
+using namespace reeb::skeleton;
+
+namespace {
+
+/// A capsule of radius 0.08 along z over [0, 1] with a waist of relative depth `waist` at z = 0.3, bent by
+/// `bend_deg` at z = 0.65 like a knee: rings above the joint rotate about the x axis through (0, 0, 0.65), the
+/// rotation blended in smoothly over +-0.05 (linear blend skinning), so the inside of the bend is squeezed and
+/// the girth of perpendicular sections stays about the same there.
+Mesh bent_tube(double bend_deg, double waist, int around = 48, int rings = 240) {
+  const double R = 0.08, joint = 0.65, h = 0.05, theta = bend_deg * M_PI / 180;
+  auto radius = [&](double s) {
+    double r = R;
+    if (s < R) r = std::sqrt(std::max(0.0, R * R - (R - s) * (R - s)));
+    if (s > 1 - R) r = std::sqrt(std::max(0.0, R * R - (s - 1 + R) * (s - 1 + R)));
+    return r * (1 - waist * std::exp(-std::pow((s - 0.3) / 0.04, 2)));
+  };
+  auto place = [&](double x, double y, double s) {
+    double t = std::clamp((s - (joint - h)) / (2 * h), 0.0, 1.0);
+    double a = theta * t * t * (3 - 2 * t);
+    double z = s - joint;
+    return Vec3(x, y * std::cos(a) - z * std::sin(a), joint + y * std::sin(a) + z * std::cos(a));
+  };
+  Mesh m;
+  std::vector<VertexHandle> v;
+  auto bottom = m.add_vertex(place(0, 0, 0));
+  for (int i = 1; i < rings; ++i) {
+    double s = static_cast<double>(i) / rings, r = radius(s);
+    for (int j = 0; j < around; ++j) {
+      double a = 2 * M_PI * j / around;
+      v.push_back(m.add_vertex(place(r * std::cos(a), r * std::sin(a), s)));
+    }
+  }
+  auto top = m.add_vertex(place(0, 0, 1));
+  auto at = [&](int ring, int j) { return v[(ring - 1) * around + j % around]; };
+  for (int j = 0; j < around; ++j) m.add_face(bottom, at(1, j + 1), at(1, j));
+  for (int i = 1; i + 1 < rings; ++i)
+    for (int j = 0; j < around; ++j) {
+      m.add_face(at(i, j), at(i, j + 1), at(i + 1, j + 1));
+      m.add_face(at(i, j), at(i + 1, j + 1), at(i + 1, j));
+    }
+  for (int j = 0; j < around; ++j) m.add_face(top, at(rings - 1, j), at(rings - 1, j + 1));
+  return m;
+}
+
+std::vector<int> all_faces(const Mesh& m) {
+  std::vector<int> f;
+  for (auto fh : m.faces()) f.push_back(fh.idx());
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("cross-section: a plane through a cylinder's axis point gives its circumference", "[skeleton][section]") {
+  Mesh m = bent_tube(0, 0);
+  SectionScratch s;
+  const auto faces = all_faces(m);
+  // Square cut: the ring polygon's perimeter (48 chords of a circle of radius 0.08).
+  const double ring = 48 * 2 * 0.08 * std::sin(M_PI / 48);
+  CHECK(section_perimeter(m, faces, Vec3(0, 0, 0.5), Vec3(0, 0, 1), s) == Approx(ring).epsilon(1e-3));
+  const double disc = 0.5 * 48 * 0.08 * 0.08 * std::sin(2 * M_PI / 48);  // the ring polygon's area
+  CHECK(section_loop(m, faces, Vec3(0, 0, 0.5), Vec3(0, 0, 1), s).area == Approx(disc).epsilon(1e-3));
+  // Off-centre but inside: the same loop.
+  CHECK(section_loop(m, faces, Vec3(0.05, 0, 0.5), Vec3(0, 0, 1), s).area == Approx(disc).epsilon(1e-3));
+  // An oblique plane (45 degrees) is an ellipse: longer, as the f_I contours are at a bend.
+  const double oblique = section_perimeter(m, faces, Vec3(0, 0, 0.5), Vec3(0, 1, 1), s);
+  CHECK(oblique > 1.2 * ring);
+  CHECK(oblique < 1.25 * ring);  // ellipse of semi-axes r and r sqrt(2): 1.2158 x the circle
+  // A point outside the tube is surrounded by no loop.
+  CHECK(std::isnan(section_perimeter(m, faces, Vec3(0.5, 0, 0.5), Vec3(0, 0, 1), s)));
+  // Faces that do not close the loop: none.
+  std::vector<int> half;
+  for (auto fh : m.faces())
+    if (m.calc_face_centroid(fh)[0] > 0) half.push_back(fh.idx());
+  CHECK(std::isnan(section_perimeter(m, half, Vec3(0, 0, 0.5), Vec3(0, 0, 1), s)));
+  CHECK(std::isnan(section_perimeter(m, faces, Vec3(0, 0, 0.5), Vec3(0, 0, 0), s)));
+}
+
+TEST_CASE("cross-section: a bent tube with one waist has one section constriction at every bend 0-60 degrees",
+          "[skeleton][section]") {
+  REEB_REQUIRE_REEBGRAPH();
+  for (double bend : {0.0, 15.0, 30.0, 45.0, 60.0}) {
+    INFO("bend " << bend << " degrees");
+    Mesh m = bent_tube(bend, 0.3);
+    PipelineParams p;
+    p.skeleton.section_prominence = 0.03;
+    ControlSkeleton sk = extract_skeleton(m, p);
+    REQUIRE(sk.count(JointType::constriction) == 1);
+    for (const auto& j : sk.joints)
+      if (j.type == JointType::constriction) {
+        CHECK(std::abs(j.position[2] - 0.3) < 0.05);  // at the waist, not at the bend (z 0.65)
+        CHECK(std::hypot(j.position[0], j.position[1]) < 0.03);
+      }
+    bool kept = false;
+    for (const auto& s : sk.signals) kept = kept || !s.section.values.empty();
+    CHECK(kept);
+  }
+}
+
+TEST_CASE("cross-section: without a waist a bent tube has no section constriction", "[skeleton][section]") {
+  REEB_REQUIRE_REEBGRAPH();
+  for (double bend : {0.0, 30.0, 60.0}) {
+    INFO("bend " << bend << " degrees");
+    Mesh m = bent_tube(bend, 0.0);
+    PipelineParams p;
+    p.skeleton.section_prominence = 0.03;
+    CHECK(extract_skeleton(m, p).count(JointType::constriction) == 0);
+  }
+}
+
+TEST_CASE("cross-section: bad input throws", "[skeleton][section]") {
+  REEB_REQUIRE_REEBGRAPH();
+  Mesh m = bent_tube(0, 0, 16, 40);
+  reebgraph::ReebGraph g;
+  LowPassFilter filter;
+  SectionScratch s;
+  CHECK_THROWS_AS(arc_sections(m, g, 0, {}, {}, filter, s), InvalidInputError);
+}
