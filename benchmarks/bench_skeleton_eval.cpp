@@ -5,7 +5,7 @@
 //                       [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--minima KIND] [--rules KIND|all]
 //                       [--denoise N] [--curv-smooth N] [--curv-weight W] [--cutoff F] [--delta D]
 //                       [--min-depth X] [--profile KIND:TIP] [--branches KIND] [--limb-base X] [--limb-min X]
-//                       [--limb-merge R] [--quick]
+//                       [--limb-merge R] [--quick] [--section X] [--sections KIND] [--section-prominence P]
 //
 // --branches KIND prints where each saddle's candidate joint positions lie against the true joints (sixth session);
 // --limb-base / --limb-min / --limb-merge set SkeletonParams::limb_base_offset / _min_length / _merge; --quick prints
@@ -14,6 +14,8 @@
 // --denoise N is PipelineParams::curvature_denoise (curvature index of a Taubin-smoothed copy); --curv-smooth
 // smooths H and K instead (CurvatureParams::smoothing_passes); --profile prints g_hat along the arc that ends at
 // that tip in every pose, its minima and where the limb's true joints project (the fifth session's study).
+// --section X evaluates SkeletonParams::section_prominence = X (perpendicular cross-sections, seventh session);
+// --sections KIND compares them with the f_I contours per true joint and arc (see study_sections);
 // --perimeter X evaluates SkeletonParams::perimeter_prominence = X; --arcs dumps, per pose and arc, every
 // local minimum of g_hat near the threshold (value, depth, detector, kept or not, nearest true joint);
 // --rules re-applies constriction selection rules to the kept signals and prints recall, precision and
@@ -38,6 +40,8 @@
 #include <string>
 #include <vector>
 
+#include <ctime>
+
 #include <nlohmann/json.hpp>
 
 #include "reeb/mesh/attributes.h"
@@ -45,6 +49,7 @@
 #include "reeb/morse/morse.h"
 #include "reeb/reebgraph/reeb_graph.h"
 #include "reeb/shapes/shapes.h"
+#include "reeb/skeleton/cross_section.h"
 #include "reeb/skeleton/denoise.h"
 #include "reeb/skeleton/evaluate.h"
 #include "reeb/skeleton/filter.h"
@@ -193,8 +198,10 @@ void dump_minima(shapes::Kind kind, int first, int poses, double noise, int reso
       double run = -1e300;
       for (std::size_t i = 0; i < arc.vertices.size(); ++i) mono[i] = run = std::max(run, double(fprop[VertexHandle(arc.vertices[i])]));
       // With --perimeter: the minima of the filtered perimeter instead (prominence relative to the perimeter).
-      const bool per = !sig.perimeter.values.empty();
-      const auto& gs = per ? sig.perimeter.values : sig.g_smooth.values;
+      // With --section: the minima of the filtered perpendicular section girth (same columns as --perimeter).
+      const bool per = !sig.perimeter.values.empty() || !sig.section.values.empty();
+      const UniformSignal& psig = sig.section.values.empty() ? sig.perimeter : sig.section;
+      const auto& gs = per ? psig.values : sig.g_smooth.values;
       const double range = *std::max_element(gs.begin(), gs.end()) - *std::min_element(gs.begin(), gs.end());
       const double end = sig.g_smooth.start + sig.g_smooth.length();
       for (std::size_t i = 1; i + 1 < gs.size(); ++i) {
@@ -206,7 +213,7 @@ void dump_minima(shapes::Kind kind, int first, int poses, double noise, int reso
         double pr = prominence(gs, i);
         std::printf("M %d %s>%s len %.3f fromtop %.3f g %+.3f dip %.3f prom %.3f rel %.3f range %.3f %s %s %.3f\n", s,
                     lo.first.c_str(), hi.first.c_str(), end - sig.g_smooth.start, end - x, gs[i],
-                    dip_depth(per ? sig.perimeter : sig.g_smooth, i, sp.depth_window), pr,
+                    dip_depth(per ? psig : sig.g_smooth, i, sp.depth_window), pr,
                     pr / std::max(per ? gs[i] : range, 1e-12), range, kept ? "K" : "-", nj.first.c_str(), nj.second);
       }
     }
@@ -392,6 +399,103 @@ void compare_rules(shapes::Kind kind, int first, int poses, double noise, int re
 }
 
 
+// --sections KIND: the seventh session's check of the oblique-contour hypothesis (item 3). Per pose, every arc is cut
+// by planes perpendicular to its smoothed axis (arc_sections); per true joint with one parent and one child: its bend,
+// the f_I contour perimeter and the perpendicular section girth at the axis sample nearest to it and their ratio, and
+// how many minima each signal (Gaussian-filtered at the cut-off) has within 0.05 diagonals of the joint with
+// prominence >= 1 % and 3 % of their value; per arc, the count of such minima (>= P, --section-prominence, default
+// 0.02) Delta apart on each signal.
+void study_sections(shapes::Kind kind, int first, int poses, double noise, int resolution, const SkeletonParams& sp,
+                    double prom) {
+  for (int s = first; s < first + poses; ++s) {
+    Analysed a = analyse(kind, static_cast<std::uint64_t>(s), noise, resolution);
+    Mesh& m = a.shape.mesh;
+    auto fprop = require(m, attr::morse_f_initial);
+    std::vector<double> fi(m.n_vertices());
+    for (auto v : m.vertices()) fi[v.idx()] = fprop[v];
+    LowPassFilter filter;
+    SectionScratch scratch;
+    SectionParams spar;
+    spar.samples_per_unit = sp.samples_per_unit;
+    spar.axis_cutoff = sp.cutoff;
+    const auto& tj = a.shape.truth.joints;
+    struct Arc {
+      int id;
+      std::string name;
+      UniformSignal per, girth;
+      std::vector<Vec3> axis;
+    };
+    std::vector<Arc> arcs;
+    int cut = 0, closed = 0;
+    long tested = 0;
+    const std::clock_t c0 = std::clock();  // CPU time: the machine is shared
+    for (const auto& arc : a.graph.arcs) {
+      if (arc.vertices.size() < static_cast<std::size_t>(sp.min_arc_vertices)) continue;
+      SectionSignal sig = arc_sections(m, a.graph, arc.id, fi, spar, filter, scratch);
+      if (sig.girth.values.size() < 3) continue;
+      cut += sig.sections, closed += sig.closed, tested += sig.faces_tested;
+      double bd = 1e300;
+      std::string bn = "-";
+      const Vec3 top = a.graph.contour_barycenter[a.graph.nodes[arc.to].vertex];
+      for (const auto& t : tj)
+        if ((top - t.position).norm() < bd) bd = (top - t.position).norm(), bn = t.name;
+      for (std::size_t t = 0; t < a.shape.truth.tips.size(); ++t)
+        if ((top - a.shape.truth.tips[t]).norm() < bd) bd = (top - a.shape.truth.tips[t]).norm(), bn = a.shape.truth.tip_names[t];
+      arcs.push_back({arc.id, bn, filter.apply_gaussian(sig.contour, sp.cutoff), filter.apply_gaussian(sig.girth, sp.cutoff),
+                      sig.axis});
+    }
+    const double secs = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    // compute_skeleton's CPU time with the thesis' g and with the section girth (section_prominence = prom).
+    const std::clock_t c1 = std::clock();
+    compute_skeleton(m, a.graph, sp);
+    const std::clock_t c2 = std::clock();
+    SkeletonParams with = sp;
+    with.section_prominence = prom;
+    compute_skeleton(m, a.graph, with);
+    const std::clock_t c3 = std::clock();
+    std::printf("== seed %d: %d triangles, %d planes, %d closed, %ld faces tested, %.3f s CPU; compute_skeleton %.3f s, "
+                "with section_prominence %.3f s CPU\n",
+                s, int(m.n_faces()), cut, closed, tested, secs, double(c2 - c1) / CLOCKS_PER_SEC,
+                double(c3 - c2) / CLOCKS_PER_SEC);
+    auto near_minima = [&](const UniformSignal& u, const std::vector<Vec3>& axis, const Vec3& p, double rel) {
+      int c = 0;
+      for (std::size_t i = 1; i + 1 < u.values.size(); ++i)
+        if (u.values[i] < u.values[i - 1] && u.values[i] <= u.values[i + 1] && (axis[i] - p).norm() <= 0.05 * a.diag &&
+            prominence(u.values, i) >= rel * u.values[i])
+          ++c;
+      return c;
+    };
+    for (std::size_t j = 0; j < tj.size(); ++j) {
+      int parent = -1, child = -1, children = 0;
+      for (const auto& b : a.shape.truth.bones) {
+        if (b[1] == static_cast<int>(j)) parent = b[0];
+        if (b[0] == static_cast<int>(j)) child = b[1], ++children;
+      }
+      if (parent < 0 || children != 1) continue;
+      const Vec3 u = (tj[j].position - tj[parent].position).normalized(), w = (tj[child].position - tj[j].position).normalized();
+      const double bend = std::acos(std::clamp(double(OpenMesh::dot(u, w)), -1.0, 1.0)) * 180 / 3.14159265358979323846;
+      const Arc* best = nullptr;
+      std::size_t bi = 0;
+      double bd = 1e300;
+      for (const auto& ar : arcs)
+        for (std::size_t i = 0; i < ar.axis.size(); ++i)
+          if ((ar.axis[i] - tj[j].position).norm() < bd) bd = (ar.axis[i] - tj[j].position).norm(), best = &ar, bi = i;
+      if (!best) continue;
+      std::printf("J %d %-10s bend %5.1f arc %-14s axis %.3f diag  contour %.4f section %.4f ratio %.3f  minima<=0.05 "
+                  "contour %d/%d section %d/%d\n",
+                  s, tj[j].name.c_str(), bend, best->name.c_str(), bd / a.diag, best->per.values[bi], best->girth.values[bi],
+                  best->per.values[bi] / best->girth.values[bi], near_minima(best->per, best->axis, tj[j].position, 0.01),
+                  near_minima(best->per, best->axis, tj[j].position, 0.03),
+                  near_minima(best->girth, best->axis, tj[j].position, 0.01),
+                  near_minima(best->girth, best->axis, tj[j].position, 0.03));
+    }
+    for (const auto& ar : arcs)
+      std::printf("C %d %-16s contour %zu section %zu\n", s, ar.name.c_str(),
+                  shortest_contour_minima(ar.per, sp.delta, prom).size(),
+                  shortest_contour_minima(ar.girth, sp.delta, prom).size());
+  }
+}
+
 // --branches KIND: where each saddle's branch joint lies against the true joint it should represent (the sixth
 // session's study of branch placement). Per saddle vertex, candidate positions that follow from the shape and the
 // graph: the joint as placed (after keep_inside), the saddle vertex, the saddle contour's barycenter, the contour
@@ -512,6 +616,8 @@ int main(int argc, char** argv) {
   std::string arcs_kind;  // --arcs KIND: dump every arc's minima of that kind and stop
   bool quick = false;  // --quick: only the main table (no parameter sweeps, no variants)
   std::string branches_kind;  // --branches KIND: branch placement study of that kind and stop
+  std::string sections_kind;  // --sections KIND: perpendicular cross-sections against f_I contours, and stop
+  double section_prom = 0.02;  // --section-prominence P: the relative prominence of --sections' per-arc counts
   std::string minima_kind;  // --minima KIND: every minimum of the Gaussian g with depth and prominence, and stop
   std::string profile;    // --profile KIND:TIP: g_hat along the arc ending at that tip, every pose
   SkeletonParams base;  // the evaluated setting (defaults unless --junction is given)  // print every miss and false joint, skip the parameter sweeps
@@ -527,9 +633,12 @@ int main(int argc, char** argv) {
     else if (a == "--diagnose") diagnose = true;
     else if (a == "--arcs") arcs_kind = next();
     else if (a == "--minima") minima_kind = next();
+    else if (a == "--sections") sections_kind = next();
+    else if (a == "--section-prominence") section_prom = std::stod(next());
     else if (a == "--rules") rules_kind = next();
     else if (a == "--junction") base.junction_offset = std::stod(next());
     else if (a == "--perimeter") base.perimeter_prominence = std::stod(next());
+    else if (a == "--section") base.section_prominence = std::stod(next());
     else if (a == "--denoise" || a == "--pos-smooth") g_position_passes = std::stoi(next());
     else if (a == "--curv-smooth") g_curvature.smoothing_passes = std::stoi(next());
     else if (a == "--curv-weight") g_curvature.smoothing_weight = std::stod(next());
@@ -543,7 +652,7 @@ int main(int argc, char** argv) {
     else if (a == "--quick") quick = true;
     else if (a == "--limb-merge") base.limb_base_merge = std::stod(next());
     else {
-      std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json] [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--rules KIND|all] [--denoise N] [--curv-smooth N] [--curv-weight W] [--cutoff F] [--delta D] [--min-depth X] [--profile KIND:TIP] [--branches KIND] [--limb-base X] [--limb-min X] [--limb-merge R] [--quick] [--minima KIND]\n");
+      std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json] [--diagnose] [--junction X] [--perimeter X] [--section X] [--arcs KIND] [--rules KIND|all] [--denoise N] [--curv-smooth N] [--curv-weight W] [--cutoff F] [--delta D] [--min-depth X] [--profile KIND:TIP] [--branches KIND] [--limb-base X] [--limb-min X] [--limb-merge R] [--quick] [--minima KIND] [--sections KIND] [--section-prominence P]\n");
       return 2;
     }
   }
@@ -577,6 +686,10 @@ int main(int argc, char** argv) {
     auto colon = profile.find(':');
     profile_arc(kind_of(profile.substr(0, colon)), colon == std::string::npos ? "" : profile.substr(colon + 1), first, poses,
                 noise, resolution, base);
+    return 0;
+  }
+  if (!sections_kind.empty()) {
+    study_sections(kind_of(sections_kind), first, poses, noise, resolution, base, section_prom);
     return 0;
   }
   if (!minima_kind.empty()) {

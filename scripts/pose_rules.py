@@ -7,6 +7,9 @@ Usage:
   ... (same for humanoid, quadruped)
   scripts/pose_rules.py g_hand.txt:p_hand.txt g_humanoid.txt:p_humanoid.txt g_quadruped.txt:p_quadruped.txt
 
+A third file per kind (g_hand.txt:p_hand.txt:s_hand.txt, from `--minima hand --section 0.0001`: every minimum of
+the filtered perpendicular section girth, seventh session) adds the section rules.
+
 Every `M` line of a dump is one strict local minimum of an arc's signal (the Gaussian-filtered g, or with
 --perimeter the filtered contour perimeter) with its distance to the arc's top, value, dip depth, prominence,
 prominence relative to the arc's g range (or to the perimeter) and the nearest true joint. A rule keeps the
@@ -57,7 +60,8 @@ def main():
     if not kinds:
         print(__doc__)
         return 2
-    data = [(load(g), load(p)) for g, p in kinds]
+    data = [tuple(load(f) for f in k) for k in kinds]
+    sections = all(len(k) > 2 for k in kinds)
     rules = []
     for x in (0.03, 0.05, 0.08):
         rules.append(("g dip_depth >= %g (min_depth)" % x, 0, lambda m, x=x: m["dip"] >= x))
@@ -67,6 +71,9 @@ def main():
         rules.append(("g prominence >= %g x arc g range" % x, 0, lambda m, x=x: m["rel"] >= x))
     for x in (0.005, 0.01, 0.02, 0.03, 0.04, 0.06):
         rules.append(("perimeter prominence >= %g x perimeter" % x, 1, lambda m, x=x: m["rel"] >= x))
+    if sections:
+        for x in (0.005, 0.01, 0.02, 0.03, 0.04, 0.06):
+            rules.append(("section prominence >= %g x girth" % x, 2, lambda m, x=x: m["rel"] >= x))
     best = None
     for name, signal, test in rules:
         for delta in (0.1, 0.125, 0.15):
