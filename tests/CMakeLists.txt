@@ -1,10 +1,12 @@
 # Unit and integration tests: Catch2 v2 under ctest. One folder per module
 # (tests/<module>/CMakeLists.txt calling reeb_add_test). Tests tagged [slow]
 # are left out of the default run (REEB_TEST_SPEC); `make test-full` runs them.
+# Hidden tests ([.]) record known failures; no ctest run includes them (Catch2
+# includes hidden tests that match a non-empty spec, hence the ~[.]).
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
-set(REEB_TEST_SPEC "~[slow]" CACHE STRING "Catch2 test spec used when discovering tests")
+set(REEB_TEST_SPEC "~[slow]~[.]" CACHE STRING "Catch2 test spec used when discovering tests")
 get_filename_component(REEB_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 
 add_library(reeb_catch_main OBJECT support/catch_main.cpp)

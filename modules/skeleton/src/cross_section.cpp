@@ -26,7 +26,7 @@ struct Tri {
 
 SectionLoop cut_triangles(const Tri* begin, const Tri* end, double min_hi, const Vec3& p, const Vec3& normal, SectionScratch& s);
 
-Tri make_tri(const Mesh& mesh, FaceHandle fh, const std::vector<double>* fi) {
+Tri make_tri(const Mesh& mesh, FaceHandle fh, const VertexValues* fi) {
   Tri t{INFINITY, -INFINITY, {-1, -1, -1}, {}};
   int k = 0;
   for (auto fv : mesh.fv_range(fh)) {
@@ -126,7 +126,7 @@ SectionLoop cut_triangles(const Tri* begin, const Tri* end, double min_hi, const
 
 }  // namespace
 
-SectionSignal arc_sections(const Mesh& mesh, const reebgraph::ReebGraph& graph, int arc, const std::vector<double>& fi,
+SectionSignal arc_sections(const Mesh& mesh, const reebgraph::ReebGraph& graph, int arc, VertexValues fi,
                            const SectionParams& params, LowPassFilter& filter, SectionScratch& s) {
   if (arc < 0 || arc >= static_cast<int>(graph.arcs.size()))
     throw InvalidInputError("arc_sections: arc " + std::to_string(arc) + " does not exist");
@@ -214,7 +214,7 @@ SectionSignal arc_sections(const Mesh& mesh, const reebgraph::ReebGraph& graph, 
   return out;
 }
 
-UniformSignal section_girth(const Mesh& mesh, const reebgraph::ReebGraph& graph, int arc, const std::vector<double>& fi,
+UniformSignal section_girth(const Mesh& mesh, const reebgraph::ReebGraph& graph, int arc, VertexValues fi,
                             double samples_per_unit, double cutoff, LowPassFilter& filter, SectionScratch& scratch) {
   SectionParams sp;
   sp.samples_per_unit = samples_per_unit;

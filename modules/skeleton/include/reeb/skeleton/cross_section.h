@@ -6,6 +6,7 @@
 /// bent joint those cut the limb obliquely. A plane through a skeleton point
 /// with the skeleton's tangent as normal cuts it square instead.
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -14,6 +15,22 @@
 #include "reeb/skeleton/filter.h"
 
 namespace reeb::skeleton {
+
+/// A read-only view of one value per vertex (f_I), from any std::vector<double>
+/// whatever its allocator (the pipeline keeps f_I in huge-page memory). The
+/// vector must outlive the view.
+class VertexValues {
+ public:
+  VertexValues() = default;
+  template <class Alloc>
+  VertexValues(const std::vector<double, Alloc>& v) : data_(v.data()), size_(v.size()) {}  // NOLINT: implicit on purpose
+  std::size_t size() const { return size_; }
+  double operator[](std::size_t i) const { return data_[i]; }
+
+ private:
+  const double* data_ = nullptr;
+  std::size_t size_ = 0;
+};
 
 /// Reusable buffers of section_perimeter (one per thread).
 struct SectionScratch {
@@ -72,12 +89,12 @@ struct SectionParams {
 /// of the point. Each face is cut by O(window x radius x sections_per_unit)
 /// planes, so the whole graph costs O(F) for a fixed shape scale. Empty
 /// signals for arcs with fewer than 3 grid samples.
-SectionSignal arc_sections(const Mesh& mesh, const reebgraph::ReebGraph& graph, int arc, const std::vector<double>& fi,
+SectionSignal arc_sections(const Mesh& mesh, const reebgraph::ReebGraph& graph, int arc, VertexValues fi,
                            const SectionParams& params, LowPassFilter& filter, SectionScratch& scratch);
 
 /// The girth of arc_sections (default SectionParams, grid density samples_per_unit, axis filtered at `cutoff`),
 /// Gaussian-filtered at `cutoff`: the signal of SkeletonParams::section_prominence, on the grid of the arc's g.
-UniformSignal section_girth(const Mesh& mesh, const reebgraph::ReebGraph& graph, int arc, const std::vector<double>& fi,
+UniformSignal section_girth(const Mesh& mesh, const reebgraph::ReebGraph& graph, int arc, VertexValues fi,
                             double samples_per_unit, double cutoff, LowPassFilter& filter, SectionScratch& scratch);
 
 }  // namespace reeb::skeleton
