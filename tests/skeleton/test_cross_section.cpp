@@ -31,26 +31,7 @@ Mesh bent_tube(double bend_deg, double waist, int around = 48, int rings = 240) 
     double z = s - joint;
     return Vec3(x, y * std::cos(a) - z * std::sin(a), joint + y * std::sin(a) + z * std::cos(a));
   };
-  Mesh m;
-  std::vector<VertexHandle> v;
-  auto bottom = m.add_vertex(place(0, 0, 0));
-  for (int i = 1; i < rings; ++i) {
-    double s = static_cast<double>(i) / rings, r = radius(s);
-    for (int j = 0; j < around; ++j) {
-      double a = 2 * M_PI * j / around;
-      v.push_back(m.add_vertex(place(r * std::cos(a), r * std::sin(a), s)));
-    }
-  }
-  auto top = m.add_vertex(place(0, 0, 1));
-  auto at = [&](int ring, int j) { return v[(ring - 1) * around + j % around]; };
-  for (int j = 0; j < around; ++j) m.add_face(bottom, at(1, j + 1), at(1, j));
-  for (int i = 1; i + 1 < rings; ++i)
-    for (int j = 0; j < around; ++j) {
-      m.add_face(at(i, j), at(i, j + 1), at(i + 1, j + 1));
-      m.add_face(at(i, j), at(i + 1, j + 1), at(i + 1, j));
-    }
-  for (int j = 0; j < around; ++j) m.add_face(top, at(rings - 1, j), at(rings - 1, j + 1));
-  return m;
+  return test::revolution_surface(radius, around, rings, place);
 }
 
 std::vector<int> all_faces(const Mesh& m) {

@@ -21,26 +21,7 @@ namespace {
 /// both ends, outward oriented.
 template <class R>
 Mesh revolution(R radius, int around, int rings) {
-  Mesh m;
-  std::vector<VertexHandle> v;
-  auto bottom = m.add_vertex(Vec3(0, 0, 0));
-  for (int i = 1; i < rings; ++i) {
-    double z = static_cast<double>(i) / rings, r = radius(z);
-    for (int j = 0; j < around; ++j) {
-      double a = 2 * M_PI * j / around;
-      v.push_back(m.add_vertex(Vec3(r * std::cos(a), r * std::sin(a), z)));
-    }
-  }
-  auto top = m.add_vertex(Vec3(0, 0, 1));
-  auto at = [&](int ring, int j) { return v[(ring - 1) * around + j % around]; };
-  for (int j = 0; j < around; ++j) m.add_face(bottom, at(1, j + 1), at(1, j));
-  for (int i = 1; i + 1 < rings; ++i)
-    for (int j = 0; j < around; ++j) {
-      m.add_face(at(i, j), at(i, j + 1), at(i + 1, j + 1));
-      m.add_face(at(i, j), at(i + 1, j + 1), at(i + 1, j));
-    }
-  for (int j = 0; j < around; ++j) m.add_face(top, at(rings - 1, j), at(rings - 1, j + 1));
-  return m;
+  return test::revolution_surface(radius, around, rings);
 }
 
 /// A capsule-like body of revolution with a waist of relative depth `depth` at z = 0.5.
