@@ -70,6 +70,20 @@ struct Analysed {
   double diag = 0;
 };
 
+// Bend of true joint j in degrees (the angle between its parent bone and its one child bone, 0 = straight), or -1 when
+// the joint has no parent or not exactly one child.
+double joint_bend(const shapes::GroundTruth& truth, std::size_t j) {
+  int parent = -1, child = -1, children = 0;
+  for (const auto& b : truth.bones) {
+    if (b[1] == static_cast<int>(j)) parent = b[0];
+    if (b[0] == static_cast<int>(j)) child = b[1], ++children;
+  }
+  if (parent < 0 || children != 1) return -1;
+  const auto& tj = truth.joints;
+  const Vec3 u = (tj[j].position - tj[parent].position).normalized(), w = (tj[child].position - tj[j].position).normalized();
+  return std::acos(std::clamp(double(OpenMesh::dot(u, w)), -1.0, 1.0)) * 180 / 3.14159265358979323846;
+}
+
 int g_position_passes = 0;     // --denoise N: PipelineParams::curvature_denoise (Taubin passes before the curvature index)
 CurvatureParams g_curvature;  // --curv-smooth / --curv-weight: the curvature estimator's scale (as PipelineParams::curvature)
 
@@ -182,14 +196,8 @@ void dump_minima(shapes::Kind kind, int first, int poses, double noise, int reso
     std::printf("== seed %d counts %s\n", s, counts_key(sk).c_str());
     // Bend of every true joint with one parent and one child: the angle between its two bones (0 = straight).
     for (std::size_t j = 0; j < tj.size(); ++j) {
-      int parent = -1, child = -1, children = 0;
-      for (const auto& b : a.shape.truth.bones) {
-        if (b[1] == static_cast<int>(j)) parent = b[0];
-        if (b[0] == static_cast<int>(j)) child = b[1], ++children;
-      }
-      if (parent < 0 || children != 1) continue;
-      const Vec3 u = (tj[j].position - tj[parent].position).normalized(), w = (tj[child].position - tj[j].position).normalized();
-      std::printf("A %d %s bend %.1f\n", s, tj[j].name.c_str(), std::acos(std::clamp(double(OpenMesh::dot(u, w)), -1.0, 1.0)) * 180 / 3.14159265358979323846);
+      const double bend = joint_bend(a.shape.truth, j);
+      if (bend >= 0) std::printf("A %d %s bend %.1f\n", s, tj[j].name.c_str(), bend);
     }
     for (const auto& arc : a.graph.arcs) {
       const auto& sig = sk.signals[arc.id];
@@ -468,14 +476,8 @@ void study_sections(shapes::Kind kind, int first, int poses, double noise, int r
       return c;
     };
     for (std::size_t j = 0; j < tj.size(); ++j) {
-      int parent = -1, child = -1, children = 0;
-      for (const auto& b : a.shape.truth.bones) {
-        if (b[1] == static_cast<int>(j)) parent = b[0];
-        if (b[0] == static_cast<int>(j)) child = b[1], ++children;
-      }
-      if (parent < 0 || children != 1) continue;
-      const Vec3 u = (tj[j].position - tj[parent].position).normalized(), w = (tj[child].position - tj[j].position).normalized();
-      const double bend = std::acos(std::clamp(double(OpenMesh::dot(u, w)), -1.0, 1.0)) * 180 / 3.14159265358979323846;
+      const double bend = joint_bend(a.shape.truth, j);
+      if (bend < 0) continue;
       const Arc* best = nullptr;
       std::size_t bi = 0;
       double bd = 1e300;
@@ -609,7 +611,7 @@ void study_branches(shapes::Kind kind, int first, int poses, double noise, int r
 }
 
 // --try SPEC (repeatable): SPEC is "name:key=value,key=value" over the evaluated setting (keys as the options
-// without "--": limb-base, limb-merge, limb-min, min-depth, delta, cutoff, perimeter, junction, merge-radius,
+// without "--": limb-base, limb-merge, limb-min, min-depth, delta, cutoff, perimeter, section, junction, merge-radius,
 // merge-distance, base-merge-radius). Every pose is analysed once and every setting scored on it (seventh session's rule study).
 SkeletonParams apply_try(SkeletonParams p, const std::string& spec) {
   std::size_t colon = spec.find(':');
@@ -631,6 +633,7 @@ SkeletonParams apply_try(SkeletonParams p, const std::string& spec) {
     else if (k == "delta") p.delta = v;
     else if (k == "cutoff") p.cutoff = v;
     else if (k == "perimeter") p.perimeter_prominence = v;
+    else if (k == "section") p.section_prominence = v;
     else if (k == "junction") p.junction_offset = v;
     else if (k == "merge-radius") p.joint_merge_radius = v;
     else if (k == "base-merge-radius") p.base_merge_radius = v;

@@ -39,6 +39,9 @@ struct Options {
   double tip_offset = 0.02;
   double perimeter_prominence = sk::SkeletonParams{}.perimeter_prominence;
   double section_prominence = sk::SkeletonParams{}.section_prominence;
+  double limb_base = sk::SkeletonParams{}.limb_base_offset;
+  double limb_merge = sk::SkeletonParams{}.limb_base_merge;
+  double merge_radius = sk::SkeletonParams{}.joint_merge_radius;
   int curvature_denoise = sk::PipelineParams{}.curvature_denoise;
   bool times = false;
   bool thesis_barycenters = false;
@@ -70,7 +73,9 @@ json skeleton_json(const sk::ControlSkeleton& s, const Options& o, const reeb::M
                      {"end_margin", o.end_margin}, {"tip_offset", o.tip_offset},
                      {"min_depth", o.min_depth}, {"depth_window", o.depth_window},
                      {"perimeter_prominence", o.perimeter_prominence},
-                     {"section_prominence", o.section_prominence}, {"curvature_denoise", o.curvature_denoise}};
+                     {"section_prominence", o.section_prominence}, {"limb_base", o.limb_base},
+                     {"limb_merge", o.limb_merge}, {"merge_radius", o.merge_radius},
+                     {"curvature_denoise", o.curvature_denoise}};
   j["counts"] = {{"root", s.count(sk::JointType::root)},
                  {"branch", s.count(sk::JointType::branch)},
                  {"extremity", s.count(sk::JointType::extremity)},
@@ -249,6 +254,21 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
                  "prominent (fraction; 0 = off; overrides --perimeter-prominence)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  sub.add_option("--limb-base", o->limb_base,
+                 "Beyond the thesis: a protrusion (arc from a saddle to a maximum) gets a branch joint at its first contour "
+                 "this far (f_I) above the saddle (< 0 = off)")
+      ->capture_default_str()
+      ->check(CLI::Range(-1.0, 1.0));
+  sub.add_option("--limb-merge", o->limb_merge,
+                 "With --limb-base: a saddle whose arcs are all protrusions of similar girth (thinnest >= this fraction of "
+                 "the widest) moves to the nearest base instead of adding one (< 0 = never)")
+      ->capture_default_str()
+      ->check(CLI::Range(-1.0, 1.0));
+  sub.add_option("--merge-radius", o->merge_radius,
+                 "Beyond the thesis: drop a constriction within this many contour radii of the previous joint on its arc "
+                 "or of the saddle above it (< 0 = off)")
+      ->capture_default_str()
+      ->check(CLI::Range(-1.0, 100.0));
   sub.add_option("--curvature-denoise", o->curvature_denoise,
                  "Taubin passes on a copy of the positions before the curvature index (0 = thesis; beyond the thesis, for noisy meshes)")
       ->capture_default_str()
@@ -284,6 +304,9 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
       p.skeleton.tip_offset = o->tip_offset;
       p.skeleton.perimeter_prominence = o->perimeter_prominence;
       p.skeleton.section_prominence = o->section_prominence;
+      p.skeleton.limb_base_offset = o->limb_base;
+      p.skeleton.limb_base_merge = o->limb_merge;
+      p.skeleton.joint_merge_radius = o->merge_radius;
       p.keep_inside = !o->thesis_barycenters;
       p.curvature_denoise = o->curvature_denoise;
       p.progress = reebtool::make_progress();

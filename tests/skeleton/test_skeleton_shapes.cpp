@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -224,6 +225,45 @@ TEST_CASE("skeleton shapes: reebtool skeleton + pose round trip", "[skeleton][sh
                          "/p.obj'");
   CHECK(r.exit_code == 1);
   CHECK(r.err.find("nope.json") != std::string::npos);
+}
+
+TEST_CASE("skeleton shapes: reebtool skeleton --limb-base --limb-merge --merge-radius reach the library", "[skeleton][shapes][cli]") {
+  REEB_REQUIRE_REEBGRAPH();
+  auto s = make(shapes::Kind::humanoid, 1);
+  std::string dir = test::scratch_dir("skeleton_cli_limb");
+  save_mesh(s.mesh, dir + "/h.off");
+  Mesh loaded = load_mesh(dir + "/h.off");  // the CLI's input, exactly
+  auto counts = [&](const std::string& flags) {
+    auto r = test::run_reebtool("-q skeleton '" + dir + "/h.off' " + flags);
+    INFO(flags << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    return std::array<int, 4>{j["counts"]["root"].get<int>(), j["counts"]["branch"].get<int>(),
+                              j["counts"]["extremity"].get<int>(), j["counts"]["constriction"].get<int>()};
+  };
+  auto library = [&](double base, double merge, double radius) {
+    PipelineParams p;
+    p.skeleton.limb_base_offset = base;
+    p.skeleton.limb_base_merge = merge;
+    p.skeleton.joint_merge_radius = radius;
+    Mesh m = loaded;
+    ControlSkeleton sk = extract_skeleton(m, p);
+    return std::array<int, 4>{sk.count(JointType::root), sk.count(JointType::branch), sk.count(JointType::extremity),
+                              sk.count(JointType::constriction)};
+  };
+  const auto off = counts("");
+  const auto bases = counts("--limb-base 0.01");
+  CHECK(off == library(-1, -1, -1));
+  CHECK(bases == library(0.01, -1, -1));
+  CHECK(bases[1] > off[1]);  // the protrusion bases are branch joints
+  CHECK(counts("--limb-base 0 --limb-merge 0.6") == library(0, 0.6, -1));
+  const auto merged = counts("--merge-radius 3");
+  CHECK(merged == library(-1, -1, 3));
+  CHECK(merged[3] <= off[3]);  // merging only drops constrictions
+  // Out of range: a clear error naming the option, non-zero exit.
+  auto bad = test::run_reebtool("skeleton '" + dir + "/h.off' --merge-radius 1000");
+  CHECK(bad.exit_code != 0);
+  CHECK(bad.err.find("--merge-radius") != std::string::npos);
 }
 
 TEST_CASE("skeleton shapes: small ground-truth evaluation, one pose per kind", "[skeleton][shapes][eval]") {
