@@ -2,7 +2,10 @@
 
 #include <cmath>
 
+#include "reeb/mesh/attributes.h"
+#include "reeb/mesh/curvature.h"
 #include "reeb/mesh/errors.h"
+#include "reeb/morse/morse.h"
 #include "reeb/skeleton/cross_section.h"
 #include "reeb/skeleton/skeleton.h"
 #include "reebgraph_available.h"
@@ -67,14 +70,12 @@ TEST_CASE("cross-section: a plane through a cylinder's axis point gives its circ
   CHECK(std::isnan(section_perimeter(m, faces, Vec3(0, 0, 0.5), Vec3(0, 0, 0), s)));
 }
 
-// Known to fail (seventh session, not fixed): the section girth gives extra constrictions on this tube, 1 on the
-// straight tube without a waist and 2 when it is bent 30 or 60 degrees, and 2 instead of 1 with the waist (straight; the
-// REQUIRE stops there, so the other angles were not seen).
-// Where they lie was not checked (candidates: the partial sections next to the root in the middle of the tube,
-// where the first contours are not full rings, and the hemispherical caps). They are hidden ([.], not run by ctest, so
-// they are never counted as passed); run them with `test_skeleton "[section-known-failure]"` to see them fail.
+// The seventh session saw these fail (1 extra constriction on the straight tube without a waist, 2 at 30 and 60
+// degrees, 2 instead of 1 with the waist): every extra one lay at a tip, f_I 0.95, where the axis bends to the tip
+// vertex and the last planes cut the cap obliquely (the girth rose again from 0.15 to 0.30). arc_sections now drops
+// the sections within their own radius of an extremum end (eighth session).
 TEST_CASE("cross-section: a bent tube with one waist has one section constriction at every bend 0-60 degrees",
-          "[.][skeleton][section][section-known-failure]") {
+          "[skeleton][section]") {
   REEB_REQUIRE_REEBGRAPH();
   for (double bend : {0.0, 15.0, 30.0, 45.0, 60.0}) {
     INFO("bend " << bend << " degrees");
@@ -94,7 +95,7 @@ TEST_CASE("cross-section: a bent tube with one waist has one section constrictio
   }
 }
 
-TEST_CASE("cross-section: without a waist a bent tube has no section constriction", "[.][skeleton][section][section-known-failure]") {
+TEST_CASE("cross-section: without a waist a bent tube has no section constriction", "[skeleton][section]") {
   REEB_REQUIRE_REEBGRAPH();
   for (double bend : {0.0, 30.0, 60.0}) {
     INFO("bend " << bend << " degrees");
@@ -105,6 +106,38 @@ TEST_CASE("cross-section: without a waist a bent tube has no section constrictio
   }
 }
 
+TEST_CASE("cross-section: toward a tip the girth of a straight capsule only falls (the cap's sections are dropped)",
+          "[skeleton][section]") {
+  REEB_REQUIRE_REEBGRAPH();
+  Mesh m = bent_tube(0, 0);
+  compute_curvature(m);
+  morse::compute_morse_function(m);
+  const auto fprop = require(m, attr::morse_f_initial);
+  std::vector<double> fi(m.n_vertices());
+  for (auto v : m.vertices()) fi[v.idx()] = fprop[v];
+  const reebgraph::ReebGraph g = reebgraph::compute_reeb_graph(m);
+  LowPassFilter filter;
+  SectionScratch s;
+  int tips = 0;
+  for (const auto& arc : g.arcs) {
+    if (g.nodes[arc.to].type != reebgraph::NodeType::maximum || arc.vertices.size() < 100) continue;
+    ++tips;
+    const SectionSignal sig = arc_sections(m, g, arc.id, fi, {}, filter, s);
+    REQUIRE(sig.girth.values.size() > 100);
+    CHECK(sig.cap_dropped > 0);
+    // Over the last third of the arc (the cap and the tube before it) the raw girth never rises by more than 1 %.
+    // Before the drop it rose from 0.15 to 0.30 over the last 0.02 of f_I.
+    const auto& v = sig.girth.values;
+    for (std::size_t i = 2 * v.size() / 3; i + 1 < v.size(); ++i) {
+      INFO("arc " << arc.id << " sample " << i << " of " << v.size());
+      CHECK(v[i + 1] <= v[i] * 1.01);
+    }
+    const double mid = v[v.size() / 2];
+    CHECK(mid == Approx(2 * std::sqrt(0.5 * 48 * 0.08 * 0.08 * std::sin(2 * M_PI / 48) * M_PI)).epsilon(0.02));
+  }
+  CHECK(tips == 2);
+}
+
 TEST_CASE("cross-section: bad input throws", "[skeleton][section]") {
   REEB_REQUIRE_REEBGRAPH();
   Mesh m = bent_tube(0, 0, 16, 40);
@@ -113,3 +146,4 @@ TEST_CASE("cross-section: bad input throws", "[skeleton][section]") {
   SectionScratch s;
   CHECK_THROWS_AS(arc_sections(m, g, 0, {}, {}, filter, s), InvalidInputError);
 }
+

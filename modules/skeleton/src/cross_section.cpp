@@ -175,6 +175,7 @@ SectionSignal arc_sections(const Mesh& mesh, const reebgraph::ReebGraph& graph, 
   const auto half = static_cast<std::size_t>(std::max(1L, std::lround(0.01 / step)));  // tangent over +-0.01 of f_I
   std::vector<std::size_t> at;
   std::vector<double> val;
+  std::vector<Vec3> where;  // the axis point of each closed section
   for (std::size_t i = 0; i < n; i += stride) {
     const std::size_t lo = i >= half ? i - half : 0, hi = std::min(n - 1, i + half);
     const Vec3 tangent = out.axis[hi] - out.axis[lo];
@@ -195,7 +196,33 @@ SectionSignal arc_sections(const Mesh& mesh, const reebgraph::ReebGraph& graph, 
     ++out.closed;
     at.push_back(i);
     val.push_back(g);
+    where.push_back(out.axis[i]);
   }
+  // At an extremum end (a tip, or the root) there is no limb to cut across: the axis (contour barycenters) runs
+  // to the extremum's vertex, which lies on the surface, so the planes tilt and the last ones cut the cap
+  // lengthwise (on a straight capsule the girth rose from 0.15 to 0.30 over the last 0.02 of f_I, a false
+  // minimum at the tip). The sections whose axis point lies within their own radius (girth / 2 pi) of the
+  // extremum's vertex are dropped, walking in from that end; the first one that does not is kept with all beyond.
+  auto drop_cap = [&](int node, bool from_front) {
+    const auto type = graph.nodes[node].type;
+    if (type != reebgraph::NodeType::minimum && type != reebgraph::NodeType::maximum) return;
+    const Vec3 tip = mesh.point(VertexHandle(graph.nodes[node].vertex));
+    std::size_t k = 0;
+    while (k < at.size()) {
+      const std::size_t j = from_front ? k : at.size() - 1 - k;
+      if ((where[j] - tip).norm() >= val[j] / (2 * kPi)) break;
+      ++k;
+    }
+    out.cap_dropped += static_cast<int>(k);
+    if (from_front) {
+      at.erase(at.begin(), at.begin() + k), val.erase(val.begin(), val.begin() + k), where.erase(where.begin(), where.begin() + k);
+    } else {
+      at.resize(at.size() - k), val.resize(val.size() - k), where.resize(where.size() - k);
+    }
+  };
+  drop_cap(graph.arcs[arc].from, true);
+  drop_cap(graph.arcs[arc].to, false);
+  out.closed -= out.cap_dropped;
   // Interpolate the grid between the sections that closed; constant beyond the first and the last.
   out.girth.start = out.contour.start;
   out.girth.step = step;

@@ -68,7 +68,8 @@ struct SectionSignal {
   UniformSignal contour;        ///< the f_I contour perimeter on the same grid (for comparison)
   std::vector<Vec3> axis;       ///< the smoothed skeleton point at each grid sample
   int sections = 0;             ///< planes cut
-  int closed = 0;               ///< ... of which gave a loop around the skeleton point
+  int closed = 0;               ///< ... of which gave a loop around the skeleton point (and were kept)
+  int cap_dropped = 0;          ///< closed sections dropped within their own radius of an extremum end (see arc_sections)
   long faces_tested = 0;        ///< candidate faces over all planes (the cost)
 };
 
@@ -86,7 +87,11 @@ struct SectionParams {
 /// every 1/sections_per_unit of f_I a plane through the axis point with the
 /// axis tangent as normal, cut with the arc's faces (faces with a vertex on the
 /// arc) whose f_I lies within window x (contour perimeter / 2 pi) / axis speed
-/// of the point. Each face is cut by O(window x radius x sections_per_unit)
+/// of the point. At an end of the arc that is an extremum node (a tip or the
+/// root), the closed sections whose axis point lies within their own radius
+/// (girth / 2 pi) of the extremum's vertex are dropped, walking in from that
+/// end until one does not (the cap: the axis bends to the vertex on the
+/// surface and the planes cut it obliquely). Each face is cut by O(window x radius x sections_per_unit)
 /// planes, so the whole graph costs O(F) for a fixed shape scale. Empty
 /// signals for arcs with fewer than 3 grid samples.
 SectionSignal arc_sections(const Mesh& mesh, const reebgraph::ReebGraph& graph, int arc, VertexValues fi,
