@@ -2,9 +2,9 @@
 //
 //   bench_dynamic_eval [--poses N] [--first-pose P] [--frames F] [--kinds hand,humanoid,quadruped] [--resolution R]
 //                      [--min-relative X] [--arc-relative A] [--floor-relative F] [--merge-ratio M] [--merge-span S] [--delta D] [--cutoff C] [--band B] [--end-drop E]
-//                      [--barycenter] [--no-fit] [--rigid-fraction R] [--end-centroid-prior] [--refit N] [--refit-any] [--closed-saddle-sides] [--merge-cut-midway] [--data DIR] [--skip-generated]
+//                      [--barycenter] [--no-fit] [--rigid-fraction R] [--end-centroid-prior] [--refit N] [--refit-any] [--closed-saddle-sides] [--merge-cut-midway] [--saddle-side-fit 0|1|2] [--saddle-side-reach F] [--saddle-side-rigid R] [--data DIR] [--skip-generated]
 //                      [--skip-cylinder] [--skip-speed] [--repeats K] [--full-load] [--load-threads N]
-//                      [--verbose] [--json out.json]
+//                      [--verbose] [--json out.json] [--bend JOINT:X,Y,Z ...]
 //
 // Item 1 (generated animations, reeb::shapes::generate_animation: rest pose ->
 // random pose SEED, F frames): every truth joint whose bend over the sequence
@@ -25,6 +25,8 @@
 // Item 4 (speed): the 12 horse-gallop frames resampled to 48 frames (4 per
 // interval, linear, cyclic) written to a scratch folder; loading timed apart
 // from the analysis, wall clock and process CPU time (all threads).
+// --bend JOINT:X,Y,Z (repeatable) animates only the named joints (axis * degrees, world axes of
+// the rest pose) instead of the random poses: single-joint probes of a miss.
 // --full-load loads every frame with load_mesh (the reader before the
 // positions-only path), --load-threads N its thread count.
 #if __has_include("reeb/shapes/shapes.h") && __has_include("reeb/dynamic/motion.h")
@@ -157,6 +159,7 @@ struct Options {
   bool full_load = false;     // item 4: load every frame with load_mesh (no positions-only fast path)
   unsigned load_threads = 0;  // item 4: threads of the positions-only reader (0 = up to 2)
   dynamic::MotionParams motion;
+  std::map<std::string, Vec3> bend;  // --bend NAME:X,Y,Z: that joint alone (no random pose), axis * degrees
 };
 
 struct Box {
@@ -274,7 +277,8 @@ json run_generated(const Options& o) {
     for (int pose = o.first_pose; pose < o.first_pose + o.poses; ++pose) {
       shapes::ShapeParams sp;
       sp.kind = shapes::parse_kind(kname);
-      sp.random_pose = static_cast<std::uint64_t>(pose);
+      if (o.bend.empty()) sp.random_pose = static_cast<std::uint64_t>(pose);
+      else sp.pose = o.bend;
       if (o.resolution > 0) sp.resolution = o.resolution;
       std::vector<shapes::Shape> frames = shapes::generate_animation(sp, o.frames);
       const auto& truth0 = frames.front().truth;
@@ -760,12 +764,25 @@ int main(int argc, char** argv) {
     else if (a == "--refit-any") o.motion.refit_keep_better = false;
     else if (a == "--closed-saddle-sides") o.motion.open_saddle_sides = false;
     else if (a == "--merge-cut-midway") o.motion.merge_cut_at_point = false;
+    else if (a == "--saddle-side-fit") o.motion.saddle_side_fit = std::stoi(next());
+    else if (a == "--saddle-side-reach") o.motion.saddle_side_reach = std::stod(next());
+    else if (a == "--saddle-side-rigid") o.motion.saddle_side_rigid_fraction = std::stod(next());
     else if (a == "--skip-generated") o.generated = false;
     else if (a == "--skip-cylinder") o.cylinder = false;
     else if (a == "--skip-speed") o.speed = false;
     else if (a == "--full-load") o.full_load = true;
     else if (a == "--load-threads") o.load_threads = static_cast<unsigned>(std::max(0, std::stoi(next())));
     else if (a == "--verbose") o.verbose = true;
+    else if (a == "--bend") {
+      const std::string v = next();
+      const auto c = v.find(':');
+      double x = 0, y = 0, z = 0;
+      if (c == std::string::npos || std::sscanf(v.c_str() + c + 1, "%lf,%lf,%lf", &x, &y, &z) != 3) {
+        std::fprintf(stderr, "--bend needs NAME:X,Y,Z\n");
+        return 2;
+      }
+      o.bend[v.substr(0, c)] = Vec3(x, y, z);
+    }
     else {
       std::fprintf(stderr, "unknown option %s (see the header of bench_dynamic_eval.cpp)\n", a.c_str());
       return 2;

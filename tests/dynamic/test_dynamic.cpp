@@ -585,6 +585,34 @@ TEST_CASE("open_saddle_sides: a finger's MCP next to the palm's saddle is fitted
   CHECK(pip_open == pip_closed);
   CHECK(pip_open < 0.01);
 }
+
+TEST_CASE("saddle_side_fit: a finger's MCP whose L_d peak lies up the finger is fitted from the palm", "[dynamic]") {
+  // The middle MCP alone bent by 60 degrees over 6 frames. The joint is inside the palm; the L_d peak of its
+  // blend zone lies ~0.26 length units up the finger, both sides of that peak's band lie in the blend, and
+  // the first fit falls back to the L_d centroid. The saddle-side fit (band from the palm's saddle to the
+  // peak, the palm as one side) lands on the joint; without it no elastic node is near the joint.
+  auto probe = [](int mode) {
+    MotionParams p;
+    p.saddle_side_fit = mode;
+    return nearest_elastic_node("middle_mcp", Vec3(60, 0, 0), shapes::Kind::hand, p);
+  };
+  const NearestNode on = probe(1), off = probe(0);
+  INFO("middle MCP: nearest elastic node " << on.fraction << " of the diagonal (saddle-side fit, fitted " << on.fitted
+                                           << "), " << off.fraction << " (off)");
+  CHECK(on.fitted);
+  CHECK(!on.arc_end);
+  CHECK(on.fraction < 0.01);
+  CHECK(off.fraction > 0.03);
+  // Bad parameters are refused.
+  MotionParams bad;
+  bad.saddle_side_fit = 3;
+  Mesh m = tube(10, 8, 2.0, 0.2);
+  Animation anim = animation_from_meshes(bend_frames(m, 0.0, 0.2, 40, 3));
+  CHECK_THROWS_AS(analyze_motion(anim, bad), InvalidInputError);
+  bad.saddle_side_fit = 1;
+  bad.saddle_side_rigid_fraction = 0;
+  CHECK_THROWS_AS(analyze_motion(anim, bad), InvalidInputError);
+}
 #endif
 
 TEST_CASE("shared data: a merged node of the rigged cylinder cuts through its fitted point", "[dynamic][data]") {

@@ -95,9 +95,12 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
   if (!(params.cutoff >= 0) || !(params.delta >= 0) || !(params.min_relative >= 0) || !(params.min_relative <= 1) ||
       !(params.samples_per_unit > 0) || params.min_arc_vertices < 0 || !(params.arc_relative >= 0) ||
       !(params.arc_relative <= 1) || !(params.floor_relative >= 0) || !(params.floor_relative <= 1) ||
-      !(params.merge_span >= 0) || !(params.fit_rigid_fraction > 0) || !(params.fit_rigid_fraction <= 1))
+      !(params.merge_span >= 0) || !(params.fit_rigid_fraction > 0) || !(params.fit_rigid_fraction <= 1) ||
+      params.saddle_side_fit < 0 || params.saddle_side_fit > 2 || !(params.saddle_side_reach >= 0) ||
+      !(params.saddle_side_rigid_fraction > 0) || !(params.saddle_side_rigid_fraction <= 1))
     fail("cutoff, delta and merge_span must be >= 0, min_relative, arc_relative and floor_relative in [0, 1], "
-         "samples_per_unit > 0, min_arc_vertices >= 0, fit_rigid_fraction in (0, 1]");
+         "samples_per_unit > 0, min_arc_vertices >= 0, fit_rigid_fraction and saddle_side_rigid_fraction in (0, 1], "
+         "saddle_side_fit in {0, 1, 2}, saddle_side_reach >= 0");
 
   MotionSegmentation res;
   // --- 1. L_d (eq. 8.2).
@@ -276,6 +279,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
   // `misfit` (when fitted): the mean squared distance, over the frames, between the two sides' images
   // of the point, per unit of the rotation difference (trace of the normal matrix).
   double misfit = INFINITY;
+  double rigid_fraction = params.fit_rigid_fraction;  // fraction of each side the rigid fits take
   auto place_node = [&](int v, double flo, double fhi, double radius, int ai, int own, bool& fitted) -> Vec3 {
     fitted = false;
     misfit = INFINITY;
@@ -324,10 +328,10 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     if (!params.joint_fit || side[0].size() < 4 || side[1].size() < 4) return centroid;
     // The rigid fits take the most rigid part of each side: the fraction fit_rigid_fraction of its
     // vertices with the lowest L_d (LBS blend zones reach into the sides).
-    if (params.fit_rigid_fraction < 1)
+    if (rigid_fraction < 1)
       for (auto& sd : side) {
         const std::size_t keep = std::max<std::size_t>(
-            4, static_cast<std::size_t>(std::ceil(params.fit_rigid_fraction * static_cast<double>(sd.size()))));
+            4, static_cast<std::size_t>(std::ceil(rigid_fraction * static_cast<double>(sd.size()))));
         if (keep >= sd.size()) continue;
         std::nth_element(sd.begin(), sd.begin() + static_cast<std::ptrdiff_t>(keep), sd.end(), [&](int x, int y) {
           return res.deviation[x] < res.deviation[y] || (res.deviation[x] == res.deviation[y] && x < y);
@@ -472,6 +476,31 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         if (params.refit_keep_better && !(misfit < best_misfit)) break;
         best_misfit = misfit;
         pos = q;
+      }
+      // Saddle-side fit (eighth session): an interior node whose band lies within saddle_side_reach of a
+      // saddle end of its arc, where a limb leaves the body (a finger's MCP inside the palm). The blend zone
+      // runs from the saddle to the L_d peak, so both sides of the peak's band lie in it and the first fit
+      // falls back or lands off. Fitted again with the band from the saddle's level to the peak's far
+      // edge: one side beyond the saddle (the body, other arcs allowed), the other past the peak on the
+      // arc, each side's most rigid fraction saddle_side_rigid_fraction (the body next to the saddle is
+      // still in the blend).
+      if (params.saddle_side_fit > 0 && params.joint_fit && !c.end && (params.saddle_side_fit == 2 || !fitted)) {
+        for (int end = 0; end < 2; ++end) {
+          const int sn = end == 0 ? a.from : a.to;
+          if (!is_saddle(sn)) continue;
+          const double fs = fi[gnodes[sn].vertex];
+          const double gap = end == 0 ? c.flo - fs : fs - c.fhi;
+          if (!(gap > 0) || gap > params.saddle_side_reach) continue;
+          // Neighbourhood: 3 contour radii plus the way from the node's contour to the arc's end.
+          const int ve = a.vertices[end == 0 ? 1 : m - 1];
+          const double reach = 3.0 * r + (graph.contour_barycenter[ve] - graph.contour_barycenter[v]).norm();
+          bool sfit = false;
+          rigid_fraction = params.saddle_side_rigid_fraction;
+          const Vec3 q = end == 0 ? place_node(v, fs, c.fhi, reach, ai, 2, sfit) : place_node(v, c.flo, fs, reach, ai, 1, sfit);
+          rigid_fraction = params.fit_rigid_fraction;
+          if (!sfit || (fitted && !(misfit < best_misfit))) continue;
+          pos = q, fitted = true, best_misfit = misfit;
+        }
       }
       if (params.joint_fit && !placed.empty() && !c.end && !placed.back().c.end &&
           (placed.back().position - pos).norm() < std::min(r, placed.back().r)) {

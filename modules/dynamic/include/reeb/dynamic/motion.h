@@ -86,6 +86,15 @@ struct MotionParams {
   /// is the contour of the arc vertex nearest to the merged point, between the two contours (seventh
   /// session), instead of the contour midway between them in arc order (false).
   bool merge_cut_at_point = true;
+  /// Saddle-side fit (eighth session, not in the thesis): an interior node whose band lies within
+  /// `saddle_side_reach` (f_I) of a saddle end of its arc (a finger's MCP, whose L_d peak lies on the
+  /// finger above the joint inside the palm) is fitted again with the band from the saddle's level to
+  /// the node's far edge, the side beyond the saddle taking the body (other arcs), each side's most rigid
+  /// `saddle_side_rigid_fraction`. 0 = off; 1 = only when the first fit fell back; 2 = also when it did
+  /// not, kept when its misfit is smaller (measured worse on held-out hands, docs/dynamic.md).
+  int saddle_side_fit = 1;
+  double saddle_side_reach = 0.2;
+  double saddle_side_rigid_fraction = 0.25;  ///< fraction of each side (lowest L_d) the saddle-side fit takes
   /// Maxima of the filtered measure at the saddle end of an arc (where the arc's band is cut by the
   /// topological boundary, so no interior maximum exists) are elastic contours too: the end value must be
   /// at least the threshold, the largest within `delta` of the end, and at least 1 / end_drop times the
