@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "reeb/mesh/errors.h"
 #include "reeb/skeleton/filter.h"
@@ -67,6 +69,44 @@ TEST_CASE("low-pass: plans are reused across lengths", "[skeleton][filter]") {
       auto s = sample(1.0, n, [](double x) { return std::cos(2 * M_PI * 2 * x); });
       UniformSignal out = f.apply(s, 8.0);
       for (std::size_t i = 0; i < n; ++i) CHECK(out.values[i] == Approx(s.values[i]).margin(0.05));
+    }
+}
+
+TEST_CASE("low-pass: matches the DCT definition on every length (own transform and FFTW)", "[skeleton][filter]") {
+  // Reference by direct sums: D_k = 2 sum_j x_j cos(pi k (2j+1) / 2n), keep or weight D_k,
+  // x'_i = (D_0 + 2 sum_(k>=1) D_k cos(pi k (2i+1) / 2n)) / 2n. Lengths up to 1024 that are
+  // powers of two use the filter's own transform, the others FFTW.
+  LowPassFilter f;
+  for (std::size_t n : {4u, 8u, 64u, 512u, 1024u, 1000u, 2048u})
+    for (bool gaussian : {false, true}) {
+      UniformSignal s;
+      s.step = 1.0 / static_cast<double>(n - 1);
+      unsigned state = 12345u + static_cast<unsigned>(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        state = state * 1103515245u + 12345u;
+        s.values.push_back(std::sin(0.02 * static_cast<double>(i)) + (state >> 8) * (1.0 / 16777216.0) - 0.5);
+      }
+      const double cutoff = 8.0, kmax = 2.0 * static_cast<double>(n) * s.step * cutoff;
+      std::vector<double> d(n, 0.0);
+      for (std::size_t k = 0; k < n; ++k) {
+        double sum = 0;
+        for (std::size_t j = 0; j < n; ++j)
+          sum += s.values[j] * std::cos(M_PI * static_cast<double>(k * (2 * j + 1)) / (2.0 * static_cast<double>(n)));
+        double w = 1;
+        if (k > 0) w = gaussian ? std::exp(-0.5 * (k / kmax) * (k / kmax)) : (k > kmax + 1e-9 ? 0.0 : 1.0);
+        d[k] = 2 * sum * w;
+      }
+      const UniformSignal out = gaussian ? f.apply_gaussian(s, cutoff) : f.apply(s, cutoff);
+      REQUIRE(out.values.size() == n);
+      double worst = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        double sum = d[0];
+        for (std::size_t k = 1; k < n; ++k)
+          sum += 2 * d[k] * std::cos(M_PI * static_cast<double>(k * (2 * i + 1)) / (2.0 * static_cast<double>(n)));
+        worst = std::max(worst, std::abs(out.values[i] - sum / (2.0 * static_cast<double>(n))));
+      }
+      INFO("n = " << n << (gaussian ? " gaussian" : " ideal"));
+      CHECK(worst < 1e-12);
     }
 }
 

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
+#include <memory>
 #include <numeric>
 
 #include "reeb/mesh/errors.h"
@@ -75,19 +77,111 @@ UniformSignal resample_arc(const std::vector<double>& positions, const std::vect
   return resample_uniform(positions, values, samples >= 3 ? pow2 : samples);
 }
 
+namespace {
+
+// Signals up to this length (every arc at the default 512 samples per unit of
+// f_I: resample_arc makes at most that many) use the transform below instead
+// of FFTW: FFTW's planner costs ~1 ms CPU on its first call (registering its
+// codelets) and ~0.15 ms per FFTW_ESTIMATE plan of length 512, against ~5 us
+// for executing one, and a process filters only a few lengths once.
+constexpr std::size_t kOwnMaxLength = 1024;
+
+// DCT-II (FFTW's REDFT10 scaling, Y_k = 2 sum_j x_j cos(pi k (2j+1) / 2n)) and
+// its exact inverse through one complex FFT of the same length n, a power of
+// two (Makhoul 1980: v_j = x_2j, v_(n-1-j) = x_(2j+1); Y_k = 2 Re(e^(-i pi k / 2n) V_k)).
+class Dct {
+ public:
+  explicit Dct(std::size_t n) : n_(n), twiddle_(n / 2), shift_(n), rev_(n), buf_(n) {
+    const double pi = std::acos(-1.0);
+    for (std::size_t k = 0; k < n / 2; ++k)
+      twiddle_[k] = std::polar(1.0, -2 * pi * static_cast<double>(k) / static_cast<double>(n));
+    for (std::size_t k = 0; k < n; ++k)
+      shift_[k] = std::polar(1.0, -pi * static_cast<double>(k) / (2.0 * static_cast<double>(n)));
+    std::size_t bits = 0;
+    while ((std::size_t{1} << bits) < n) ++bits;
+    for (std::size_t i = 0; i < n; ++i) {
+      std::size_t r = 0;
+      for (std::size_t b = 0; b < bits; ++b)
+        if (i & (std::size_t{1} << b)) r |= std::size_t{1} << (bits - 1 - b);
+      rev_[i] = r;
+    }
+  }
+
+  // out = DCT-II of in (n values each).
+  void forward(const double* in, double* out) {
+    const std::size_t h = n_ / 2;
+    for (std::size_t j = 0; j < h; ++j) {
+      buf_[j] = in[2 * j];
+      buf_[n_ - 1 - j] = in[2 * j + 1];
+    }
+    fft();
+    for (std::size_t k = 0; k < n_; ++k) out[k] = 2 * (shift_[k] * buf_[k]).real();
+  }
+
+  // out = the signal whose DCT-II is in (FFTW's REDFT01 divided by 2n).
+  void inverse(const double* in, double* out) {
+    for (std::size_t k = 0; k < n_; ++k) {
+      const std::complex<double> z(in[k], k == 0 ? 0.0 : -in[n_ - k]);
+      // V_k = conj(shift_k) z / 2; the FFT of conj(V) gives n conj(v).
+      buf_[k] = std::conj(std::conj(shift_[k]) * z * 0.5);
+    }
+    fft();
+    const double scale = 1.0 / static_cast<double>(n_);
+    const std::size_t h = n_ / 2;
+    for (std::size_t j = 0; j < h; ++j) {
+      out[2 * j] = buf_[j].real() * scale;
+      out[2 * j + 1] = buf_[n_ - 1 - j].real() * scale;
+    }
+  }
+
+ private:
+  // In-place radix-2 decimation-in-time FFT of buf_ (forward sign).
+  void fft() {
+    for (std::size_t i = 0; i < n_; ++i)
+      if (i < rev_[i]) std::swap(buf_[i], buf_[rev_[i]]);
+    for (std::size_t len = 2; len <= n_; len <<= 1) {
+      const std::size_t half = len / 2, stride = n_ / len;
+      for (std::size_t i = 0; i < n_; i += len)
+        for (std::size_t j = 0; j < half; ++j) {
+          const std::complex<double> t = twiddle_[j * stride] * buf_[i + j + half];
+          buf_[i + j + half] = buf_[i + j] - t;
+          buf_[i + j] += t;
+        }
+    }
+  }
+
+  std::size_t n_;
+  std::vector<std::complex<double>> twiddle_, shift_;
+  std::vector<std::size_t> rev_;
+  std::vector<std::complex<double>> buf_;
+};
+
+bool power_of_two(std::size_t n) { return n >= 2 && (n & (n - 1)) == 0; }
+
+}  // namespace
+
 struct LowPassFilter::Plans {
   std::size_t n;
-  double* in;
-  double* out;
-  fftw_plan forward;   // REDFT10 (DCT-II)
-  fftw_plan backward;  // REDFT01 (DCT-III), inverse up to a factor 2n
+  double* in = nullptr;
+  double* out = nullptr;
+  fftw_plan forward = nullptr;   // REDFT10 (DCT-II)
+  fftw_plan backward = nullptr;  // REDFT01 (DCT-III), inverse up to a factor 2n
+  std::unique_ptr<Dct> dct;      // instead of the two plans for short power-of-two lengths
   explicit Plans(std::size_t size) : n(size) {
     in = fftw_alloc_real(n);
     out = fftw_alloc_real(n);
+    if (!in || !out) {
+      release();
+      throw ComputationError("LowPassFilter: could not allocate a transform of length " + std::to_string(n));
+    }
+    if (power_of_two(n) && n <= kOwnMaxLength) {
+      dct = std::make_unique<Dct>(n);
+      return;
+    }
     int len = static_cast<int>(n);
     forward = fftw_plan_r2r_1d(len, in, out, FFTW_REDFT10, FFTW_ESTIMATE);
     backward = fftw_plan_r2r_1d(len, out, in, FFTW_REDFT01, FFTW_ESTIMATE);
-    if (!forward || !backward || !in || !out) {
+    if (!forward || !backward) {
       release();
       throw ComputationError("LowPassFilter: FFTW could not plan a transform of length " + std::to_string(n));
     }
@@ -122,7 +216,8 @@ UniformSignal LowPassFilter::filter(const UniformSignal& signal, double cutoff, 
   if (!slot) slot = std::make_unique<Plans>(n);
   Plans& p = *slot;
   std::copy(signal.values.begin(), signal.values.end(), p.in);
-  fftw_execute(p.forward);
+  if (p.dct) p.dct->forward(p.in, p.out);
+  else fftw_execute(p.forward);
   // Coefficient k has frequency k / (2 n h); keep k <= 2 n h cutoff.
   const double kmax = 2.0 * static_cast<double>(n) * signal.step * cutoff;
   if (gaussian) {
@@ -135,8 +230,12 @@ UniformSignal LowPassFilter::filter(const UniformSignal& signal, double cutoff, 
     for (std::size_t k = 1; k < n; ++k)
       if (static_cast<double>(k) > kmax + 1e-9) p.out[k] = 0.0;
   }
-  fftw_execute(p.backward);
   UniformSignal out = signal;
+  if (p.dct) {
+    p.dct->inverse(p.out, out.values.data());
+    return out;
+  }
+  fftw_execute(p.backward);
   const double scale = 1.0 / (2.0 * static_cast<double>(n));
   for (std::size_t i = 0; i < n; ++i) out.values[i] = p.in[i] * scale;
   return out;

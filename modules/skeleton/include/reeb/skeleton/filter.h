@@ -48,7 +48,7 @@ UniformSignal resample_arc(const std::vector<double>& positions, const std::vect
 /// means the same on every arc whatever its length), removes the others.
 ///
 /// The transform is the DFT of the even (mirror) extension of the signal,
-/// computed with FFTW as a DCT-II / DCT-III pair (REDFT10 / REDFT01): the
+/// computed as a DCT-II / DCT-III pair (FFTW's REDFT10 / REDFT01): the
 /// plain DFT of a non-periodic arc signal would wrap its two ends together
 /// and create a false step. With n samples of spacing h, coefficient k of
 /// the DCT has frequency k / (2 n h) cycles per unit, so the filter keeps
@@ -56,9 +56,15 @@ UniformSignal resample_arc(const std::vector<double>& positions, const std::vect
 /// returned as is (too short to hold an interior minimum); a cut-off below
 /// 1 / (2 n h) leaves only the mean (hence no minimum).
 ///
-/// The class caches one FFTW plan per signal length (FFTW_ESTIMATE, created
-/// on first use), so filtering many arcs costs O(n log n) each with no
-/// re-planning. Not thread-safe; use one filter per thread.
+/// Power-of-two lengths up to 1024 (every arc that resample_arc makes at the
+/// default 512 samples per unit) use the filter's own radix-2 DCT, which
+/// needs no planning: FFTW's first plan in a process costs ~1 ms CPU and each
+/// further one ~0.15 ms, about 2 ms for a small mesh's few lengths, against
+/// microseconds of transform. Other lengths use FFTW (FFTW_ESTIMATE). Both
+/// agree with the DCT's definition to 1e-12 (tests/skeleton/test_filter.cpp).
+/// The class caches the set-up per signal length (created on first use), so
+/// filtering many arcs costs O(n log n) each. Not thread-safe; use one filter
+/// per thread.
 class LowPassFilter {
  public:
   LowPassFilter();
