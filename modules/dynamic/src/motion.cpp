@@ -279,8 +279,9 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
   // `misfit` (when fitted): the mean squared distance, over the frames, between the two sides' images
   // of the point, per unit of the rotation difference (trace of the normal matrix).
   double misfit = INFINITY;
-  double rigid_fraction = params.fit_rigid_fraction;  // fraction of each side the rigid fits take
-  auto place_node = [&](int v, double flo, double fhi, double radius, int ai, int own, bool& fitted) -> Vec3 {
+  // `rigid_fraction`: the fraction of each side (lowest L_d first) the rigid fits take.
+  auto place_node = [&](int v, double flo, double fhi, double radius, int ai, int own, double rigid_fraction,
+                        bool& fitted) -> Vec3 {
     fitted = false;
     misfit = INFINITY;
     const Vec3 c0 = graph.contour_barycenter[v];
@@ -326,7 +327,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     const Vec3 centroid = params.weighted_position && mass > 0 ? Vec3(acc / mass) : c0;  // also the fallback
     const Vec3 prior = bary_prior ? c0 : centroid;
     if (!params.joint_fit || side[0].size() < 4 || side[1].size() < 4) return centroid;
-    // The rigid fits take the most rigid part of each side: the fraction fit_rigid_fraction of its
+    // The rigid fits take the most rigid part of each side: the fraction rigid_fraction of its
     // vertices with the lowest L_d (LBS blend zones reach into the sides).
     if (rigid_fraction < 1)
       for (auto& sd : side) {
@@ -456,7 +457,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         if (is_saddle(a.from) && c.flo - 2.0 * params.band < fi[gnodes[a.from].vertex]) own &= ~1;
         if (is_saddle(a.to) && c.fhi + 2.0 * params.band > fi[gnodes[a.to].vertex]) own &= ~2;
       }
-      if (need_band) pos = place_node(v, c.flo, c.fhi, 3.0 * r, ai, own, fitted);
+      if (need_band) pos = place_node(v, c.flo, c.fhi, 3.0 * r, ai, own, params.fit_rigid_fraction, fitted);
       // Re-centred fits: the band moved to the fitted point's level (the arc's vertex nearest to it).
       double level = NAN, best_misfit = misfit;
       for (int it = 0; it < params.refit_iterations && fitted && !c.end; ++it) {
@@ -471,7 +472,8 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         const double rn = graph.contour_perimeter[near] / (2.0 * kPi);
         bool refitted = false;
         const double half = 0.5 * (c.fhi - c.flo);  // the first band's half-width, kept
-        const Vec3 q = place_node(near, level - half, level + half, 3.0 * std::max(r, rn), ai, 3, refitted);
+        const Vec3 q = place_node(near, level - half, level + half, 3.0 * std::max(r, rn), ai, 3,
+                                   params.fit_rigid_fraction, refitted);
         if (!refitted) break;
         if (params.refit_keep_better && !(misfit < best_misfit)) break;
         best_misfit = misfit;
@@ -495,9 +497,9 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
           const int ve = a.vertices[end == 0 ? 1 : m - 1];
           const double reach = 3.0 * r + (graph.contour_barycenter[ve] - graph.contour_barycenter[v]).norm();
           bool sfit = false;
-          rigid_fraction = params.saddle_side_rigid_fraction;
-          const Vec3 q = end == 0 ? place_node(v, fs, c.fhi, reach, ai, 2, sfit) : place_node(v, c.flo, fs, reach, ai, 1, sfit);
-          rigid_fraction = params.fit_rigid_fraction;
+          const double rf = params.saddle_side_rigid_fraction;
+          const Vec3 q = end == 0 ? place_node(v, fs, c.fhi, reach, ai, 2, rf, sfit)
+                                  : place_node(v, c.flo, fs, reach, ai, 1, rf, sfit);
           if (!sfit || (fitted && !(misfit < best_misfit))) continue;
           pos = q, fitted = true, best_misfit = misfit;
         }
