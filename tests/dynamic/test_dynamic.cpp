@@ -317,6 +317,7 @@ struct NearestNode {
   double fraction = 1e9;
   bool arc_end = false;
   bool fitted = false;
+  double dy = 1e9;  // |node y - joint y| / bounding-box height of the first frame
 };
 
 NearestNode nearest_elastic_node(const std::string& joint, const Vec3& rotation,
@@ -339,7 +340,7 @@ NearestNode nearest_elastic_node(const std::string& joint, const Vec3& rotation,
   NearestNode best;
   for (const auto& n : m.nodes)
     if (n.type == NodeType::elastic && (n.position - target).norm() / diag < best.fraction)
-      best = {(n.position - target).norm() / diag, n.arc_end, n.fitted};
+      best = {(n.position - target).norm() / diag, n.arc_end, n.fitted, std::abs(n.position[1] - target[1]) / (hi[1] - lo[1])};
   return best;
 }
 
@@ -611,6 +612,54 @@ TEST_CASE("saddle_side_fit: a finger's MCP whose L_d peak lies up the finger is 
   CHECK_THROWS_AS(analyze_motion(anim, bad), InvalidInputError);
   bad.saddle_side_fit = 1;
   bad.saddle_side_rigid_fraction = 0;
+  CHECK_THROWS_AS(analyze_motion(anim, bad), InvalidInputError);
+}
+#endif
+
+#ifdef TEST_HAS_SHAPES
+TEST_CASE("end_trim_fraction: a quadruped's front hip is fitted from the vertices that move rigidly", "[dynamic]") {
+  // Random pose 1 of the generated quadruped (8 frames, as bench_dynamic_eval): the front left hip (hinge x)
+  // is an arc-end node. Both sides of its band hold blended vertices (the leg's upper blend zone, the body
+  // around the leg's root), whose best rigid motion turns about a point displaced into the leg: the fit lands
+  // low (0.0048 of the diagonal). With each side trimmed to the half its own rigid motion carries best, the
+  // height error shrinks. (The hip bent alone gives an interior node already at 0.14 % of the diagonal.)
+  shapes::ShapeParams sp;
+  sp.kind = shapes::Kind::quadruped;
+  sp.random_pose = 1;
+  auto frames = shapes::generate_animation(sp, 8);
+  Vec3 target(0, 0, 0);
+  for (const auto& j : frames.front().truth.joints)
+    if (j.name == "front_l_hip") target = j.position;
+  std::vector<Mesh> meshes;
+  for (auto& f : frames) meshes.push_back(std::move(f.mesh));
+  auto probe = [&](double trim) {
+    Animation anim = animation_from_meshes(meshes);
+    MotionParams p;
+    p.end_trim_fraction = trim;
+    const MotionSegmentation m = analyze_motion(anim, p);
+    Vec3 lo(1e9, 1e9, 1e9), hi(-1e9, -1e9, -1e9);
+    for (const auto& q : anim.frames[0])
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
+    NearestNode best;
+    for (const auto& n : m.nodes)
+      if (n.type == NodeType::elastic && (n.position - target).norm() / (hi - lo).norm() < best.fraction)
+        best = {(n.position - target).norm() / (hi - lo).norm(), n.arc_end, n.fitted,
+                std::abs(n.position[1] - target[1]) / (hi[1] - lo[1])};
+    return best;
+  };
+  const NearestNode on = probe(0.5), off = probe(1.0);
+  INFO("front left hip: nearest elastic node " << on.fraction << " of the diagonal, |dy| " << on.dy
+                                               << " of the height (trimmed); " << off.fraction << ", " << off.dy
+                                               << " (untrimmed)");
+  CHECK(on.arc_end);
+  CHECK(off.arc_end);
+  CHECK(on.fitted);
+  CHECK(on.dy < 0.7 * off.dy);
+  CHECK(on.fraction < off.fraction);
+  MotionParams bad;
+  bad.end_trim_fraction = 0;
+  Mesh m = tube(10, 8, 2.0, 0.2);
+  Animation anim = animation_from_meshes(bend_frames(m, 0.0, 0.2, 40, 3));
   CHECK_THROWS_AS(analyze_motion(anim, bad), InvalidInputError);
 }
 #endif

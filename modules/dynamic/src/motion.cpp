@@ -97,9 +97,11 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       !(params.arc_relative <= 1) || !(params.floor_relative >= 0) || !(params.floor_relative <= 1) ||
       !(params.merge_span >= 0) || !(params.fit_rigid_fraction > 0) || !(params.fit_rigid_fraction <= 1) ||
       params.saddle_side_fit < 0 || params.saddle_side_fit > 2 || !(params.saddle_side_reach >= 0) ||
-      !(params.saddle_side_rigid_fraction > 0) || !(params.saddle_side_rigid_fraction <= 1))
+      !(params.saddle_side_rigid_fraction > 0) || !(params.saddle_side_rigid_fraction <= 1) ||
+      !(params.end_trim_fraction > 0) || !(params.end_trim_fraction <= 1))
     fail("cutoff, delta and merge_span must be >= 0, min_relative, arc_relative and floor_relative in [0, 1], "
-         "samples_per_unit > 0, min_arc_vertices >= 0, fit_rigid_fraction and saddle_side_rigid_fraction in (0, 1], "
+         "samples_per_unit > 0, min_arc_vertices >= 0, fit_rigid_fraction, saddle_side_rigid_fraction and end_trim_fraction "
+         "in (0, 1], "
          "saddle_side_fit in {0, 1, 2}, saddle_side_reach >= 0");
 
   MotionSegmentation res;
@@ -279,9 +281,11 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
   // `misfit` (when fitted): the mean squared distance, over the frames, between the two sides' images
   // of the point, per unit of the rotation difference (trace of the normal matrix).
   double misfit = INFINITY;
-  // `rigid_fraction`: the fraction of each side (lowest L_d first) the rigid fits take.
+  // `rigid_fraction`: the fraction of each side (lowest L_d first) the rigid fits take; `trim`: the fraction
+  // of each side its own first rigid fit carries best (smallest residual over the frames) that the final
+  // fits take (1 = all).
   auto place_node = [&](int v, double flo, double fhi, double radius, int ai, int own, double rigid_fraction,
-                        bool& fitted) -> Vec3 {
+                        double trim, bool& fitted) -> Vec3 {
     fitted = false;
     misfit = INFINITY;
     const Vec3 c0 = graph.contour_barycenter[v];
@@ -339,11 +343,37 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         });
         sd.resize(keep);
       }
+    Eigen::Matrix3d ra, rb;
+    Eigen::Vector3d ta, tb;
+    // Trimmed sides (end_trim_fraction): a first Kabsch fit of the whole side per frame, then the side keeps
+    // the vertices that fit carries best (a blended vertex follows a mix of two motions).
+    if (trim < 1)
+      for (auto& sd : side) {
+        const std::size_t keep =
+            std::max<std::size_t>(4, static_cast<std::size_t>(std::ceil(trim * static_cast<double>(sd.size()))));
+        if (keep >= sd.size()) continue;
+        std::vector<double> r2(sd.size(), 0.0);
+        for (std::size_t t = 1; t < n_frames; ++t) {
+          rigid_fit(sd, t, ra, ta);
+          const std::vector<Vec3>& pt = anim.frames[t];
+          for (std::size_t i = 0; i < sd.size(); ++i) {
+            const int u = sd[i];
+            const Eigen::Vector3d q = ra * Eigen::Vector3d(p0[u][0], p0[u][1], p0[u][2]) + ta;
+            r2[i] += (q - Eigen::Vector3d(pt[u][0], pt[u][1], pt[u][2])).squaredNorm();
+          }
+        }
+        std::vector<std::size_t> order(sd.size());
+        std::iota(order.begin(), order.end(), 0);
+        std::nth_element(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(keep), order.end(),
+                         [&](std::size_t x, std::size_t y) { return r2[x] < r2[y] || (r2[x] == r2[y] && x < y); });
+        std::vector<int> kept;
+        kept.reserve(keep);
+        for (std::size_t i = 0; i < keep; ++i) kept.push_back(sd[order[i]]);
+        sd.swap(kept);
+      }
     Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
     Eigen::Vector3d atb = Eigen::Vector3d::Zero();
     double btb = 0;
-    Eigen::Matrix3d ra, rb;
-    Eigen::Vector3d ta, tb;
     for (std::size_t t = 1; t < n_frames; ++t) {
       rigid_fit(side[0], t, ra, ta);
       rigid_fit(side[1], t, rb, tb);
@@ -457,7 +487,9 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         if (is_saddle(a.from) && c.flo - 2.0 * params.band < fi[gnodes[a.from].vertex]) own &= ~1;
         if (is_saddle(a.to) && c.fhi + 2.0 * params.band > fi[gnodes[a.to].vertex]) own &= ~2;
       }
-      if (need_band) pos = place_node(v, c.flo, c.fhi, 3.0 * r, ai, own, params.fit_rigid_fraction, fitted);
+      if (need_band)
+        pos = place_node(v, c.flo, c.fhi, 3.0 * r, ai, own, params.fit_rigid_fraction,
+                         c.end ? params.end_trim_fraction : 1.0, fitted);
       // Re-centred fits: the band moved to the fitted point's level (the arc's vertex nearest to it).
       double level = NAN, best_misfit = misfit;
       for (int it = 0; it < params.refit_iterations && fitted && !c.end; ++it) {
@@ -473,7 +505,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         bool refitted = false;
         const double half = 0.5 * (c.fhi - c.flo);  // the first band's half-width, kept
         const Vec3 q = place_node(near, level - half, level + half, 3.0 * std::max(r, rn), ai, 3,
-                                   params.fit_rigid_fraction, refitted);
+                                   params.fit_rigid_fraction, 1.0, refitted);
         if (!refitted) break;
         if (params.refit_keep_better && !(misfit < best_misfit)) break;
         best_misfit = misfit;
@@ -498,8 +530,8 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
           const double reach = 3.0 * r + (graph.contour_barycenter[ve] - graph.contour_barycenter[v]).norm();
           bool sfit = false;
           const double rf = params.saddle_side_rigid_fraction;
-          const Vec3 q = end == 0 ? place_node(v, fs, c.fhi, reach, ai, 2, rf, sfit)
-                                  : place_node(v, c.flo, fs, reach, ai, 1, rf, sfit);
+          const Vec3 q = end == 0 ? place_node(v, fs, c.fhi, reach, ai, 2, rf, 1.0, sfit)
+                                  : place_node(v, c.flo, fs, reach, ai, 1, rf, 1.0, sfit);
           if (!sfit || (fitted && !(misfit < best_misfit))) continue;
           pos = q, fitted = true, best_misfit = misfit;
         }

@@ -65,6 +65,12 @@ struct MotionParams {
   double band = 0.03;             ///< f_I half-width of that band beyond the elastic contour(s)
   /// Fraction of each side's vertices, lowest L_d first, that the rigid fits use (1 = all).
   double fit_rigid_fraction = 1.0;
+  /// Trimmed sides of arc-end nodes (ninth session, not in the thesis; opt-in): each side of the joint fit is
+  /// first fitted whole (Kabsch per frame), then keeps this fraction of its vertices, those that fit carries
+  /// best (smallest squared residual summed over the frames), for the final fits. A blended vertex follows a
+  /// mix of the body's and the limb's motions, and the best rigid motion of a side holding the limb's blend
+  /// turns about a point displaced into the limb. 1 = off (measured in docs/dynamic.md: not the default).
+  double end_trim_fraction = 1.0;
   /// Arc-end (limb-body) nodes take their contour's barycenter as the fit's prior, i.e. as the point
   /// chosen along a hinge axis, instead of the L_d centroid of the band.
   bool end_barycenter_prior = true;
