@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <iterator>
 #include <filesystem>
@@ -617,35 +618,42 @@ TEST_CASE("saddle_side_fit: a finger's MCP whose L_d peak lies up the finger is 
 #endif
 
 #ifdef TEST_HAS_SHAPES
-TEST_CASE("end_trim_fraction: a quadruped's front hip is fitted from the vertices that move rigidly", "[dynamic]") {
-  // Random pose 1 of the generated quadruped (8 frames, as bench_dynamic_eval): the front left hip (hinge x)
-  // is an arc-end node. Both sides of its band hold blended vertices (the leg's upper blend zone, the body
-  // around the leg's root), whose best rigid motion turns about a point displaced into the leg: the fit lands
-  // low (0.0048 of the diagonal). With each side trimmed to the half its own rigid motion carries best, the
-  // height error shrinks. (The hip bent alone gives an interior node already at 0.14 % of the diagonal.)
+// The nearest elastic node to `joint` in random pose `seed` of a generated `kind` (8 frames, as
+// bench_dynamic_eval), analysed with `params`.
+NearestNode nearest_in_random_pose(shapes::Kind kind, std::uint64_t seed, const std::string& joint,
+                                   const MotionParams& params) {
   shapes::ShapeParams sp;
-  sp.kind = shapes::Kind::quadruped;
-  sp.random_pose = 1;
+  sp.kind = kind;
+  sp.random_pose = seed;
   auto frames = shapes::generate_animation(sp, 8);
   Vec3 target(0, 0, 0);
   for (const auto& j : frames.front().truth.joints)
-    if (j.name == "front_l_hip") target = j.position;
+    if (j.name == joint) target = j.position;
   std::vector<Mesh> meshes;
   for (auto& f : frames) meshes.push_back(std::move(f.mesh));
-  auto probe = [&](double trim) {
-    Animation anim = animation_from_meshes(meshes);
+  Animation anim = animation_from_meshes(meshes);
+  const MotionSegmentation m = analyze_motion(anim, params);
+  Vec3 lo(1e9, 1e9, 1e9), hi(-1e9, -1e9, -1e9);
+  for (const auto& q : anim.frames[0])
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
+  NearestNode best;
+  for (const auto& n : m.nodes)
+    if (n.type == NodeType::elastic && (n.position - target).norm() / (hi - lo).norm() < best.fraction)
+      best = {(n.position - target).norm() / (hi - lo).norm(), n.arc_end, n.fitted,
+              std::abs(n.position[1] - target[1]) / (hi[1] - lo[1])};
+  return best;
+}
+
+TEST_CASE("end_trim_fraction: a quadruped's front hip is fitted from the vertices that move rigidly", "[dynamic]") {
+  // Random pose 1 of the generated quadruped: the front left hip (hinge x) is an arc-end node. Both sides of
+  // its band hold blended vertices (the leg's upper blend zone, the body around the leg's root), whose best
+  // rigid motion turns about a point displaced into the leg: the fit lands low (0.0048 of the diagonal).
+  // With each side trimmed to the half its own rigid motion carries best, the height error shrinks. (The
+  // hip bent alone gives an interior node already at 0.14 % of the diagonal.)
+  auto probe = [](double trim) {
     MotionParams p;
     p.end_trim_fraction = trim;
-    const MotionSegmentation m = analyze_motion(anim, p);
-    Vec3 lo(1e9, 1e9, 1e9), hi(-1e9, -1e9, -1e9);
-    for (const auto& q : anim.frames[0])
-      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
-    NearestNode best;
-    for (const auto& n : m.nodes)
-      if (n.type == NodeType::elastic && (n.position - target).norm() / (hi - lo).norm() < best.fraction)
-        best = {(n.position - target).norm() / (hi - lo).norm(), n.arc_end, n.fitted,
-                std::abs(n.position[1] - target[1]) / (hi[1] - lo[1])};
-    return best;
+    return nearest_in_random_pose(shapes::Kind::quadruped, 1, "front_l_hip", p);
   };
   const NearestNode on = probe(0.5), off = probe(1.0);
   INFO("front left hip: nearest elastic node " << on.fraction << " of the diagonal, |dy| " << on.dy
@@ -661,6 +669,24 @@ TEST_CASE("end_trim_fraction: a quadruped's front hip is fitted from the vertice
   Mesh m = tube(10, 8, 2.0, 0.2);
   Animation anim = animation_from_meshes(bend_frames(m, 0.0, 0.2, 40, 3));
   CHECK_THROWS_AS(analyze_motion(anim, bad), InvalidInputError);
+}
+
+TEST_CASE("end_merge_prefer_limb: two front legs at one saddle keep the limb's arc-end node", "[dynamic]") {
+  // Random pose 3 of the generated quadruped: both front legs leave the body at one saddle between them, and
+  // the chest's arc (saddle to saddle) ends there too. The right leg's arc-end node and the chest arc's one
+  // fall within a contour radius and are one joint; by the larger measure the chest's node was kept and the
+  // right hip's nearest node was a body node 0.026 of the diagonal away.
+  auto probe = [](bool prefer) {
+    MotionParams p;
+    p.end_merge_prefer_limb = prefer;
+    return nearest_in_random_pose(shapes::Kind::quadruped, 3, "front_r_hip", p);
+  };
+  const NearestNode on = probe(true), off = probe(false);
+  INFO("front right hip: nearest elastic node " << on.fraction << " of the diagonal (limb preferred), "
+                                                << off.fraction << " (larger measure)");
+  CHECK(on.arc_end);
+  CHECK(on.fraction < 0.02);
+  CHECK(off.fraction > 0.025);
 }
 #endif
 

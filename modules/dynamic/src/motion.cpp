@@ -577,7 +577,17 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
           Node& o = res.nodes[en];
           const double ro = graph.contour_perimeter[o.vertex] / (2.0 * kPi);
           if ((o.position - node.position).norm() < std::min(pl.r, ro)) {
-            if (gh[c.k] > o.measure) o.position = node.position, o.measure = gh[c.k], o.fitted = node.fitted;
+            bool replace = gh[c.k] > o.measure;
+            if (params.end_merge_prefer_limb) {
+              // A limb's arc runs from the saddle to an extremity; an arc between two saddles is body.
+              auto limb = [&](int arc_id) {
+                const auto& aa = arcs[arc_id];
+                return !is_saddle(node_of[aa.from] == c.crit ? aa.to : aa.from);
+              };
+              const bool mine = limb(ai), theirs = limb(o.arc);
+              if (mine != theirs) replace = mine;
+            }
+            if (replace) o.position = node.position, o.measure = gh[c.k], o.fitted = node.fitted;
             dup = true;
             break;
           }
