@@ -321,12 +321,9 @@ struct NearestNode {
   double dy = 1e9;  // |node y - joint y| / bounding-box height of the first frame
 };
 
-NearestNode nearest_elastic_node(const std::string& joint, const Vec3& rotation,
-                                 shapes::Kind kind = shapes::Kind::humanoid, const MotionParams& params = {}) {
-  shapes::ShapeParams sp;
-  sp.kind = kind;
-  sp.pose[joint] = rotation;
-  auto shapes_frames = shapes::generate_animation(sp, 6);
+// The nearest elastic node to `joint` of a generated animation, analysed with `params`.
+NearestNode nearest_node_in(std::vector<shapes::Shape> shapes_frames, const std::string& joint,
+                            const MotionParams& params) {
   Vec3 target(0, 0, 0);
   for (const auto& j : shapes_frames.front().truth.joints)
     if (j.name == joint) target = j.position;
@@ -343,6 +340,24 @@ NearestNode nearest_elastic_node(const std::string& joint, const Vec3& rotation,
     if (n.type == NodeType::elastic && (n.position - target).norm() / diag < best.fraction)
       best = {(n.position - target).norm() / diag, n.arc_end, n.fitted, std::abs(n.position[1] - target[1]) / (hi[1] - lo[1])};
   return best;
+}
+
+NearestNode nearest_elastic_node(const std::string& joint, const Vec3& rotation,
+                                 shapes::Kind kind = shapes::Kind::humanoid, const MotionParams& params = {}) {
+  shapes::ShapeParams sp;
+  sp.kind = kind;
+  sp.pose[joint] = rotation;
+  return nearest_node_in(shapes::generate_animation(sp, 6), joint, params);
+}
+
+// The nearest elastic node to `joint` in random pose `seed` of a generated `kind` (8 frames, as
+// bench_dynamic_eval), analysed with `params`.
+NearestNode nearest_in_random_pose(shapes::Kind kind, std::uint64_t seed, const std::string& joint,
+                                   const MotionParams& params) {
+  shapes::ShapeParams sp;
+  sp.kind = kind;
+  sp.random_pose = seed;
+  return nearest_node_in(shapes::generate_animation(sp, 8), joint, params);
 }
 
 }  // namespace
@@ -618,32 +633,6 @@ TEST_CASE("saddle_side_fit: a finger's MCP whose L_d peak lies up the finger is 
 #endif
 
 #ifdef TEST_HAS_SHAPES
-// The nearest elastic node to `joint` in random pose `seed` of a generated `kind` (8 frames, as
-// bench_dynamic_eval), analysed with `params`.
-NearestNode nearest_in_random_pose(shapes::Kind kind, std::uint64_t seed, const std::string& joint,
-                                   const MotionParams& params) {
-  shapes::ShapeParams sp;
-  sp.kind = kind;
-  sp.random_pose = seed;
-  auto frames = shapes::generate_animation(sp, 8);
-  Vec3 target(0, 0, 0);
-  for (const auto& j : frames.front().truth.joints)
-    if (j.name == joint) target = j.position;
-  std::vector<Mesh> meshes;
-  for (auto& f : frames) meshes.push_back(std::move(f.mesh));
-  Animation anim = animation_from_meshes(meshes);
-  const MotionSegmentation m = analyze_motion(anim, params);
-  Vec3 lo(1e9, 1e9, 1e9), hi(-1e9, -1e9, -1e9);
-  for (const auto& q : anim.frames[0])
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
-  NearestNode best;
-  for (const auto& n : m.nodes)
-    if (n.type == NodeType::elastic && (n.position - target).norm() / (hi - lo).norm() < best.fraction)
-      best = {(n.position - target).norm() / (hi - lo).norm(), n.arc_end, n.fitted,
-              std::abs(n.position[1] - target[1]) / (hi[1] - lo[1])};
-  return best;
-}
-
 TEST_CASE("end_trim_fraction: a quadruped's front hip is fitted from the vertices that move rigidly", "[dynamic]") {
   // Random pose 1 of the generated quadruped: the front left hip (hinge x) is an arc-end node. Both sides of
   // its band hold blended vertices (the leg's upper blend zone, the body around the leg's root), whose best
