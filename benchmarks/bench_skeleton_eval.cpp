@@ -48,6 +48,7 @@
 
 #include "reeb/mesh/attributes.h"
 #include "reeb/mesh/curvature.h"
+#include "reeb/mesh/io.h"
 #include "reeb/morse/morse.h"
 #include "reeb/reebgraph/reeb_graph.h"
 #include "reeb/shapes/shapes.h"
@@ -610,6 +611,89 @@ void study_branches(shapes::Kind kind, int first, int poses, double noise, int r
   }
 }
 
+// --real MESH (or --real gen:KIND:SEED): per Reeb arc of that mesh, the section girth's raw closed sections, the
+// strict minima of its Gaussian-filtered version with their prominence and fate, next to the thesis measure's
+// constrictions on the same arc (the ninth session's study of why the girth loses the real meshes' joints).
+void dump_real(const std::string& what, const SkeletonParams& sp) {
+  Mesh m;
+  reebgraph::ReebGraph graph;
+  if (what.rfind("gen:", 0) == 0) {
+    const auto c = what.find(':', 4);
+    const std::string k = what.substr(4, c - 4);
+    const auto seed = static_cast<std::uint64_t>(std::stoul(what.substr(c + 1)));
+    Analysed a = analyse(k == "hand" ? shapes::Kind::hand : k == "humanoid" ? shapes::Kind::humanoid : shapes::Kind::quadruped,
+                         seed, 0.005, 0);
+    m = a.shape.mesh;
+    graph = std::move(a.graph);
+  } else {
+    m = load_mesh(what);
+    compute_curvature(m, g_curvature);
+    morse::compute_morse_function(m);
+    auto ci_prop = require(m, attr::curvature_index);
+    static std::vector<double> ci;
+    ci.assign(m.n_vertices(), 0);
+    for (auto v : m.vertices()) ci[v.idx()] = ci_prop[v];
+    reebgraph::ReebParams rp;
+    rp.fields = {&ci};
+    graph = reebgraph::compute_reeb_graph(m, rp);
+  }
+  auto fprop = require(m, attr::morse_f_initial);
+  std::vector<double> fi(m.n_vertices());
+  for (auto v : m.vertices()) fi[v.idx()] = fprop[v];
+  SkeletonParams thesis = sp;
+  thesis.section_prominence = 0;
+  thesis.perimeter_prominence = 0;
+  SkeletonParams with = sp;
+  if (!(with.section_prominence > 0)) with.section_prominence = 0.02;
+  ControlSkeleton st = compute_skeleton(m, graph, thesis), ss = compute_skeleton(m, graph, with);
+  std::printf("== %s: %d vertices, %d faces, %zu arcs; constrictions thesis %d, section %g: %d\n", what.c_str(),
+              int(m.n_vertices()), int(m.n_faces()), graph.arcs.size(), st.count(JointType::constriction),
+              with.section_prominence, ss.count(JointType::constriction));
+  LowPassFilter filter;
+  SectionScratch scratch;
+  SectionParams spar;
+  spar.samples_per_unit = sp.samples_per_unit;
+  spar.axis_cutoff = sp.cutoff;
+  for (const auto& arc : graph.arcs) {
+    if (arc.vertices.size() < static_cast<std::size_t>(sp.min_arc_vertices)) continue;
+    const auto& sig = ss.signals[arc.id];
+    SectionSignal sec = arc_sections(m, graph, arc.id, fi, spar, filter, scratch);
+    if (sec.girth.values.size() < 3) continue;
+    const UniformSignal girth = filter.apply_gaussian(sec.girth, sp.cutoff);
+    const UniformSignal per = filter.apply_gaussian(sec.contour, sp.cutoff);
+    std::printf("arc %d %s(%d)->%s(%d): %zu vertices, fI %.3f..%.3f, grid %zu step %.5f, planes %d closed %d cap-dropped %d\n",
+                arc.id, reebgraph::to_string(graph.nodes[arc.from].type), arc.from, reebgraph::to_string(graph.nodes[arc.to].type),
+                arc.to, arc.vertices.size(), girth.start, girth.start + girth.length(), girth.values.size(), girth.step,
+                sec.sections, sec.closed, sec.cap_dropped);
+    std::printf("  raw sections (fI-start: girth):");
+    for (std::size_t k = 0; k < sec.kept_at.size(); ++k)
+      std::printf(" %.3f:%.4f", girth.position(sec.kept_at[k]) - girth.start, sec.kept_girth[k]);
+    std::printf("\n  contour perimeter every 8th sample:");
+    for (std::size_t i = 0; i < per.values.size(); i += 8) std::printf(" %.3f:%.4f", per.position(i) - per.start, per.values[i]);
+    std::printf("\n");
+    const auto kept = girth_minima(girth, sp.delta, with.section_prominence, with.section_taper, with.section_taper_window,
+                                   sec.kept_at.empty() ? 1 : sec.kept_at.front(), sec.kept_at.empty() ? 0 : sec.kept_at.back());
+    const auto& q = girth.values;
+    for (std::size_t i = 1; i + 1 < q.size(); ++i) {
+      if (!(q[i] < q[i - 1] && q[i] <= q[i + 1])) continue;
+      const double pr = prominence(q, i);
+      const bool by_prom = pr >= with.section_prominence * q[i];
+      const bool by_delta = std::find(kept.begin(), kept.end(), i) != kept.end();
+      const bool final_kept = std::find(sig.minima.begin(), sig.minima.end(), i) != sig.minima.end();
+      std::printf("  girth min at %.3f: %.4f prom %.4f rel %.4f %s\n", girth.position(i) - girth.start, q[i], pr, pr / q[i],
+                  final_kept ? "KEPT" : !by_prom ? "dropped: prominence" : !by_delta ? "dropped: delta" : "dropped: merge/cut");
+    }
+    std::printf("  section constrictions at:");
+    for (std::size_t k : sig.minima)
+      std::printf(" %.3f (chord depth %.4f)", girth.position(k) - girth.start, chord_depth(girth, k, with.section_taper_window) / q[k]);
+    const auto& tsig = st.signals[arc.id];
+    std::printf("\n  thesis constrictions at:");
+    for (std::size_t k : tsig.minima) std::printf(" %.3f (g_hat %+.3f)", tsig.g_hat.position(k) - tsig.g_hat.start, tsig.g_hat.values[k]);
+    std::printf("\n");
+  }
+}
+
+
 // --try SPEC (repeatable): SPEC is "name:key=value,key=value" over the evaluated setting (keys as the options
 // without "--": limb-base, limb-merge, limb-min, min-depth, delta, cutoff, perimeter, section, junction, merge-radius,
 // merge-distance, base-merge-radius). Every pose is analysed once and every setting scored on it (seventh session's rule study).
@@ -634,6 +718,8 @@ SkeletonParams apply_try(SkeletonParams p, const std::string& spec) {
     else if (k == "cutoff") p.cutoff = v;
     else if (k == "perimeter") p.perimeter_prominence = v;
     else if (k == "section") p.section_prominence = v;
+    else if (k == "taper") p.section_taper = v;
+    else if (k == "taper-window") p.section_taper_window = v;
     else if (k == "junction") p.junction_offset = v;
     else if (k == "merge-radius") p.joint_merge_radius = v;
     else if (k == "base-merge-radius") p.base_merge_radius = v;
@@ -723,6 +809,7 @@ int main(int argc, char** argv) {
   std::string json_out;
   std::vector<std::string> tries;  // --try SPEC: settings compared on the same analysed poses
   std::string try_kinds = "all";   // --try-kinds hand|humanoid|quadruped|all
+  std::string real;                // --real MESH|gen:KIND:SEED: the section girth per arc of that mesh, and stop
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
@@ -740,6 +827,8 @@ int main(int argc, char** argv) {
     else if (a == "--junction") base.junction_offset = std::stod(next());
     else if (a == "--perimeter") base.perimeter_prominence = std::stod(next());
     else if (a == "--section") base.section_prominence = std::stod(next());
+    else if (a == "--taper") base.section_taper = std::stod(next());
+    else if (a == "--taper-window") base.section_taper_window = std::stod(next());
     else if (a == "--denoise" || a == "--pos-smooth") g_position_passes = std::stoi(next());
     else if (a == "--curv-smooth") g_curvature.smoothing_passes = std::stoi(next());
     else if (a == "--curv-weight") g_curvature.smoothing_weight = std::stod(next());
@@ -756,10 +845,15 @@ int main(int argc, char** argv) {
     else if (a == "--base-merge-radius") base.base_merge_radius = std::stod(next());
     else if (a == "--try") tries.push_back(next());
     else if (a == "--try-kinds") try_kinds = next();
+    else if (a == "--real") real = next();
     else {
       std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json] [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--rules KIND|all] [--denoise N] [--curv-smooth N] [--curv-weight W] [--cutoff F] [--delta D] [--min-depth X] [--profile KIND:TIP] [--branches KIND] [--limb-base X] [--limb-min X] [--limb-merge R] [--merge-radius R] [--base-merge-radius R] [--try NAME:key=value,...]... [--try-kinds KIND|all] [--quick] [--minima KIND] [--section X] [--sections KIND] [--section-prominence P]\n");
       return 2;
     }
+  }
+  if (!real.empty()) {
+    dump_real(real, base);
+    return 0;
   }
   if (!tries.empty()) {
     for (const std::string& kn : {std::string("hand"), std::string("humanoid"), std::string("quadruped")}) {

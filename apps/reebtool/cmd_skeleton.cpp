@@ -39,6 +39,7 @@ struct Options {
   double tip_offset = 0.02;
   double perimeter_prominence = sk::SkeletonParams{}.perimeter_prominence;
   double section_prominence = sk::SkeletonParams{}.section_prominence;
+  double section_taper = sk::SkeletonParams{}.section_taper;
   double limb_base = sk::SkeletonParams{}.limb_base_offset;
   double limb_merge = sk::SkeletonParams{}.limb_base_merge;
   double merge_radius = sk::SkeletonParams{}.joint_merge_radius;
@@ -73,7 +74,8 @@ json skeleton_json(const sk::ControlSkeleton& s, const Options& o, const reeb::M
                      {"end_margin", o.end_margin}, {"tip_offset", o.tip_offset},
                      {"min_depth", o.min_depth}, {"depth_window", o.depth_window},
                      {"perimeter_prominence", o.perimeter_prominence},
-                     {"section_prominence", o.section_prominence}, {"limb_base", o.limb_base},
+                     {"section_prominence", o.section_prominence}, {"section_taper", o.section_taper},
+                     {"limb_base", o.limb_base},
                      {"limb_merge", o.limb_merge}, {"merge_radius", o.merge_radius},
                      {"curvature_denoise", o.curvature_denoise}};
   j["counts"] = {{"root", s.count(sk::JointType::root)},
@@ -254,6 +256,11 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
                  "prominent (fraction; 0 = off; overrides --perimeter-prominence)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  sub.add_option("--section-taper", o->section_taper,
+                 "With --section-prominence: also a constriction where the girth lies this fraction below its chord over "
+                 "+-0.1 of f_I (a tapering limb's joint; 0 = off)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   sub.add_option("--limb-base", o->limb_base,
                  "Beyond the thesis: a protrusion (arc from a saddle to a maximum) gets a branch joint at its first contour "
                  "this far (f_I) above the saddle (< 0 = off)")
@@ -304,6 +311,7 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
       p.skeleton.tip_offset = o->tip_offset;
       p.skeleton.perimeter_prominence = o->perimeter_prominence;
       p.skeleton.section_prominence = o->section_prominence;
+      p.skeleton.section_taper = o->section_taper;
       p.skeleton.limb_base_offset = o->limb_base;
       p.skeleton.limb_base_merge = o->limb_merge;
       p.skeleton.joint_merge_radius = o->merge_radius;

@@ -147,3 +147,77 @@ TEST_CASE("cross-section: bad input throws", "[skeleton][section]") {
   CHECK_THROWS_AS(arc_sections(m, g, 0, {}, {}, filter, s), InvalidInputError);
 }
 
+
+namespace {
+
+/// A capsule along z over [0, 1] whose radius tapers linearly from 0.1 to 0.05 (like a finger) with, when `dip` > 0,
+/// a joint at z = 0.3 (off the middle, where the root's two arcs meet): the radius `dip` (relative) below the taper there, over +-0.05. With dip <= 0.035 the radius
+/// still falls monotonically (the taper's slope exceeds the dip's rise), so the girth has no local minimum there:
+/// the joint is only a pause of the taper (ninth session: the PSB hands' fingers and the CGAL hand's thumb).
+Mesh tapered_finger(double dip, int around = 48, int rings = 240) {
+  auto radius = [&](double s) {
+    double r = (0.1 - 0.05 * s) * (1 - dip * std::exp(-std::pow((s - 0.3) / 0.05, 2)));
+    const double c0 = 0.1, c1 = 0.05;  // cap lengths at both ends
+    if (s < c0) r *= std::sqrt(std::max(0.0, 1 - std::pow(1 - s / c0, 2)));
+    if (s > 1 - c1) r *= std::sqrt(std::max(0.0, 1 - std::pow((s - 1 + c1) / c1, 2)));
+    return r;
+  };
+  return test::revolution_surface(radius, around, rings);
+}
+
+}  // namespace
+
+TEST_CASE("cross-section: a tapering finger's joint without a girth minimum is found by section_taper only",
+          "[skeleton][section]") {
+  REEB_REQUIRE_REEBGRAPH();
+  {
+    // The radius profile itself has no interior local minimum (the test's premise).
+    double prev = INFINITY;
+    bool monotone = true;
+    for (double s = 0.12; s < 0.94; s += 0.002) {
+      const double r = (0.1 - 0.05 * s) * (1 - 0.03 * std::exp(-std::pow((s - 0.3) / 0.05, 2)));
+      monotone = monotone && r < prev;
+      prev = r;
+    }
+    REQUIRE(monotone);
+  }
+  PipelineParams p;
+  p.skeleton.section_prominence = 0.02;
+  {
+    Mesh m = tapered_finger(0.03);
+    CHECK(extract_skeleton(m, p).count(JointType::constriction) == 0);  // the prominence rule alone misses it
+  }
+  p.skeleton.section_taper = 0.01;
+  {
+    Mesh m = tapered_finger(0.03);
+    ControlSkeleton sk = extract_skeleton(m, p);
+    REQUIRE(sk.count(JointType::constriction) == 1);
+    for (const auto& j : sk.joints)
+      if (j.type == JointType::constriction) CHECK(std::abs(j.position[2] - 0.3) < 0.05);
+  }
+  {
+    Mesh m = tapered_finger(0.0);  // a plain linear taper has no joint
+    CHECK(extract_skeleton(m, p).count(JointType::constriction) == 0);
+  }
+}
+
+TEST_CASE("chord_depth: zero on a line, positive in a valley, NaN past the ends", "[skeleton][filter]") {
+  UniformSignal line, valley;
+  line.start = valley.start = 0;
+  line.step = valley.step = 0.01;
+  for (int i = 0; i <= 100; ++i) {
+    line.values.push_back(1 - 0.5 * i * 0.01);
+    valley.values.push_back(0.5 + std::pow(i * 0.01 - 0.5, 2));
+  }
+  CHECK(chord_depth(line, 50, 0.1) == Approx(0).margin(1e-12));
+  CHECK(chord_depth(valley, 50, 0.1) == Approx(0.01).epsilon(1e-9));  // (0.1^2 + 0.1^2) / 2 above the bottom
+  CHECK(chord_depth(valley, 50, 0.105) == Approx(0.105 * 0.105).epsilon(1e-9));  // interpolated between samples
+  CHECK(std::isnan(chord_depth(valley, 5, 0.1)));
+  CHECK(std::isnan(chord_depth(valley, 95, 0.1)));
+  CHECK_THROWS_AS(chord_depth(valley, 101, 0.1), InvalidInputError);
+  // girth_minima: the line has no candidate, the valley one at its bottom, from either rule.
+  CHECK(girth_minima(line, 0.1, 0.02, 0.01, 0.1, 0, 100).empty());
+  const auto v = girth_minima(valley, 0.1, 0.0, 0.0, 0.1, 0, 100);
+  REQUIRE(v.size() == 1);
+  CHECK(v[0] == 50);
+}

@@ -223,6 +223,8 @@ SectionSignal arc_sections(const Mesh& mesh, const reebgraph::ReebGraph& graph, 
   drop_cap(graph.arcs[arc].from, true);
   drop_cap(graph.arcs[arc].to, false);
   out.closed -= out.cap_dropped;
+  out.kept_at = at;
+  out.kept_girth = val;
   // Interpolate the grid between the sections that closed; constant beyond the first and the last.
   out.girth.start = out.contour.start;
   out.girth.step = step;
@@ -242,11 +244,14 @@ SectionSignal arc_sections(const Mesh& mesh, const reebgraph::ReebGraph& graph, 
 }
 
 UniformSignal section_girth(const Mesh& mesh, const reebgraph::ReebGraph& graph, int arc, VertexValues fi,
-                            double samples_per_unit, double cutoff, LowPassFilter& filter, SectionScratch& scratch) {
+                            double samples_per_unit, double cutoff, LowPassFilter& filter, SectionScratch& scratch,
+                            std::pair<std::size_t, std::size_t>* measured) {
   SectionParams sp;
   sp.samples_per_unit = samples_per_unit;
   sp.axis_cutoff = cutoff;
   SectionSignal sig = arc_sections(mesh, graph, arc, fi, sp, filter, scratch);
+  if (measured) *measured = sig.kept_at.empty() ? std::pair<std::size_t, std::size_t>{1, 0}
+                                                : std::pair<std::size_t, std::size_t>{sig.kept_at.front(), sig.kept_at.back()};
   if (sig.girth.values.size() < 3) return sig.girth;
   return filter.apply_gaussian(sig.girth, cutoff);
 }

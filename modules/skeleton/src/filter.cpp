@@ -327,11 +327,47 @@ double prominence(const std::vector<double>& g, std::size_t i) {
 }
 
 std::vector<std::size_t> shortest_contour_minima(const UniformSignal& perimeter, double delta, double relative) {
+  return girth_minima(perimeter, delta, relative, 0.0, 0.0, 0, 0);
+}
+
+double chord_depth(const UniformSignal& signal, std::size_t i, double window) {
+  const auto& q = signal.values;
+  if (i >= q.size()) throw InvalidInputError("chord_depth: index out of range");
+  if (!(signal.step > 0) || !(window > 0)) return NAN;
+  const double t = window / signal.step;  // samples
+  const double a = static_cast<double>(i) - t, b = static_cast<double>(i) + t;
+  const double last = static_cast<double>(q.size() - 1);
+  if (a < 0 || b > last) return NAN;
+  auto at = [&](double u) {
+    const auto k = std::min(static_cast<std::size_t>(u), q.size() - 2);
+    const double f = u - static_cast<double>(k);
+    return (1 - f) * q[k] + f * q[k + 1];
+  };
+  return 0.5 * (at(a) + at(b)) - q[i];
+}
+
+std::vector<std::size_t> girth_minima(const UniformSignal& perimeter, double delta, double relative, double taper_relative,
+                                      double window, std::size_t lo, std::size_t hi) {
   const auto& q = perimeter.values;
   std::vector<std::size_t> candidates;
   strict_minima(q, [&](std::size_t i, double) {
     if (q[i] > 0 && prominence(q, i) >= relative * q[i]) candidates.push_back(i);
   });
+  if (taper_relative > 0 && window > 0 && q.size() >= 3) {
+    hi = std::min(hi, q.size() - 1);
+    std::vector<double> d(q.size(), NAN);
+    for (std::size_t i = lo; i <= hi; ++i) {
+      const double t = window / perimeter.step;
+      if (static_cast<double>(i) - t < static_cast<double>(lo) || static_cast<double>(i) + t > static_cast<double>(hi)) continue;
+      d[i] = chord_depth(perimeter, i, window);
+    }
+    for (std::size_t i = 1; i + 1 < q.size(); ++i)
+      if (std::isfinite(d[i]) && std::isfinite(d[i - 1]) && std::isfinite(d[i + 1]) && d[i] > d[i - 1] && d[i] >= d[i + 1] &&
+          q[i] > 0 && d[i] >= taper_relative * q[i])
+        candidates.push_back(i);
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  }
   std::stable_sort(candidates.begin(), candidates.end(), [&](std::size_t a, std::size_t b) { return q[a] < q[b]; });
   std::vector<std::size_t> kept;
   for (std::size_t c : candidates) {

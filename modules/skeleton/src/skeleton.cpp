@@ -81,8 +81,10 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
       !(params.samples_per_unit > 0) || std::isnan(params.min_depth) || !(params.depth_window >= 0) ||
       std::isnan(params.min_persistence) || std::isnan(params.junction_offset) ||
       std::isnan(params.perimeter_prominence) || std::isnan(params.joint_merge_radius) || std::isnan(params.joint_merge_distance) ||
-      std::isnan(params.base_merge_radius) || std::isnan(params.section_prominence))
-    fail("cutoff, delta, end_margin, tip_offset and depth_window must be >= 0, samples_per_unit > 0 and min_depth a number");
+      std::isnan(params.base_merge_radius) || std::isnan(params.section_prominence) ||
+      std::isnan(params.section_taper) || !(params.section_taper_window > 0))
+    fail("cutoff, delta, end_margin, tip_offset and depth_window must be >= 0, samples_per_unit and section_taper_window > 0 "
+         "and min_depth a number");
   auto f_prop = require(mesh, attr::morse_f_initial);
   detail::BigVector<double> fi(nv);
   for (auto v : mesh.vertices()) fi[v.idx()] = f_prop[v];
@@ -261,9 +263,12 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
       if (static_cast<int>(m) >= params.min_arc_vertices && !sig.g_hat.values.empty()) {
         std::vector<std::size_t> minima;
         if (params.section_prominence > 0) {
-          sig.section = section_girth(mesh, graph, ai, fi, params.samples_per_unit, params.cutoff, filter, section_scratch);
+          std::pair<std::size_t, std::size_t> measured;
+          sig.section = section_girth(mesh, graph, ai, fi, params.samples_per_unit, params.cutoff, filter, section_scratch,
+                                      &measured);
           if (sig.section.values.size() == sig.g_hat.values.size())
-            minima = shortest_contour_minima(sig.section, params.delta, params.section_prominence);
+            minima = girth_minima(sig.section, params.delta, params.section_prominence, params.section_taper,
+                                  params.section_taper_window, measured.first, measured.second);
         } else if (params.perimeter_prominence > 0) {
           // Same positions and density as g, hence the same grid: indices are interchangeable.
           std::vector<double> per(m);

@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "reeb/mesh/mesh.h"
@@ -71,6 +72,8 @@ struct SectionSignal {
   int closed = 0;               ///< ... of which gave a loop around the skeleton point (and were kept)
   int cap_dropped = 0;          ///< closed sections dropped within their own radius of an extremum end (see arc_sections)
   long faces_tested = 0;        ///< candidate faces over all planes (the cost)
+  std::vector<std::size_t> kept_at;  ///< grid index of each kept closed section (for plots and diagnostics)
+  std::vector<double> kept_girth;    ///< ... and its girth
 };
 
 /// Parameters of arc_sections.
@@ -99,7 +102,10 @@ SectionSignal arc_sections(const Mesh& mesh, const reebgraph::ReebGraph& graph, 
 
 /// The girth of arc_sections (default SectionParams, grid density samples_per_unit, axis filtered at `cutoff`),
 /// Gaussian-filtered at `cutoff`: the signal of SkeletonParams::section_prominence, on the grid of the arc's g.
+/// With `measured`: the grid range [first, last] between the first and the last section kept (where the girth is
+/// measured rather than extended); {1, 0} when none was.
 UniformSignal section_girth(const Mesh& mesh, const reebgraph::ReebGraph& graph, int arc, VertexValues fi,
-                            double samples_per_unit, double cutoff, LowPassFilter& filter, SectionScratch& scratch);
+                            double samples_per_unit, double cutoff, LowPassFilter& filter, SectionScratch& scratch,
+                            std::pair<std::size_t, std::size_t>* measured = nullptr);
 
 }  // namespace reeb::skeleton

@@ -120,6 +120,25 @@ double prominence(const std::vector<double>& values, std::size_t i);
 /// practice on a smooth signal with few minima.
 std::vector<std::size_t> shortest_contour_minima(const UniformSignal& perimeter, double delta, double relative);
 
+/// Depth of sample i of `signal` below its chord over +-window (f_I): the mean
+/// of the signal, linearly interpolated, at x_i - window and x_i + window,
+/// minus signal[i]. Positive where the profile is locally convex (a limb whose
+/// taper pauses), 0 on a linear taper. NaN when x_i +- window leaves the
+/// signal. O(1).
+double chord_depth(const UniformSignal& signal, std::size_t i, double window);
+
+/// Beyond the thesis (ninth session, SkeletonParams::section_taper): as
+/// shortest_contour_minima(signal, delta, relative), and also, when
+/// taper_relative > 0, the strict local maxima of chord_depth(signal, ., window)
+/// within the samples [lo, hi] (both chord ends inside too) whose depth reaches
+/// taper_relative times the signal there: the joints of a tapering limb, where
+/// the girth stops falling for a while without rising again (no local minimum).
+/// Both kinds are thinned together, lowest value first, to be at least `delta`
+/// apart. Returned in increasing position. taper_relative <= 0 gives exactly
+/// shortest_contour_minima.
+std::vector<std::size_t> girth_minima(const UniformSignal& signal, double delta, double relative, double taper_relative,
+                                      double window, std::size_t lo, std::size_t hi);
+
 /// Constrictions of a contour measure: the negative interior strict local
 /// minima of the ideally filtered `filtered` (thesis §6.2.2, as
 /// negative_minima), plus, when min_depth > 0, the interior strict local

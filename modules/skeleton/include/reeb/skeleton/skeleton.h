@@ -100,6 +100,11 @@ struct SkeletonParams {
                                 ///< Gaussian-filtered (f_tau) girth of cross-sections perpendicular to the arc's axis
                                 ///< (cross_section.h) whose prominence reaches this fraction of their girth; overrides
                                 ///< perimeter_prominence; see docs/skeleton.md, "Seventh session"
+  double section_taper = 0;     ///< beyond the thesis (<= 0: off), with section_prominence: also a constriction where the
+                                ///< girth lies this fraction of itself below its chord over +-section_taper_window (f_I)
+                                ///< (a tapering limb whose girth pauses at a joint without a local minimum; girth_minima,
+                                ///< filter.h); only where sections were measured; docs/skeleton.md, "Ninth session"
+  double section_taper_window = 0.1; ///< ... half-width of that chord (f_I)
   int polyline_smoothing = 4;   ///< half-window (points) of the moving average applied to bone polylines (0 = raw barycenters)
   ProgressCallback progress;    ///< optional progress report
 };
