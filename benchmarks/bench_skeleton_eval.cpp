@@ -7,6 +7,7 @@
 //                       [--min-depth X] [--profile KIND:TIP] [--branches KIND] [--limb-base X] [--limb-min X]
 //                       [--limb-merge R] [--merge-radius R] [--base-merge-radius R] [--try NAME:key=value,...]...
 //                       [--try-kinds KIND|all] [--quick] [--section X] [--sections KIND] [--section-prominence P]
+//                       [--taper T] [--taper-window W] [--real MESH|gen:KIND:SEED]
 //
 // --branches KIND prints where each saddle's candidate joint positions lie against the true joints (sixth session);
 // --limb-base / --limb-min / --limb-merge set SkeletonParams::limb_base_offset / _min_length / _merge; --quick prints
@@ -17,6 +18,8 @@
 // that tip in every pose, its minima and where the limb's true joints project (the fifth session's study).
 // --section X evaluates SkeletonParams::section_prominence = X (perpendicular cross-sections, seventh session);
 // --sections KIND compares them with the f_I contours per true joint and arc (see study_sections);
+// --taper T / --taper-window W set SkeletonParams::section_taper / _window (ninth session); --real MESH dumps the
+// section girth per arc of a real mesh (or of a generated pose, gen:hand:3) against the thesis measure;
 // --perimeter X evaluates SkeletonParams::perimeter_prominence = X; --arcs dumps, per pose and arc, every
 // local minimum of g_hat near the threshold (value, depth, detector, kept or not, nearest true joint);
 // --rules re-applies constriction selection rules to the kept signals and prints recall, precision and
@@ -48,6 +51,7 @@
 
 #include "reeb/mesh/attributes.h"
 #include "reeb/mesh/curvature.h"
+#include "reeb/mesh/cap.h"
 #include "reeb/mesh/io.h"
 #include "reeb/morse/morse.h"
 #include "reeb/reebgraph/reeb_graph.h"
@@ -627,6 +631,7 @@ void dump_real(const std::string& what, const SkeletonParams& sp) {
     graph = std::move(a.graph);
   } else {
     m = load_mesh(what);
+    cap_boundaries(m);  // as extract_skeleton does for meshes with holes (the horse)
     compute_curvature(m, g_curvature);
     morse::compute_morse_function(m);
     auto ci_prop = require(m, attr::curvature_index);
@@ -847,7 +852,7 @@ int main(int argc, char** argv) {
     else if (a == "--try-kinds") try_kinds = next();
     else if (a == "--real") real = next();
     else {
-      std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json] [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--rules KIND|all] [--denoise N] [--curv-smooth N] [--curv-weight W] [--cutoff F] [--delta D] [--min-depth X] [--profile KIND:TIP] [--branches KIND] [--limb-base X] [--limb-min X] [--limb-merge R] [--merge-radius R] [--base-merge-radius R] [--try NAME:key=value,...]... [--try-kinds KIND|all] [--quick] [--minima KIND] [--section X] [--sections KIND] [--section-prominence P]\n");
+      std::fprintf(stderr, "usage: bench_skeleton_eval [--poses N] [--first SEED] [--noise X] [--resolution R] [--json out.json] [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--rules KIND|all] [--denoise N] [--curv-smooth N] [--curv-weight W] [--cutoff F] [--delta D] [--min-depth X] [--profile KIND:TIP] [--branches KIND] [--limb-base X] [--limb-min X] [--limb-merge R] [--merge-radius R] [--base-merge-radius R] [--try NAME:key=value,...]... [--try-kinds KIND|all] [--quick] [--minima KIND] [--section X] [--sections KIND] [--section-prominence P] [--taper T] [--taper-window W] [--real MESH|gen:KIND:SEED]\n");
       return 2;
     }
   }

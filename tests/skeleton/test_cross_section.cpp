@@ -211,7 +211,8 @@ TEST_CASE("chord_depth: zero on a line, positive in a valley, NaN past the ends"
   }
   CHECK(chord_depth(line, 50, 0.1) == Approx(0).margin(1e-12));
   CHECK(chord_depth(valley, 50, 0.1) == Approx(0.01).epsilon(1e-9));  // (0.1^2 + 0.1^2) / 2 above the bottom
-  CHECK(chord_depth(valley, 50, 0.105) == Approx(0.105 * 0.105).epsilon(1e-9));  // interpolated between samples
+  // Between samples the signal is interpolated linearly: at 0.5 +- 0.105, halfway between 0.1^2 and 0.11^2.
+  CHECK(chord_depth(valley, 50, 0.105) == Approx(0.5 * (0.01 + 0.0121)).epsilon(1e-9));
   CHECK(std::isnan(chord_depth(valley, 5, 0.1)));
   CHECK(std::isnan(chord_depth(valley, 95, 0.1)));
   CHECK_THROWS_AS(chord_depth(valley, 101, 0.1), InvalidInputError);
