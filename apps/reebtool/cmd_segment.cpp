@@ -4,10 +4,12 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <optional>
 
 #include "command.h"
 #include "common.h"
 #include "heap.h"
+#include "reeb/mesh/cap.h"
 #include "reeb/mesh/errors.h"
 #include "reeb/mesh/io.h"
 #include "reeb/render/render.h"
@@ -70,7 +72,7 @@ void write_ply(const reeb::Mesh& mesh, const std::vector<int>& labels, const std
 
 REEBTOOL_COMMAND("segment", "Hierarchical semantic segmentation (thesis 8.2)", [](CLI::App& sub) -> reebtool::Runner {
   auto opts = std::make_shared<SegmentOptions>();
-  sub.add_option("mesh", opts->mesh, "Input mesh (closed)")->required();
+  sub.add_option("mesh", opts->mesh, "Input mesh (an open one is capped for the analysis)")->required();
   sub.add_option("-o,--output", opts->json_out, "Write the hierarchy as JSON ('-' = stdout)");
   sub.add_option("--seg", opts->seg_out, "Write the chosen level as a .seg file (one id per face)");
   sub.add_option("--level", opts->level, "Level for --seg/--ply/--png: coarsest, finest, default or K (0 = coarsest)");
@@ -88,6 +90,23 @@ REEBTOOL_COMMAND("segment", "Hierarchical semantic segmentation (thesis 8.2)", [
     if (report.dropped_faces > 0)
       reebtool::note(opts->mesh + ": " + std::to_string(report.dropped_faces) +
                      " face(s) dropped while loading; labels refer to the loaded faces");
+    // An open mesh is analysed capped (one fan per boundary loop, as `reeb` and
+    // `skeleton` do); every per-face output is restricted to the faces of the
+    // file, which keep their order (cap faces and vertices are appended).
+    const reeb::Mesh* shown = &mesh;  // the mesh the outputs describe
+    std::optional<reeb::Mesh> uncapped;
+    int loops_capped = 0;
+    const std::size_t loaded_vertices = mesh.n_vertices();
+    if (std::any_of(mesh.halfedges_begin(), mesh.halfedges_end(), [&](auto h) { return mesh.is_boundary(h); })) {
+      uncapped.emplace(mesh);
+      loops_capped = reeb::cap_boundaries(mesh).loops_capped;
+      shown = &*uncapped;
+      reebtool::note(opts->mesh + ": open mesh, " + std::to_string(loops_capped) +
+                     " boundary loops capped for the analysis");
+    }
+    auto on_file_faces = [&](const std::vector<int>& labels) {
+      return loops_capped ? reeb::restrict_to_original_faces(mesh, labels) : labels;
+    };
     reeb::segmentation::SegmentParams params;
     params.metric.omega0 = opts->omega0;
     params.g0 = opts->g0;
@@ -98,12 +117,15 @@ REEBTOOL_COMMAND("segment", "Hierarchical semantic segmentation (thesis 8.2)", [
     const auto r = reeb::segmentation::segment_mesh(mesh, params);
     reebtool::end_progress();
     const int level = pick_level(opts->level, r);
-    const auto& chosen = r.levels[level].face_labels;
+    const std::vector<int> chosen = on_file_faces(r.levels[level].face_labels);
 
     if (!opts->json_out.empty()) {
       reebtool::json j;
       j["mesh"] = opts->mesh;
-      j["faces"] = mesh.n_faces();
+      j["faces"] = shown->n_faces();
+      j["capped_loops"] = loops_capped;
+      // Vertex indices from here on are cap centres (boundary_list, open meshes only).
+      j["cap_vertices_from"] = loaded_vertices;
       j["features"] = r.features;
       j["boundaries"] = r.boundaries.size();
       j["topological_boundaries"] =
@@ -117,7 +139,7 @@ REEBTOOL_COMMAND("segment", "Hierarchical semantic segmentation (thesis 8.2)", [
       for (const auto& L : r.levels) {
         reebtool::json l;
         l["segments"] = L.segments;
-        l["face_labels"] = L.face_labels;
+        l["face_labels"] = on_file_faces(L.face_labels);
         l["parents"] = L.parents;
         levels.push_back(l);
       }
@@ -141,16 +163,16 @@ REEBTOOL_COMMAND("segment", "Hierarchical semantic segmentation (thesis 8.2)", [
                           {"kept", b.kept},
                           {"edges", b.edges.size()}});
       j["boundary_list"] = bounds;
-      j["piece_labels"] = r.fine_face_node;
+      j["piece_labels"] = on_file_faces(r.fine_face_node);
       j["seconds"] = r.timings.total;
       reebtool::write_json(j, opts->json_out);
     }
     if (!opts->seg_out.empty()) reeb::segmentation::write_seg(opts->seg_out, chosen);
-    if (!opts->ply_out.empty()) write_ply(mesh, chosen, opts->ply_out);
+    if (!opts->ply_out.empty()) write_ply(*shown, chosen, opts->ply_out);
     if (!opts->png_out.empty()) {
       reeb::render::RenderParams rp;
       rp.face_colors = reeb::render::colors_from_labels(chosen);
-      reeb::render::write_png(reeb::render::render(mesh, rp), opts->png_out);
+      reeb::render::write_png(reeb::render::render(*shown, rp), opts->png_out);
     }
     std::string counts;
     for (const auto& L : r.levels) counts += (counts.empty() ? "" : " ") + std::to_string(L.segments);
