@@ -24,16 +24,9 @@ using namespace reeb::retrieval;
 
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // A fake signature: the file bytes reversed; files containing "BAD" fail.
 std::vector<std::uint8_t> fake_signature(const std::string& path) {
-  std::string s = slurp(path);
+  std::string s = reeb::test::read_text(path);
   if (s.find("BAD") != std::string::npos) throw InvalidInputError(path + ": bad mesh");
   return std::vector<std::uint8_t>(s.rbegin(), s.rend());
 }

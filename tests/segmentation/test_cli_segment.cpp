@@ -2,7 +2,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -12,13 +11,6 @@
 using reeb::test::run_reebtool;
 
 namespace {
-
-std::string read_all(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 /// The OFF text of `off` without its face number `drop` (a one-triangle hole).
 std::string without_face(const std::string& off, std::size_t drop) {
@@ -56,7 +48,7 @@ TEST_CASE("reebtool segment: a 5-arm star, closed and with a one-face hole", "[s
   auto r = run_reebtool("-q segment '" + dir + "/star.off' -o '" + dir + "/star.json' --seg '" + dir +
                         "/star.seg' --ply '" + dir + "/star.ply'");
   REQUIRE(r.exit_code == 0);
-  auto j = nlohmann::json::parse(read_all(dir + "/star.json"));
+  auto j = nlohmann::json::parse(reeb::test::read_text(dir + "/star.json"));
   const int faces = j["faces"];
   CHECK(j["capped_loops"] == 0);
   // The core and one segment per arm.
@@ -64,23 +56,23 @@ TEST_CASE("reebtool segment: a 5-arm star, closed and with a one-face hole", "[s
   CHECK(j["levels"][level]["segments"] == 6);
   const auto closed = reeb::segmentation::read_seg(dir + "/star.seg");
   REQUIRE(closed.size() == std::size_t(faces));
-  CHECK(read_all(dir + "/star.ply").find("element face " + std::to_string(faces) + "\n") != std::string::npos);
+  CHECK(reeb::test::read_text(dir + "/star.ply").find("element face " + std::to_string(faces) + "\n") != std::string::npos);
 
   // Open: capped for the analysis, every output on the file's faces.
   const std::size_t hole = 5000;
-  reeb::test::write_text(dir + "/open.off", without_face(read_all(dir + "/star.off"), hole));
+  reeb::test::write_text(dir + "/open.off", without_face(reeb::test::read_text(dir + "/star.off"), hole));
   auto o = run_reebtool("segment '" + dir + "/open.off' -o '" + dir + "/open.json' --seg '" + dir + "/open.seg' --ply '" +
                         dir + "/open.ply'");
   REQUIRE(o.exit_code == 0);
   CHECK(o.err.find("1 boundary loops capped") != std::string::npos);
-  auto jo = nlohmann::json::parse(read_all(dir + "/open.json"));
+  auto jo = nlohmann::json::parse(reeb::test::read_text(dir + "/open.json"));
   CHECK(jo["faces"] == faces - 1);
   CHECK(jo["capped_loops"] == 1);
   for (const auto& l : jo["levels"]) CHECK(l["face_labels"].size() == std::size_t(faces - 1));
   CHECK(jo["piece_labels"].size() == std::size_t(faces - 1));
   const auto open = reeb::segmentation::read_seg(dir + "/open.seg");
   REQUIRE(open.size() == std::size_t(faces - 1));
-  CHECK(read_all(dir + "/open.ply").find("element face " + std::to_string(faces - 1) + "\n") != std::string::npos);
+  CHECK(reeb::test::read_text(dir + "/open.ply").find("element face " + std::to_string(faces - 1) + "\n") != std::string::npos);
   // A hole of one triangle does not change the segmentation.
   CHECK(jo["levels"][int(jo["default_level"])]["segments"] == 6);
   std::vector<int> closed_rest(closed);

@@ -14,13 +14,6 @@ using reeb::test::run_reebtool;
 
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 nlohmann::json info(const std::string& mesh) {
   auto r = run_reebtool("info --json " + mesh);
   INFO(r.err);
@@ -50,7 +43,7 @@ TEST_CASE("generate writes a mesh that info reports closed, manifold, one compon
     CHECK(j["degenerate_faces"] == 0);
     CHECK(j["genus"] == c.genus);
     CHECK(j["dropped_faces"] == 0);
-    auto t = nlohmann::json::parse(slurp(truth));
+    auto t = nlohmann::json::parse(reeb::test::read_text(truth));
     CHECK(t["genus"] == c.genus);
     CHECK(t["face_part"].size() == j["faces"].get<std::size_t>());
   }
@@ -61,11 +54,11 @@ TEST_CASE("generate is byte-identical for the same arguments", "[shapes][cli]") 
   std::string args = "generate hand --random-pose 4 --noise 0.003 --seed 9";
   REQUIRE(run_reebtool(args + " -o " + dir + "/a.obj --truth " + dir + "/a.json").exit_code == 0);
   REQUIRE(run_reebtool(args + " -o " + dir + "/b.obj --truth " + dir + "/b.json").exit_code == 0);
-  CHECK(slurp(dir + "/a.obj") == slurp(dir + "/b.obj"));
-  CHECK(slurp(dir + "/a.json") == slurp(dir + "/b.json"));
-  CHECK(slurp(dir + "/a.obj").size() > 1000);
+  CHECK(reeb::test::read_text(dir + "/a.obj") == reeb::test::read_text(dir + "/b.obj"));
+  CHECK(reeb::test::read_text(dir + "/a.json") == reeb::test::read_text(dir + "/b.json"));
+  CHECK(reeb::test::read_text(dir + "/a.obj").size() > 1000);
   REQUIRE(run_reebtool("generate hand --random-pose 5 --noise 0.003 --seed 9 -o " + dir + "/c.obj").exit_code == 0);
-  CHECK(slurp(dir + "/a.obj") != slurp(dir + "/c.obj"));
+  CHECK(reeb::test::read_text(dir + "/a.obj") != reeb::test::read_text(dir + "/c.obj"));
 }
 
 TEST_CASE("generate --frames writes one mesh and one truth per frame", "[shapes][cli]") {
@@ -79,11 +72,11 @@ TEST_CASE("generate --frames writes one mesh and one truth per frame", "[shapes]
   for (int i = 0; i < 3; ++i) {
     char name[32];
     std::snprintf(name, sizeof name, "/f_%02d.off", i);
-    std::string text = slurp(dir + name);
+    std::string text = reeb::test::read_text(dir + name);
     REQUIRE(!text.empty());
     faces.push_back(text.substr(text.find("\n3 ")));  // the face block (vertex lines start with coordinates)
     std::snprintf(name, sizeof name, "/truth/frame_%03d.json", i);
-    truths.push_back(nlohmann::json::parse(slurp(dir + name)));
+    truths.push_back(nlohmann::json::parse(reeb::test::read_text(dir + name)));
   }
   CHECK(faces[0] == faces[1]);
   CHECK(faces[0] == faces[2]);

@@ -39,6 +39,13 @@ void write_text(const std::string& path, const std::string& text) {
   out << text;
 }
 
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 // The fixtures are the shapes module's primitives (shared with the benchmarks).
 Mesh tetrahedron() { return shapes::tetrahedron(); }
 
@@ -71,14 +78,8 @@ RunResult run_reebtool(const std::string& args) {
   int status = std::system(cmd.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  auto slurp = [](const std::string& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
-  r.out = slurp(base + ".out");
-  r.err = slurp(base + ".err");
+  r.out = read_text(base + ".out");
+  r.err = read_text(base + ".err");
   fs::remove(base + ".out");
   fs::remove(base + ".err");
   return r;

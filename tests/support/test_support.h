@@ -19,6 +19,8 @@ std::string scratch_dir(const std::string& name);
 
 /// Writes `text` to `path` (creating or truncating).
 void write_text(const std::string& path, const std::string& text);
+/// The whole content of `path` (empty when it cannot be read).
+std::string read_text(const std::string& path);
 
 /// Regular tetrahedron, closed, genus 0.
 Mesh tetrahedron();
