@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "reeb/mesh/attributes.h"
@@ -347,4 +348,29 @@ TEST_CASE("Gauss-Bonnet holds to 1e-9 on every closed mesh of the shared data", 
     }
   }
   CHECK(closed >= 40);
+}
+
+TEST_CASE("CurvatureJob run on another thread publishes exactly what compute_curvature does", "[curvature]") {
+  // An open grid (boundary vertices are filled from their neighbours: the job
+  // reads the mesh's edges too) and a closed sphere.
+  for (Mesh ref : {test::grid(9, 7), test::icosphere(3, 1.5)}) {
+    Mesh m = ref;
+    compute_curvature(ref);
+    CurvatureJob job(m);
+    std::thread worker([&] { job.run(); });
+    // Meanwhile this thread adds and writes a vertex property (as the Morse stage does).
+    auto extra = publish(m, attr::morse_f);
+    for (auto v : m.vertices()) extra[v] = v.idx();
+    worker.join();
+    job.publish(m);
+    for (const auto* a : {&attr::mean_curvature, &attr::gaussian_curvature, &attr::mixed_area, &attr::k1, &attr::k2,
+                          &attr::curvature_index}) {
+      auto pa = require(ref, *a);
+      auto pb = require(m, *a);
+      for (auto v : m.vertices()) REQUIRE(pa[v] == pb[v]);
+    }
+    Mesh other = ref;
+    CHECK_THROWS_AS(job.publish(other), InvalidInputError);
+  }
+  CHECK_THROWS_AS(CurvatureJob(test::cube(), CurvatureParams{-1}), InvalidInputError);
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <string>
 #include <utility>
@@ -166,9 +167,9 @@ std::vector<double> defects_of(const FlatMesh& m) {
 namespace {
 
 /// The work of curvature(); the vectors of `r` are reused when large enough.
-void curvature_into(const Mesh& mesh, const CurvatureParams& params, Curvature& r) {
-  check_params(params);
-  FlatMesh m = flatten(mesh);
+/// `m` is flatten(mesh); `mesh` is read again only for its edges (connectivity),
+/// when boundary or degenerate vertices are filled or H and K are smoothed.
+void curvature_into(const Mesh& mesh, FlatMesh& m, const CurvatureParams& params, Curvature& r) {
   const std::size_t nv = m.nv;
   const double max_cot = params.max_cotangent;
 
@@ -348,8 +349,10 @@ void curvature_into(const Mesh& mesh, const CurvatureParams& params, Curvature& 
 }  // namespace
 
 Curvature curvature(const Mesh& mesh, const CurvatureParams& params) {
+  check_params(params);
+  FlatMesh m = flatten(mesh);
   Curvature r;
-  curvature_into(mesh, params, r);
+  curvature_into(mesh, m, params, r);
   return r;
 }
 
@@ -372,18 +375,49 @@ void publish_moved(Mesh& mesh, const VertexAttribute<double>& a, std::vector<dou
   mesh.property(ph).set_persistent(true);
 }
 
-}  // namespace
-
-void compute_curvature(Mesh& mesh, const CurvatureParams& params) {
-  // Everything is computed before anything is published: bad input leaves the mesh as it was.
-  Curvature c;
-  curvature_into(mesh, params, c);
+void publish_all(Mesh& mesh, Curvature& c) {
   publish_moved(mesh, attr::mean_curvature, c.mean);
   publish_moved(mesh, attr::gaussian_curvature, c.gaussian);
   publish_moved(mesh, attr::mixed_area, c.mixed_area);
   publish_moved(mesh, attr::k1, c.k1);
   publish_moved(mesh, attr::k2, c.k2);
   publish_moved(mesh, attr::curvature_index, c.index);
+}
+
+}  // namespace
+
+void compute_curvature(Mesh& mesh, const CurvatureParams& params) {
+  // Everything is computed before anything is published: bad input leaves the mesh as it was.
+  CurvatureJob job(mesh, params);
+  job.run();
+  job.publish(mesh);
+}
+
+struct CurvatureJob::State {
+  const Mesh* mesh;
+  CurvatureParams params;
+  FlatMesh flat;
+  Curvature result;
+  bool done = false;
+};
+
+CurvatureJob::CurvatureJob(const Mesh& mesh, const CurvatureParams& params) {
+  check_params(params);
+  state_ = std::make_unique<State>(State{&mesh, params, flatten(mesh), {}, false});
+}
+
+CurvatureJob::~CurvatureJob() = default;
+
+void CurvatureJob::run() {
+  if (state_->done) return;
+  curvature_into(*state_->mesh, state_->flat, state_->params, state_->result);
+  state_->done = true;
+}
+
+void CurvatureJob::publish(Mesh& mesh) {
+  if (&mesh != state_->mesh) throw InvalidInputError("CurvatureJob::publish: not the mesh the job was made for");
+  run();
+  publish_all(mesh, state_->result);
 }
 
 std::vector<double> angle_defects(const Mesh& mesh) { return defects_of(flatten(mesh)); }

@@ -1,5 +1,7 @@
 #include <chrono>
+#include <exception>
 #include <memory>
+#include <thread>
 
 #include "reeb/mesh/attributes.h"
 #if __has_include("reeb/mesh/cap.h")
@@ -21,6 +23,11 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
+
+// Below this many vertices the curvature is computed before the Morse stage
+// instead of beside it (a thread start costs ~50 us, the curvature of 2000
+// vertices about as much).
+constexpr std::size_t kOverlapMinVertices = 2000;
 
 bool has_boundary(const Mesh& mesh) {
   for (auto h : mesh.halfedges())
@@ -47,18 +54,51 @@ ControlSkeleton extract_skeleton(Mesh& mesh, const PipelineParams& params, Stage
   Mesh& work = capped ? *capped : mesh;
   t.cap = seconds_since(t0);
 
+  // The curvature and the Morse function only read positions and connectivity,
+  // so on meshes of some size the curvature runs on a second thread beside the
+  // Morse stage (whose sequential steps leave a core idle); it is published
+  // after both have finished. Same results as one after the other.
   t0 = Clock::now();
-  compute_curvature(work);
+  CurvatureJob curv(work);
   std::vector<double> ci_denoised;  // the contour field when params.curvature_denoise > 0
   if (params.curvature_denoise > 0) ci_denoised = denoised_curvature_index(work, params.curvature_denoise);
+  const bool overlap = work.n_vertices() >= kOverlapMinVertices && std::thread::hardware_concurrency() != 1;
+  std::thread curv_thread;
+  std::exception_ptr curv_error;
+  double curv_wall = 0;
+  if (overlap) {
+    curv_thread = std::thread([&] {
+      const auto c0 = Clock::now();
+      try {
+        curv.run();
+      } catch (...) {
+        curv_error = std::current_exception();
+      }
+      curv_wall = seconds_since(c0);
+    });
+  } else {
+    curv.run();
+  }
   t.curvature = seconds_since(t0);
 
   t0 = Clock::now();
   morse::MorseParams mp;
   mp.epsilon = params.epsilon;
   mp.progress = params.progress;
-  morse::compute_morse_function(work, mp);
+  try {
+    morse::compute_morse_function(work, mp);
+  } catch (...) {
+    if (overlap) curv_thread.join();
+    throw;
+  }
   t.morse = seconds_since(t0);
+  t0 = Clock::now();
+  if (overlap) {
+    curv_thread.join();
+    if (curv_error) std::rethrow_exception(curv_error);
+  }
+  curv.publish(work);
+  t.curvature += curv_wall + seconds_since(t0);
 
   t0 = Clock::now();
   auto ci_prop = require(work, attr::curvature_index);

@@ -5,6 +5,7 @@
 /// curvature signed by the outward normal, angle-defect Gaussian curvature,
 /// principal curvatures and the curvature index of Koenderink and van Doorn.
 
+#include <memory>
 #include <vector>
 
 #include "reeb/mesh/mesh.h"
@@ -66,6 +67,31 @@ Curvature curvature(const Mesh& mesh, const CurvatureParams& params = {});
 /// attr::k2, attr::curvature_index (all VertexAttribute<double>).
 /// Complexity O(V + F). Thesis §4.2.1 and §6.2.2.
 void compute_curvature(Mesh& mesh, const CurvatureParams& params = {});
+
+/// compute_curvature() in three steps, so that the computation can run on
+/// another thread while this one works on the same mesh (the skeleton
+/// pipeline overlaps it with the Morse stage). The constructor reads the
+/// faces and checks the input (throws as compute_curvature does); run()
+/// computes, reading only the mesh's positions (through the array of
+/// Mesh::points()) and, for boundary or degenerate vertices, its edges:
+/// meanwhile others may read the mesh or add and write properties other than
+/// the positions and the connectivity, which must not change. publish() runs
+/// run() if it has not run yet, then publishes as compute_curvature does; call
+/// it on the mesh the job was made for, after run() has returned.
+/// Same results as compute_curvature, bit for bit.
+class CurvatureJob {
+ public:
+  explicit CurvatureJob(const Mesh& mesh, const CurvatureParams& params = {});
+  ~CurvatureJob();
+  CurvatureJob(const CurvatureJob&) = delete;
+  CurvatureJob& operator=(const CurvatureJob&) = delete;
+  void run();
+  void publish(Mesh& mesh);
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 /// Raw angle defect of every vertex (#V): 2 pi minus the sum of the incident
 /// triangle angles, pi minus that sum on boundary vertices, 0 on isolated

@@ -152,7 +152,9 @@ struct PipelineParams {
   ProgressCallback progress;    ///< optional progress report of every stage
 };
 
-/// Wall-clock seconds of each stage of extract_skeleton.
+/// Wall-clock seconds of each stage of extract_skeleton. From 2000 vertices on
+/// the curvature is computed on a second thread beside the Morse stage:
+/// `curvature` is then its own time, overlapping `morse`.
 struct StageTimes {
   double cap = 0, curvature = 0, morse = 0, reeb = 0, skeleton = 0;
 };
