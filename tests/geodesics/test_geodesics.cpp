@@ -1,7 +1,9 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "reeb/geodesics/geodesics.h"
 #include "reeb/mesh/errors.h"
@@ -149,6 +151,41 @@ TEST_CASE("geodesics: diameter of a sphere and of separate components", "[geodes
   CHECK((m.point(VertexHandle(d.components[0].v1)) + m.point(VertexHandle(d.components[0].v2))).norm() < 0.2);
   CHECK(d.f1[d.components[0].v1] == 0);
   CHECK(d.f2[d.components[0].v2] == 0);
+}
+
+TEST_CASE("geodesics: the search orders of f1 and f2 are permutations of each component, nearly sorted", "[geodesics]") {
+  // Two spheres: two components; threads 1 and 2 give the same orders.
+  Mesh m = test::icosphere(4, 2.0);
+  Mesh small = test::icosphere(2, 0.5);
+  std::vector<VertexHandle> map;
+  for (auto v : small.vertices()) map.push_back(m.add_vertex(small.point(v) + Vec3(10, 0, 0)));
+  for (auto f : small.faces()) {
+    std::vector<VertexHandle> fv;
+    for (auto v : small.fv_range(f)) fv.push_back(map[v.idx()]);
+    m.add_face(fv);
+  }
+  GeodesicSolver s1(m), s2(m);
+  const auto a = approximate_diameters(m, s1, 1);
+  const auto b = approximate_diameters(m, s2, 2);
+  REQUIRE(a.components.size() == 2);
+  REQUIRE(a.f1_order.size() == 2);
+  REQUIRE(a.f2_order.size() == 2);
+  for (std::size_t c = 0; c < 2; ++c) {
+    CHECK(a.f1_order[c] == b.f1_order[c]);
+    CHECK(a.f2_order[c] == b.f2_order[c]);
+    for (const auto* order : {&a.f1_order[c], &a.f2_order[c]}) {
+      std::vector<int> sorted = *order;
+      std::sort(sorted.begin(), sorted.end());
+      CHECK(sorted == a.components[c].vertices);
+    }
+    // The first vertex frozen is the source, and the sequence climbs overall.
+    CHECK(a.f1_order[c].front() == a.components[c].v1);
+    CHECK(a.f2_order[c].front() == a.components[c].v2);
+    std::size_t descents = 0;
+    for (std::size_t i = 1; i < a.f1_order[c].size(); ++i)
+      if (a.f1[a.f1_order[c][i]] < a.f1[a.f1_order[c][i - 1]]) ++descents;
+    CHECK(descents * 20 < a.f1_order[c].size());
+  }
 }
 
 TEST_CASE("geodesics: bad input throws", "[geodesics]") {

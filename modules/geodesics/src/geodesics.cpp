@@ -387,6 +387,8 @@ DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver, i
       if (dist[v] > dist[best]) best = v;
     return best;
   };
+  r.f1_order.resize(nc);
+  r.f2_order.resize(nc);
   std::unique_ptr<GeodesicSolver> helper;  // second solver for the concurrent sweep (shares the adjacency)
   for (std::size_t c = 0; c < nc; ++c) {
     Diameter& d = r.components[c];
@@ -422,6 +424,7 @@ DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver, i
       int b1 = -1, b2 = -1;
       double length = -1;
       std::vector<double> f1, f2;  // per position in d.vertices
+      std::vector<int> f1_order, f2_order;
       bool has_f2 = false;
     } sb;
     auto second_sweep = [&](GeodesicSolver& s, const std::function<bool(double)>& need_f2) {
@@ -432,10 +435,12 @@ DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver, i
       sb.length = s.distances()[sb.b2];
       detail::assign_huge(sb.f1, d.vertices.size(), 0.0);
       for (std::size_t i = 0; i < d.vertices.size(); ++i) sb.f1[i] = s.distances()[d.vertices[i]];
+      sb.f1_order = s.reached();
       if (!need_f2(sb.length)) return;
       s.solve({sb.b2}, kInf);
       detail::assign_huge(sb.f2, d.vertices.size(), 0.0);
       for (std::size_t i = 0; i < d.vertices.size(); ++i) sb.f2[i] = s.distances()[d.vertices[i]];
+      sb.f2_order = s.reached();
       sb.has_f2 = true;
     };
     const bool concurrent = refine && threads >= 2 && d.vertices.size() >= kConcurrentMinVertices;
@@ -470,8 +475,10 @@ DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver, i
       if (concurrent) first_length.set_value(d.length);
       length_sent = true;
       for (int v : d.vertices) r.f1[v] = solver.distances()[v];
+      r.f1_order[c] = solver.reached();
       solver.solve({d.v2}, kInf);
       for (int v : d.vertices) r.f2[v] = solver.distances()[v];
+      r.f2_order[c] = solver.reached();
     } catch (...) {
       if (concurrent) {
         if (!length_sent) first_length.set_value(kInf);  // lets the worker finish
@@ -490,6 +497,8 @@ DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver, i
         d.v1 = sb.b1;
         d.v2 = sb.b2;
         d.length = sb.length;
+        r.f1_order[c].swap(sb.f1_order);
+        r.f2_order[c].swap(sb.f2_order);
         for (std::size_t i = 0; i < d.vertices.size(); ++i) {
           r.f1[d.vertices[i]] = sb.f1[i];
           r.f2[d.vertices[i]] = sb.f2[i];

@@ -81,6 +81,40 @@ std::vector<int> ascending_order(const std::vector<double>& f, const std::vector
   return order;
 }
 
+// ascending_order() from `visit`, a permutation of `vertices` that is nearly
+// in (f, index) order: the order in which the geodesic search of f froze the
+// vertices (fast marching can freeze a vertex below the one before it, rarely
+// and nearby). Insertion sort, O(n + inversions); past 8n moves it falls back
+// to std::sort. The keys are unique pairs, so the result is exactly
+// ascending_order()'s.
+std::vector<int> ascending_order_from(const std::vector<double>& f, const std::vector<int>& visit,
+                                      const std::vector<int>& local) {
+  const std::size_t n = visit.size();
+  detail::BigVector<std::pair<double, int>> keys(n);
+  for (std::size_t i = 0; i < n; ++i) keys[i] = {f[visit[i]], visit[i]};
+  std::size_t moves = 0;
+  const std::size_t limit = 8 * n;
+  bool sorted = true;
+  for (std::size_t i = 1; i < n && sorted; ++i) {
+    const auto x = keys[i];
+    std::size_t j = i;
+    while (j > 0 && x < keys[j - 1]) {
+      keys[j] = keys[j - 1];
+      --j;
+      if (++moves > limit) {
+        sorted = false;
+        break;
+      }
+    }
+    keys[j] = x;
+  }
+  if (!sorted) std::sort(keys.begin(), keys.end());
+  std::vector<int> order;
+  detail::assign_huge(order, n, 0);
+  for (std::size_t i = 0; i < n; ++i) order[i] = local[keys[i].second];
+  return order;
+}
+
 // 0-dimensional persistence of the super-level sets of `f` (when `maxima`)
 // or of its sub-level sets, over `vertices` (sorted by index).
 // `local` (#V) maps the vertices of `vertices` to their position and every
@@ -326,8 +360,11 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
     int found[2] = {0, 0};
     const std::vector<double>* fields[2] = {&dr.f1, &dr.f2};
     std::vector<Extremum> ext[2];
+    const std::vector<int>* visits[2] = {&dr.f1_order[c], &dr.f2_order[c]};
     auto extrema = [&](int i) {
-      const std::vector<int> ascending = ascending_order(*fields[i], verts, local);
+      const std::vector<int> ascending = visits[i]->size() == verts.size()
+                                             ? ascending_order_from(*fields[i], *visits[i], local)
+                                             : ascending_order(*fields[i], verts, local);
       sweep(solver, *fields[i], verts, local, ascending, true, ext[i]);
       sweep(solver, *fields[i], verts, local, ascending, false, ext[i]);
     };

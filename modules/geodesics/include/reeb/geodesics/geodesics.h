@@ -136,6 +136,11 @@ struct DiameterResult {
   std::vector<Diameter> components; ///< one per component
   std::vector<double> f1;           ///< #V: δ(·, v1) of the vertex's component (+inf for isolated vertices)
   std::vector<double> f2;           ///< #V: δ(·, v2) of the vertex's component
+  /// Per component: its vertices in the order the search of f1 (resp. f2) froze
+  /// them (a permutation of Diameter::vertices; increasing distance, except
+  /// where fast marching lowered a value below the one frozen last). Lets
+  /// the Morse stage sort the vertices by (f, index) in about linear time.
+  std::vector<std::vector<int>> f1_order, f2_order;
   double helper_cpu_seconds = 0;    ///< CPU time spent on the helper thread (threads >= 2), for benchmarks
 };
 
