@@ -33,6 +33,12 @@ struct Options {
   int size = 800;
   bool times = false;
   bool barycenter = false;
+  bool no_fit = false;
+  bool refit_any = false;
+  bool end_centroid_prior = false;
+  bool closed_saddle_sides = false;
+  bool merge_cut_midway = false;
+  bool whole_face_charts = false;
 };
 
 json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, const Options& o) {
@@ -48,6 +54,19 @@ json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, con
                      {"band", o.motion.band},
                      {"end_drop", o.motion.end_drop},
                      {"refit", o.motion.refit_iterations},
+                     {"refit_keep_better", o.motion.refit_keep_better},
+                     {"rigid_fraction", o.motion.fit_rigid_fraction},
+                     {"end_trim", o.motion.end_trim_fraction},
+                     {"end_prefer_limb", o.motion.end_merge_prefer_limb},
+                     {"end_barycenter_prior", o.motion.end_barycenter_prior},
+                     {"open_saddle_sides", o.motion.open_saddle_sides},
+                     {"saddle_side_fit", o.motion.saddle_side_fit},
+                     {"saddle_side_reach", o.motion.saddle_side_reach},
+                     {"saddle_side_rigid", o.motion.saddle_side_rigid_fraction},
+                     {"merge_cut_at_point", o.motion.merge_cut_at_point},
+                     {"exact_charts", o.motion.exact_charts},
+                     {"min_arc_vertices", o.motion.min_arc_vertices},
+                     {"samples_per_unit", o.motion.samples_per_unit},
                      {"epsilon", o.motion.epsilon}};
   j["L_d"] = {{"min", m.deviation_min}, {"max", m.deviation_max}};
   j["counts"] = {{"critical", m.count(dy::NodeType::critical)},
@@ -170,31 +189,87 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
   sub.add_option("--ply", o->ply_out, "First frame with faces coloured by segment and L_d per vertex (PLY)");
   sub.add_option("--png", o->png_out, "Picture: segments and kinematic skeleton on the first frame (PNG)");
   sub.add_option("--deviation-png", o->deviation_png, "Picture: sqrt(L_d) on the first frame with the skeleton (PNG)");
-  sub.add_option("--cutoff", o->motion.cutoff, "Low-pass cut-off f_tau, cycles per unit of f_I (eq. 6.5)")->capture_default_str();
-  sub.add_option("--delta", o->motion.delta, "Minimal f_I spacing of elastic contours on an arc")->capture_default_str();
+  // Range checks at parse time (exit status 2 with the option's name), mirroring analyze_motion's checks.
+  const auto unit_open = CLI::Validator(
+      [](std::string& s) -> std::string {
+        double x = 0;
+        try {
+          std::size_t used = 0;
+          x = std::stod(s, &used);
+          if (used != s.size()) return "not a number: " + s;
+        } catch (const std::exception&) {
+          return "not a number: " + s;
+        }
+        return x > 0 && x <= 1 ? std::string() : "Value " + s + " not in range (0, 1]";
+      },
+      "FLOAT in (0, 1]");
+  const auto& non_negative = CLI::NonNegativeNumber;
+  const auto unit = CLI::Range(0.0, 1.0);
+  sub.add_option("--cutoff", o->motion.cutoff, "Low-pass cut-off f_tau, cycles per unit of f_I (eq. 6.5)")
+      ->check(non_negative)->capture_default_str();
+  sub.add_option("--delta", o->motion.delta, "Minimal f_I spacing of elastic contours on an arc")
+      ->check(non_negative)->capture_default_str();
   sub.add_option("--min-relative", o->motion.min_relative,
-                 "Elastic contours need this fraction of the largest filtered L_d measure")->capture_default_str();
+                 "Elastic contours need this fraction of the largest filtered L_d measure")
+      ->check(unit)->capture_default_str();
   sub.add_option("--merge-ratio", o->motion.merge_ratio,
                  "Merge consecutive maxima of one arc into one elastic contour when the measure between them stays "
-                 "above this fraction of the smaller (0 = every maximum)")->capture_default_str();
+                 "above this fraction of the smaller (0 = every maximum)")->check(non_negative)->capture_default_str();
   sub.add_option("--merge-span", o->motion.merge_span,
-                 "Largest f_I span of one merged band of maxima (0 = unbounded)")->capture_default_str();
+                 "Largest f_I span of one merged band of maxima (0 = unbounded)")->check(non_negative)->capture_default_str();
   sub.add_option("--arc-relative", o->motion.arc_relative,
                  "Per-arc threshold: an arc's maxima also count above this fraction of the arc's own largest "
                  "measure, down to --floor-relative of the mesh's largest (0 = global threshold only)")
-      ->capture_default_str();
+      ->check(unit)->capture_default_str();
   sub.add_option("--floor-relative", o->motion.floor_relative,
-                 "Lowest per-arc threshold, fraction of the mesh's largest measure")->capture_default_str();
+                 "Lowest per-arc threshold, fraction of the mesh's largest measure")->check(unit)->capture_default_str();
   sub.add_option("--band", o->motion.band, "f_I half-width of the band whose L_d centroid places an elastic node")
-      ->capture_default_str();
+      ->check(non_negative)->capture_default_str();
   sub.add_option("--end-drop", o->motion.end_drop,
                  "Saddle-end maxima of the measure count when it falls to this fraction within delta (0 = off)")
-      ->capture_default_str();
+      ->check(non_negative)->capture_default_str();
   sub.add_option("--refit", o->motion.refit_iterations,
                  "Re-centred joint fits of interior elastic nodes (band moved to the fitted point; 0 = off)")
       ->check(CLI::Range(0, 10))
       ->capture_default_str();
+  sub.add_flag("--refit-any", o->refit_any,
+               "A re-centred fit always replaces the previous one (default: only when its misfit is smaller)");
+  sub.add_option("--rigid-fraction", o->motion.fit_rigid_fraction,
+                 "Fraction of each fit side, lowest L_d first, that the rigid fits use (1 = all)")
+      ->check(unit_open)->capture_default_str();
+  sub.add_option("--end-trim", o->motion.end_trim_fraction,
+                 "Arc-end nodes: each fit side keeps this fraction of its vertices, those its own first rigid fit "
+                 "carries best (1 = off)")
+      ->check(unit_open)->capture_default_str();
+  sub.add_flag("--end-prefer-limb,!--no-end-prefer-limb", o->motion.end_merge_prefer_limb,
+               std::string("Arc-end nodes of one saddle that are one joint: keep the node of a limb's arc (saddle to "
+                           "extremity) over one of an arc between two saddles, instead of the larger measure (default ") +
+                   (o->motion.end_merge_prefer_limb ? "on)" : "off)"));
+  sub.add_flag("--end-centroid-prior", o->end_centroid_prior,
+               "Arc-end nodes: the band's L_d centroid as the fit's prior instead of the limb contour's barycenter");
+  sub.add_flag("--closed-saddle-sides", o->closed_saddle_sides,
+               "Interior nodes near a saddle end: keep both fit sides on the node's arc (default: the side towards "
+               "the saddle may take the body beyond it)");
+  sub.add_option("--saddle-side-fit", o->motion.saddle_side_fit,
+                 "Interior nodes near a saddle end fitted again from the saddle's level: 0 off, 1 when the first fit "
+                 "fell back, 2 also when it did not (the lower misfit kept)")
+      ->check(CLI::Range(0, 2))->capture_default_str();
+  sub.add_option("--saddle-side-reach", o->motion.saddle_side_reach,
+                 "Largest f_I gap between a node's band and the saddle for the saddle-side fit")
+      ->check(non_negative)->capture_default_str();
+  sub.add_option("--saddle-side-rigid", o->motion.saddle_side_rigid_fraction,
+                 "Fraction of each side (lowest L_d) the saddle-side fit takes")
+      ->check(unit_open)->capture_default_str();
+  sub.add_flag("--merge-cut-midway", o->merge_cut_midway,
+               "Two nodes of an arc merged into one: cut midway between their contours (default: through the merged point)");
+  sub.add_flag("--whole-face-charts", o->whole_face_charts,
+               "Face labels from the graph's whole-face charts instead of the exact Reeb charts");
+  sub.add_option("--min-arc-vertices", o->motion.min_arc_vertices, "Arcs with fewer regular vertices get no elastic contour")
+      ->check(CLI::Range(0, 1 << 30))->capture_default_str();
+  sub.add_option("--samples-per-unit", o->motion.samples_per_unit, "Resampling density of the measure on the f_I grid")
+      ->check(CLI::Range(1.0, 1e6))->capture_default_str();
   sub.add_flag("--barycenter", o->barycenter, "Elastic nodes at their contour's barycenter (thesis) instead of the joint fit");
+  sub.add_flag("--no-fit", o->no_fit, "Elastic nodes at the L_d centroid of their band, without the joint fit");
   sub.add_option("--epsilon", o->motion.epsilon, "Feature-vertex radius of the Morse function (eq. 5.5)")->capture_default_str();
   sub.add_option("--view", o->view, "PNG: direction from the object towards the camera (x y z)")->expected(3);
   sub.add_option("--up", o->up, "PNG: world direction shown upwards (x y z)")->expected(3);
@@ -219,7 +294,13 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
     o->motion.progress = reebtool::make_progress();
     dy::MotionSegmentation m;
     try {
-      o->motion.weighted_position = o->motion.joint_fit = !o->barycenter;
+      o->motion.weighted_position = !o->barycenter;
+      o->motion.joint_fit = !o->barycenter && !o->no_fit;
+      if (o->refit_any) o->motion.refit_keep_better = false;
+      if (o->end_centroid_prior) o->motion.end_barycenter_prior = false;
+      if (o->closed_saddle_sides) o->motion.open_saddle_sides = false;
+      if (o->merge_cut_midway) o->motion.merge_cut_at_point = false;
+      if (o->whole_face_charts) o->motion.exact_charts = false;
       m = dy::analyze_motion(anim, o->motion);
     } catch (const reeb::Error& e) {
       throw reeb::ComputationError(what + ": " + e.what());

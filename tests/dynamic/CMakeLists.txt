@@ -1,5 +1,5 @@
 file(GLOB dynamic_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
-set(dynamic_test_libs reeb::dynamic)
+set(dynamic_test_libs reeb::dynamic nlohmann_json::nlohmann_json)
 if(TARGET reeb_shapes)
   list(APPEND dynamic_test_libs reeb::shapes)
 endif()

@@ -1,6 +1,8 @@
 // Tests of reeb::dynamic: animation loading, L_d (eq. 8.2), elastic contours.
 #include <catch2/catch.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -528,6 +530,64 @@ TEST_CASE("reebtool motion: JSON, PLY, usage and bad input", "[dynamic][cli]") {
   r = test::run_reebtool("motion --frames " + dir);
   CHECK(r.exit_code == 1);
   CHECK(r.err.find("frame_9.off") != std::string::npos);
+}
+
+TEST_CASE("reebtool motion: a flag for every MotionParams field, with range checks", "[dynamic][cli]") {
+  const std::string dir = test::scratch_dir("dynamic_cli_flags");
+  const Mesh rest = tube(81, 16, 4.0, 0.3);
+  const auto frames = bend_frames(rest, 1.0, 0.12, 60.0, 5);
+  for (std::size_t t = 0; t < frames.size(); ++t) save_mesh(frames[t], dir + "/frame_" + std::to_string(t) + ".off");
+  auto run = [&](const std::string& flags) {
+    auto r = test::run_reebtool("motion --frames " + dir + " -o - " + flags);
+    INFO(flags << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    return nlohmann::json::parse(r.out);
+  };
+  // Every option reaches the parameters analyze_motion gets (echoed in "parameters").
+  const auto d = run("");
+  const MotionParams def;
+  CHECK(d["parameters"]["end_trim"] == def.end_trim_fraction);
+  CHECK(d["parameters"]["end_prefer_limb"] == def.end_merge_prefer_limb);
+  CHECK(d["parameters"]["position"] == "joint_fit");
+  const auto j = run("--end-trim 0.5 --end-prefer-limb --rigid-fraction 0.4 --refit-any --end-centroid-prior "
+                     "--closed-saddle-sides --saddle-side-fit 2 --saddle-side-reach 0.3 --saddle-side-rigid 0.5 "
+                     "--merge-cut-midway --whole-face-charts --min-arc-vertices 9 --samples-per-unit 256");
+  const auto& p = j["parameters"];
+  CHECK(p["end_trim"] == 0.5);
+  CHECK(p["end_prefer_limb"] == true);
+  CHECK(p["rigid_fraction"] == 0.4);
+  CHECK(p["refit_keep_better"] == false);
+  CHECK(p["end_barycenter_prior"] == false);
+  CHECK(p["open_saddle_sides"] == false);
+  CHECK(p["saddle_side_fit"] == 2);
+  CHECK(p["saddle_side_reach"] == 0.3);
+  CHECK(p["saddle_side_rigid"] == 0.5);
+  CHECK(p["merge_cut_at_point"] == false);
+  CHECK(p["exact_charts"] == false);
+  CHECK(p["min_arc_vertices"] == 9);
+  CHECK(p["samples_per_unit"] == 256);
+  CHECK(run("--no-end-prefer-limb")["parameters"]["end_prefer_limb"] == false);
+  // The switches act on the result: no fit, no elastic node on arcs shorter than the tube's.
+  const auto nofit = run("--no-fit");
+  CHECK(nofit["parameters"]["position"] == "weighted");
+  int elastic = 0;
+  for (const auto& n : nofit["nodes"])
+    if (n["type"] == "elastic") {
+      ++elastic;
+      CHECK(n["fitted"] == false);
+    }
+  CHECK(elastic >= 1);
+  CHECK(run("--min-arc-vertices 100000")["counts"]["elastic"] == 0);
+  // Out of range: a usage error (2) naming the option.
+  for (const char* bad : {"--end-trim 0", "--end-trim 1.5", "--rigid-fraction -1", "--saddle-side-rigid 0",
+                          "--saddle-side-fit 3", "--saddle-side-reach -0.1", "--min-relative 2", "--cutoff -1",
+                          "--min-arc-vertices -1", "--samples-per-unit 0", "--end-trim x"}) {
+    const auto r = test::run_reebtool("motion --frames " + dir + " -o - " + bad);
+    INFO(bad << ": " << r.err);
+    CHECK(r.exit_code == 2);
+    const std::string opt = std::string(bad).substr(0, std::string(bad).find(' '));
+    CHECK(r.err.find(opt) != std::string::npos);
+  }
 }
 
 TEST_CASE("shared data: horse gallop (capped) and rigged cylinder", "[dynamic][data]") {
