@@ -73,9 +73,9 @@ struct MotionParams {
   double end_trim_fraction = 1.0;
   /// Arc-end nodes of one saddle that are one joint (within the smaller contour radius): keep the position of
   /// the node on a limb's arc (saddle to extremity) over one on an arc between two saddles (body), instead of
-  /// the larger measure alone (ninth session, opt-in; docs/dynamic.md). Two front legs meeting the body at one
-  /// saddle between them: the chest arc's end node took the right hip's place.
-  bool end_merge_prefer_limb = false;
+  /// the larger measure alone (ninth session; default since the tenth, docs/dynamic.md). Two front legs meeting
+  /// the body at one saddle between them: the chest arc's end node took the right hip's place.
+  bool end_merge_prefer_limb = true;
   /// Arc-end (limb-body) nodes take their contour's barycenter as the fit's prior, i.e. as the point
   /// chosen along a hinge axis, instead of the L_d centroid of the band.
   bool end_barycenter_prior = true;
