@@ -53,6 +53,7 @@ json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, con
                      {"position", o.motion.joint_fit ? "joint_fit" : o.motion.weighted_position ? "weighted" : "barycenter"},
                      {"band", o.motion.band},
                      {"end_drop", o.motion.end_drop},
+                     {"end_reach", o.motion.end_reach},
                      {"refit", o.motion.refit_iterations},
                      {"refit_keep_better", o.motion.refit_keep_better},
                      {"rigid_fraction", o.motion.fit_rigid_fraction},
@@ -245,6 +246,10 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
                std::string("Arc-end nodes of one saddle that are one joint: keep the node of a limb's arc (saddle to "
                            "extremity) over one of an arc between two saddles, instead of the larger measure (default ") +
                    (o->motion.end_merge_prefer_limb ? "on)" : "off)"));
+  sub.add_option("--end-reach", o->motion.end_reach,
+                 "Limb roots: on a limb's arc, a maximum of the measure within this f_I of the saddle end, rising all "
+                 "the way from the end, is the limb-body joint's arc-end node (0 = off)")
+      ->check(non_negative)->capture_default_str();
   sub.add_flag("--end-centroid-prior", o->end_centroid_prior,
                "Arc-end nodes: the band's L_d centroid as the fit's prior instead of the limb contour's barycenter");
   sub.add_flag("--closed-saddle-sides", o->closed_saddle_sides,

@@ -551,7 +551,7 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   CHECK(d["parameters"]["position"] == "joint_fit");
   const auto j = run("--end-trim 0.5 --end-prefer-limb --rigid-fraction 0.4 --refit-any --end-centroid-prior "
                      "--closed-saddle-sides --saddle-side-fit 2 --saddle-side-reach 0.3 --saddle-side-rigid 0.5 "
-                     "--merge-cut-midway --whole-face-charts --min-arc-vertices 9 --samples-per-unit 256");
+                     "--merge-cut-midway --whole-face-charts --min-arc-vertices 9 --samples-per-unit 256 --end-reach 0.07");
   const auto& p = j["parameters"];
   CHECK(p["end_trim"] == 0.5);
   CHECK(p["end_prefer_limb"] == true);
@@ -566,6 +566,7 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   CHECK(p["exact_charts"] == false);
   CHECK(p["min_arc_vertices"] == 9);
   CHECK(p["samples_per_unit"] == 256);
+  CHECK(p["end_reach"] == 0.07);
   CHECK(run("--no-end-prefer-limb")["parameters"]["end_prefer_limb"] == false);
   // The switches act on the result: no fit, no elastic node on arcs shorter than the tube's.
   const auto nofit = run("--no-fit");
@@ -581,7 +582,7 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   // Out of range: a usage error (2) naming the option.
   for (const char* bad : {"--end-trim 0", "--end-trim 1.5", "--rigid-fraction -1", "--saddle-side-rigid 0",
                           "--saddle-side-fit 3", "--saddle-side-reach -0.1", "--min-relative 2", "--cutoff -1",
-                          "--min-arc-vertices -1", "--samples-per-unit 0", "--end-trim x"}) {
+                          "--min-arc-vertices -1", "--samples-per-unit 0", "--end-trim x", "--end-reach -1"}) {
     const auto r = test::run_reebtool("motion --frames " + dir + " -o - " + bad);
     INFO(bad << ": " << r.err);
     CHECK(r.exit_code == 2);
@@ -715,6 +716,31 @@ TEST_CASE("end_trim_fraction: a quadruped's front hip is fitted from the vertice
   CHECK(on.fraction < off.fraction);
   MotionParams bad;
   bad.end_trim_fraction = 0;
+  Mesh m = tube(10, 8, 2.0, 0.2);
+  Animation anim = animation_from_meshes(bend_frames(m, 0.0, 0.2, 40, 3));
+  CHECK_THROWS_AS(analyze_motion(anim, bad), InvalidInputError);
+}
+
+TEST_CASE("end_reach: a shoulder whose L_d peak lies a little way up the arm is an arc-end node", "[dynamic]") {
+  // Random pose 3 of the generated humanoid: the right shoulder (inside the torso) bends 30 degrees. On the arm's
+  // arc, which starts at the shoulder's saddle, the filtered measure rises from the saddle end to a peak 0.067 f_I
+  // up the arm (the blend zone cut by the saddle), so the end rule rejects the end; the peak then merges with the
+  // elbow's (0.147 apart) into one interior node, fitted at the elbow, and the shoulder has no node. Taken as the
+  // limb root's arc-end node, it lands near the shoulder.
+  auto probe = [](double reach) {
+    MotionParams p;
+    p.end_reach = reach;
+    return nearest_in_random_pose(shapes::Kind::humanoid, 3, "shoulder_r", p);
+  };
+  const NearestNode on = probe(0.07), off = probe(0.0);
+  INFO("right shoulder: nearest elastic node " << on.fraction << " of the diagonal (end_reach 0.07), " << off.fraction
+                                               << " (off)");
+  CHECK(on.arc_end);
+  CHECK(on.fitted);
+  CHECK(on.fraction < 0.015);
+  CHECK(off.fraction > 0.05);
+  MotionParams bad;
+  bad.end_reach = -0.1;
   Mesh m = tube(10, 8, 2.0, 0.2);
   Animation anim = animation_from_meshes(bend_frames(m, 0.0, 0.2, 40, 3));
   CHECK_THROWS_AS(analyze_motion(anim, bad), InvalidInputError);

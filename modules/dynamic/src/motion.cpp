@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <string>
 
@@ -98,11 +99,11 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       !(params.merge_span >= 0) || !(params.fit_rigid_fraction > 0) || !(params.fit_rigid_fraction <= 1) ||
       params.saddle_side_fit < 0 || params.saddle_side_fit > 2 || !(params.saddle_side_reach >= 0) ||
       !(params.saddle_side_rigid_fraction > 0) || !(params.saddle_side_rigid_fraction <= 1) ||
-      !(params.end_trim_fraction > 0) || !(params.end_trim_fraction <= 1))
+      !(params.end_trim_fraction > 0) || !(params.end_trim_fraction <= 1) || !(params.end_reach >= 0))
     fail("cutoff, delta and merge_span must be >= 0, min_relative, arc_relative and floor_relative in [0, 1], "
          "samples_per_unit > 0, min_arc_vertices >= 0, fit_rigid_fraction, saddle_side_rigid_fraction and end_trim_fraction "
          "in (0, 1], "
-         "saddle_side_fit in {0, 1, 2}, saddle_side_reach >= 0");
+         "saddle_side_fit in {0, 1, 2}, saddle_side_reach and end_reach >= 0");
 
   MotionSegmentation res;
   // --- 1. L_d (eq. 8.2).
@@ -418,7 +419,28 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     skeleton::UniformSignal inv = sig.g_hat;
     for (double& x : inv.values) x = std::isfinite(x) ? thr - x : 0.0;
     // Consecutive maxima with no deep dip between them bound one elastic band: merged at their midpoint.
-    const std::vector<std::size_t> peaks = skeleton::negative_minima(inv, params.delta);
+    std::vector<std::size_t> peaks = skeleton::negative_minima(inv, params.delta);
+    // Limb roots (end_reach): on a limb's arc (a saddle at one end, an extremity at the other), the maximum
+    // nearest the saddle end, within end_reach of it, with g_hat rising all the way from the end to it (one
+    // bump cut by the saddle), is the limb-body joint's: an arc-end elastic contour, not an interior one.
+    std::size_t root_peak[2] = {SIZE_MAX, SIZE_MAX};
+    if (params.end_reach > 0 && !peaks.empty() && sig.g_hat.step > 0) {
+      const std::size_t n = gh.size();
+      for (int end = 0; end < 2 && !peaks.empty(); ++end) {
+        const int node = end == 0 ? a.from : a.to, other = end == 0 ? a.to : a.from;
+        if (!is_saddle(node) || is_saddle(other)) continue;
+        const std::size_t k = end == 0 ? peaks.front() : peaks.back(), ke = end == 0 ? 0 : n - 1;
+        if (std::abs(sig.g_hat.position(k) - sig.g_hat.position(ke)) > params.end_reach) continue;
+        if (!std::isfinite(gh[ke]) || gh[ke] < thr) continue;
+        bool rising = true;
+        for (std::size_t i = std::min(k, ke); i < std::max(k, ke) && rising; ++i)
+          rising = end == 0 ? !(gh[i] > gh[i + 1]) : !(gh[i] < gh[i + 1]);
+        if (!rising) continue;
+        root_peak[end] = k;
+        if (end == 0) peaks.erase(peaks.begin());
+        else peaks.pop_back();
+      }
+    }
     std::vector<std::pair<std::size_t, std::size_t>> groups;  // first and last peak of each band
     for (std::size_t k : peaks) {
       if (!groups.empty() && params.merge_ratio > 0) {
@@ -446,12 +468,20 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         if (gh[i] > gh[k]) k = i;
       cand.push_back({index_at(0.5 * (x0 + x1)), k, x0 - params.band, x1 + params.band, false, -1});
     }
+    for (int end = 0; end < 2; ++end)
+      if (root_peak[end] != SIZE_MAX) {
+        const int node = end == 0 ? a.from : a.to;
+        const double fe = fi[gnodes[node].vertex];
+        cand.push_back({end == 0 ? 1 : static_cast<int>(m) - 1, root_peak[end], fe - params.band, fe + params.band, true,
+                        node_of[node]});
+      }
     // Saddle ends: the end sample is the largest within delta, above thr, and falls by end_drop within delta.
     if (params.end_drop > 0 && sig.g_hat.step > 0) {
       const std::size_t n = gh.size();
       const std::size_t w = std::min(n - 1, static_cast<std::size_t>(std::lround(params.delta / sig.g_hat.step)));
       for (int end = 0; end < 2; ++end) {
         const int node = end == 0 ? a.from : a.to;
+        if (root_peak[end] != SIZE_MAX) continue;
         if (!is_saddle(node) || w < 1) continue;
         const std::size_t ke = end == 0 ? 0 : n - 1, kf = end == 0 ? w : n - 1 - w;
         if (!std::isfinite(gh[ke]) || gh[ke] < thr || !(gh[kf] <= params.end_drop * gh[ke])) continue;

@@ -111,6 +111,13 @@ struct MotionParams {
   /// at least the threshold, the largest within `delta` of the end, and at least 1 / end_drop times the
   /// value `delta` away (not in the thesis: limb-body joints, docs/dynamic.md). 0 = off.
   double end_drop = 0.5;
+  /// Limb roots (tenth session, not in the thesis): on a limb's arc (saddle to extremity), the maximum of the
+  /// filtered measure nearest the saddle end, when it lies within end_reach (f_I) of it and the measure rises
+  /// all the way from the end to it (one bump cut by the saddle, not a joint up the limb), is the limb-body
+  /// joint's elastic contour at the saddle end (an arc-end node, placed as those are), instead of an interior
+  /// node, and it is not merged with the next maximum. A shoulder inside the torso: the blend zone's peak lies a
+  /// little way up the arm, the end rule above rejects the end, the interior node's fit lands up the arm. 0 = off.
+  double end_reach = 0;
   /// Face labels from the exact Reeb charts (reebgraph::compute_reeb_charts: a face takes the arc of
   /// its largest piece) instead of the whole-face rule of ReebGraph::face_chart.
   bool exact_charts = true;
