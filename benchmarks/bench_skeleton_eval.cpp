@@ -12,6 +12,7 @@
 // --branches KIND prints where each saddle's candidate joint positions lie against the true joints (sixth session);
 // --limb-base / --limb-min / --limb-merge set SkeletonParams::limb_base_offset / _min_length / _merge; --quick prints
 // only the main table (no f_tau / Delta / min_depth sweeps: their table cells are then 0).
+// The sweeps vary one parameter of the evaluated setting (the defaults, or what the options set).
 //
 // --denoise N is PipelineParams::curvature_denoise (curvature index of a Taubin-smoothed copy); --curv-smooth
 // smooths H and K instead (CurvatureParams::smoothing_passes); --profile prints g_hat along the arc that ends at
@@ -1045,19 +1046,19 @@ int main(int argc, char** argv) {
         continue;
       }
       for (std::size_t c = 0; c < cutoffs.size(); ++c) {
-        SkeletonParams sp;
+        SkeletonParams sp = base;  // the sweep varies one parameter of the evaluated setting
         sp.cutoff = cutoffs[c];
         score(a, sp, v_cut[c]);
         c_cut[c] = v_cut[c][0];
       }
       for (std::size_t d = 0; d < deltas.size(); ++d) {
-        SkeletonParams sp;
+        SkeletonParams sp = base;  // the sweep varies one parameter of the evaluated setting
         sp.delta = deltas[d];
         score(a, sp, v_del[d]);
         c_del[d] = v_del[d][0];
       }
       for (std::size_t e = 0; e < margins.size(); ++e) {
-        SkeletonParams sp;
+        SkeletonParams sp = base;  // the sweep varies one parameter of the evaluated setting
         sp.min_depth = margins[e];
         score(a, sp, v_mar[e]);
       }
@@ -1128,7 +1129,7 @@ int main(int argc, char** argv) {
   std::printf("\n## true joints found (within 5 %% of the diagonal), and how many of them as constrictions\n%s\n",
               names_section.c_str());
   if (diagnose) return 0;  // the parameter sweeps were skipped
-  std::printf("\n## mean number of constrictions vs f_tau (Delta = 0.1), like thesis Table 6.1\n\n| kind |");
+  std::printf("\n## mean number of constrictions vs f_tau (Delta = %g), like thesis Table 6.1\n\n| kind |", base.delta);
   for (double c : cutoffs) std::printf(" f_tau = %g |", c);
   std::printf("\n|---|");
   for (std::size_t i = 0; i < cutoffs.size(); ++i) std::printf("---|");
@@ -1138,7 +1139,7 @@ int main(int argc, char** argv) {
     for (auto& x : row) std::printf(" %s |", x.c_str());
     std::printf("\n");
   }
-  std::printf("\n## mean number of constrictions vs Delta (f_tau = 8), like thesis Table 6.2\n\n| kind |");
+  std::printf("\n## mean number of constrictions vs Delta (f_tau = %g), like thesis Table 6.2\n\n| kind |", base.cutoff);
   for (double d : deltas) std::printf(" Delta = %g |", d);
   std::printf("\n|---|");
   for (std::size_t i = 0; i < deltas.size(); ++i) std::printf("---|");
