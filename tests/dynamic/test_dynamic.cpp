@@ -81,6 +81,13 @@ std::vector<Mesh> bend_frames(const Mesh& rest, double joint, double w, double d
   return out;
 }
 
+/// analyze_motion rejects `params` (InvalidInputError) on a small bent tube.
+void check_rejected(const MotionParams& params) {
+  Mesh m = tube(10, 8, 2.0, 0.2);
+  Animation anim = animation_from_meshes(bend_frames(m, 0.0, 0.2, 40, 3));
+  CHECK_THROWS_AS(analyze_motion(anim, params), InvalidInputError);
+}
+
 }  // namespace
 
 TEST_CASE("natural order and folder listing", "[dynamic]") {
@@ -716,9 +723,7 @@ TEST_CASE("end_trim_fraction: a quadruped's front hip is fitted from the vertice
   CHECK(on.fraction < off.fraction);
   MotionParams bad;
   bad.end_trim_fraction = 0;
-  Mesh m = tube(10, 8, 2.0, 0.2);
-  Animation anim = animation_from_meshes(bend_frames(m, 0.0, 0.2, 40, 3));
-  CHECK_THROWS_AS(analyze_motion(anim, bad), InvalidInputError);
+  check_rejected(bad);
 }
 
 TEST_CASE("end_reach: a shoulder whose L_d peak lies a little way up the arm is an arc-end node", "[dynamic]") {
@@ -741,9 +746,7 @@ TEST_CASE("end_reach: a shoulder whose L_d peak lies a little way up the arm is 
   CHECK(off.fraction > 0.05);
   MotionParams bad;
   bad.end_reach = -0.1;
-  Mesh m = tube(10, 8, 2.0, 0.2);
-  Animation anim = animation_from_meshes(bend_frames(m, 0.0, 0.2, 40, 3));
-  CHECK_THROWS_AS(analyze_motion(anim, bad), InvalidInputError);
+  check_rejected(bad);
 }
 
 TEST_CASE("end_merge_prefer_limb: two front legs at one saddle keep the limb's arc-end node", "[dynamic]") {
