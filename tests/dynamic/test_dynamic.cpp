@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "reeb/dynamic/animation.h"
@@ -369,6 +370,16 @@ NearestNode nearest_in_random_pose(shapes::Kind kind, std::uint64_t seed, const 
   return nearest_node_in(shapes::generate_animation(sp, 8), joint, params);
 }
 
+// The nearest elastic node to `joint` in random pose `seed` with an option switched on and off:
+// set(params, on) sets it.
+template <class Set>
+std::pair<NearestNode, NearestNode> on_and_off(shapes::Kind kind, std::uint64_t seed, const std::string& joint, Set set) {
+  MotionParams on, off;
+  set(on, true);
+  set(off, false);
+  return {nearest_in_random_pose(kind, seed, joint, on), nearest_in_random_pose(kind, seed, joint, off)};
+}
+
 }  // namespace
 
 TEST_CASE("generated humanoid bending one elbow: an elastic node near the elbow", "[dynamic]") {
@@ -707,12 +718,8 @@ TEST_CASE("end_trim_fraction: a quadruped's front hip is fitted from the vertice
   // rigid motion turns about a point displaced into the leg: the fit lands low (0.0048 of the diagonal).
   // With each side trimmed to the half its own rigid motion carries best, the height error shrinks. (The
   // hip bent alone gives an interior node already at 0.14 % of the diagonal.)
-  auto probe = [](double trim) {
-    MotionParams p;
-    p.end_trim_fraction = trim;
-    return nearest_in_random_pose(shapes::Kind::quadruped, 1, "front_l_hip", p);
-  };
-  const NearestNode on = probe(0.5), off = probe(1.0);
+  const auto [on, off] = on_and_off(shapes::Kind::quadruped, 1, "front_l_hip",
+                                    [](MotionParams& p, bool on) { p.end_trim_fraction = on ? 0.5 : 1.0; });
   INFO("front left hip: nearest elastic node " << on.fraction << " of the diagonal, |dy| " << on.dy
                                                << " of the height (trimmed); " << off.fraction << ", " << off.dy
                                                << " (untrimmed)");
@@ -732,12 +739,8 @@ TEST_CASE("end_reach: a shoulder whose L_d peak lies a little way up the arm is 
   // up the arm (the blend zone cut by the saddle), so the end rule rejects the end; the peak then merges with the
   // elbow's (0.147 apart) into one interior node, fitted at the elbow, and the shoulder has no node. Taken as the
   // limb root's arc-end node, it lands near the shoulder.
-  auto probe = [](double reach) {
-    MotionParams p;
-    p.end_reach = reach;
-    return nearest_in_random_pose(shapes::Kind::humanoid, 3, "shoulder_r", p);
-  };
-  const NearestNode on = probe(0.07), off = probe(0.0);
+  const auto [on, off] =
+      on_and_off(shapes::Kind::humanoid, 3, "shoulder_r", [](MotionParams& p, bool on) { p.end_reach = on ? 0.07 : 0.0; });
   INFO("right shoulder: nearest elastic node " << on.fraction << " of the diagonal (end_reach 0.07), " << off.fraction
                                                << " (off)");
   CHECK(on.arc_end);
@@ -754,12 +757,8 @@ TEST_CASE("end_merge_prefer_limb: two front legs at one saddle keep the limb's a
   // the chest's arc (saddle to saddle) ends there too. The right leg's arc-end node and the chest arc's one
   // fall within a contour radius and are one joint; by the larger measure the chest's node was kept and the
   // right hip's nearest node was a body node 0.026 of the diagonal away.
-  auto probe = [](bool prefer) {
-    MotionParams p;
-    p.end_merge_prefer_limb = prefer;
-    return nearest_in_random_pose(shapes::Kind::quadruped, 3, "front_r_hip", p);
-  };
-  const NearestNode on = probe(true), off = probe(false);
+  const auto [on, off] = on_and_off(shapes::Kind::quadruped, 3, "front_r_hip",
+                                    [](MotionParams& p, bool on) { p.end_merge_prefer_limb = on; });
   INFO("front right hip: nearest elastic node " << on.fraction << " of the diagonal (limb preferred), "
                                                 << off.fraction << " (larger measure)");
   CHECK(on.arc_end);
