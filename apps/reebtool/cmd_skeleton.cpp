@@ -44,6 +44,7 @@ struct Options {
   double limb_merge = sk::SkeletonParams{}.limb_base_merge;
   double merge_radius = sk::SkeletonParams{}.joint_merge_radius;
   int curvature_denoise = sk::PipelineParams{}.curvature_denoise;
+  std::string preset = "thesis";
   bool times = false;
   bool thesis_barycenters = false;
   std::vector<double> view, up;
@@ -70,7 +71,7 @@ json skeleton_json(const sk::ControlSkeleton& s, const Options& o, const reeb::M
   json j;
   j["mesh"] = o.mesh;
   j["vertices"] = mesh.n_vertices();
-  j["parameters"] = {{"cutoff", o.cutoff}, {"delta", o.delta}, {"epsilon", o.epsilon},
+  j["parameters"] = {{"preset", o.preset}, {"cutoff", o.cutoff}, {"delta", o.delta}, {"epsilon", o.epsilon},
                      {"end_margin", o.end_margin}, {"tip_offset", o.tip_offset},
                      {"min_depth", o.min_depth}, {"depth_window", o.depth_window},
                      {"perimeter_prominence", o.perimeter_prominence},
@@ -251,7 +252,12 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
                  "Beyond the thesis: constrictions at the minima of the contour perimeter this prominent (fraction; 0 = thesis g)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
-  sub.add_option("--section-prominence", o->section_prominence,
+  sub.add_option("--preset", o->preset,
+                 "Default setting: 'thesis' (the thesis' curvature measure) or 'articulated' (characters: --section-prominence "
+                 "0.02 --limb-base 0 --limb-merge 0.6 --merge-radius 0.75; options given explicitly still win)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"thesis", "articulated"}));
+  auto* section_opt = sub.add_option("--section-prominence", o->section_prominence,
                  "Beyond the thesis: constrictions at the minima of the girth of sections perpendicular to the skeleton this "
                  "prominent (fraction; 0 = off; overrides --perimeter-prominence)")
       ->capture_default_str()
@@ -261,17 +267,17 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
                  "+-0.1 of f_I (a tapering limb's joint; 0 = off)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
-  sub.add_option("--limb-base", o->limb_base,
+  auto* limb_base_opt = sub.add_option("--limb-base", o->limb_base,
                  "Beyond the thesis: a protrusion (arc from a saddle to a maximum) gets a branch joint at its first contour "
                  "this far (f_I) above the saddle (< 0 = off)")
       ->capture_default_str()
       ->check(CLI::Range(-1.0, 1.0));
-  sub.add_option("--limb-merge", o->limb_merge,
+  auto* limb_merge_opt = sub.add_option("--limb-merge", o->limb_merge,
                  "With --limb-base: a saddle whose arcs are all protrusions of similar girth (thinnest >= this fraction of "
                  "the widest) moves to the nearest base instead of adding one (< 0 = never)")
       ->capture_default_str()
       ->check(CLI::Range(-1.0, 1.0));
-  sub.add_option("--merge-radius", o->merge_radius,
+  auto* merge_radius_opt = sub.add_option("--merge-radius", o->merge_radius,
                  "Beyond the thesis: drop a constriction within this many contour radii of the previous joint on its arc "
                  "or of the saddle above it (< 0 = off)")
       ->capture_default_str()
@@ -287,7 +293,14 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
   sub.add_flag("--times", o->times, "Print the time of each stage, and the process CPU time and page faults of each phase, on stderr");
   sub.add_flag("--thesis-barycenters", o->thesis_barycenters,
                "Keep joints and polyline points at the contour barycenters even where they fall outside the shape");
-  return [o] {
+  return [=] {  // o and the option pointers (a capture list with commas would split the macro)
+    if (o->preset == "articulated") {  // the preset's values, unless the option was given
+      const sk::SkeletonParams a = sk::articulated_params();
+      if (section_opt->count() == 0) o->section_prominence = a.section_prominence;
+      if (limb_base_opt->count() == 0) o->limb_base = a.limb_base_offset;
+      if (limb_merge_opt->count() == 0) o->limb_merge = a.limb_base_merge;
+      if (merge_radius_opt->count() == 0) o->merge_radius = a.joint_merge_radius;
+    }
     std::optional<reebtool::PhaseProbe> probe;
     if (o->times) probe.emplace();
     auto mark = [&](const char* phase) {

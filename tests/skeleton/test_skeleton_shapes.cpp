@@ -227,7 +227,7 @@ TEST_CASE("skeleton shapes: reebtool skeleton + pose round trip", "[skeleton][sh
   CHECK(r.err.find("nope.json") != std::string::npos);
 }
 
-TEST_CASE("skeleton shapes: reebtool skeleton --limb-base --limb-merge --merge-radius reach the library", "[skeleton][shapes][cli]") {
+TEST_CASE("skeleton shapes: reebtool skeleton --limb-base --limb-merge --merge-radius --preset reach the library", "[skeleton][shapes][cli]") {
   REEB_REQUIRE_REEBGRAPH();
   auto s = make(shapes::Kind::humanoid, 1);
   std::string dir = test::scratch_dir("skeleton_cli_limb");
@@ -260,6 +260,15 @@ TEST_CASE("skeleton shapes: reebtool skeleton --limb-base --limb-merge --merge-r
   const auto merged = counts("--merge-radius 3");
   CHECK(merged == library(-1, -1, 3));
   CHECK(merged[3] <= off[3]);  // merging only drops constrictions
+  // The articulated preset is the four options of the combination, and explicit options still win over it.
+  const auto combo = counts("--section-prominence 0.02 --limb-base 0 --limb-merge 0.6 --merge-radius 0.75");
+  CHECK(counts("--preset articulated") == combo);
+  CHECK(combo != off);
+  CHECK(counts("--preset articulated --section-prominence 0 --limb-base -1 --limb-merge -1 --merge-radius -1") == off);
+  CHECK(counts("--preset thesis") == off);
+  auto bad_preset = test::run_reebtool("skeleton '" + dir + "/h.off' --preset cartoon");
+  CHECK(bad_preset.exit_code != 0);
+  CHECK(bad_preset.err.find("--preset") != std::string::npos);
   // Out of range: a clear error naming the option, non-zero exit.
   auto bad = test::run_reebtool("skeleton '" + dir + "/h.off' --merge-radius 1000");
   CHECK(bad.exit_code != 0);
