@@ -1,6 +1,8 @@
 // Tests of reeb::dynamic: animation loading, L_d (eq. 8.2), elastic contours.
 #include <catch2/catch.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -9,6 +11,7 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "reeb/dynamic/animation.h"
@@ -77,6 +80,13 @@ std::vector<Mesh> bend_frames(const Mesh& rest, double joint, double w, double d
     out.push_back(std::move(m));
   }
   return out;
+}
+
+/// analyze_motion rejects `params` (InvalidInputError) on a small bent tube.
+void check_rejected(const MotionParams& params) {
+  Mesh m = tube(10, 8, 2.0, 0.2);
+  Animation anim = animation_from_meshes(bend_frames(m, 0.0, 0.2, 40, 3));
+  CHECK_THROWS_AS(analyze_motion(anim, params), InvalidInputError);
 }
 
 }  // namespace
@@ -360,6 +370,16 @@ NearestNode nearest_in_random_pose(shapes::Kind kind, std::uint64_t seed, const 
   return nearest_node_in(shapes::generate_animation(sp, 8), joint, params);
 }
 
+// The nearest elastic node to `joint` in random pose `seed` with an option switched on and off:
+// set(params, on) sets it.
+template <class Set>
+std::pair<NearestNode, NearestNode> on_and_off(shapes::Kind kind, std::uint64_t seed, const std::string& joint, Set set) {
+  MotionParams on, off;
+  set(on, true);
+  set(off, false);
+  return {nearest_in_random_pose(kind, seed, joint, on), nearest_in_random_pose(kind, seed, joint, off)};
+}
+
 }  // namespace
 
 TEST_CASE("generated humanoid bending one elbow: an elastic node near the elbow", "[dynamic]") {
@@ -530,6 +550,65 @@ TEST_CASE("reebtool motion: JSON, PLY, usage and bad input", "[dynamic][cli]") {
   CHECK(r.err.find("frame_9.off") != std::string::npos);
 }
 
+TEST_CASE("reebtool motion: a flag for every MotionParams field, with range checks", "[dynamic][cli]") {
+  const std::string dir = test::scratch_dir("dynamic_cli_flags");
+  const Mesh rest = tube(81, 16, 4.0, 0.3);
+  const auto frames = bend_frames(rest, 1.0, 0.12, 60.0, 5);
+  for (std::size_t t = 0; t < frames.size(); ++t) save_mesh(frames[t], dir + "/frame_" + std::to_string(t) + ".off");
+  auto run = [&](const std::string& flags) {
+    auto r = test::run_reebtool("motion --frames " + dir + " -o - " + flags);
+    INFO(flags << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    return nlohmann::json::parse(r.out);
+  };
+  // Every option reaches the parameters analyze_motion gets (echoed in "parameters").
+  const auto d = run("");
+  const MotionParams def;
+  CHECK(d["parameters"]["end_trim"] == def.end_trim_fraction);
+  CHECK(d["parameters"]["end_prefer_limb"] == def.end_merge_prefer_limb);
+  CHECK(d["parameters"]["position"] == "joint_fit");
+  const auto j = run("--end-trim 0.5 --end-prefer-limb --rigid-fraction 0.4 --refit-any --end-centroid-prior "
+                     "--closed-saddle-sides --saddle-side-fit 2 --saddle-side-reach 0.3 --saddle-side-rigid 0.5 "
+                     "--merge-cut-midway --whole-face-charts --min-arc-vertices 9 --samples-per-unit 256 --end-reach 0.07");
+  const auto& p = j["parameters"];
+  CHECK(p["end_trim"] == 0.5);
+  CHECK(p["end_prefer_limb"] == true);
+  CHECK(p["rigid_fraction"] == 0.4);
+  CHECK(p["refit_keep_better"] == false);
+  CHECK(p["end_barycenter_prior"] == false);
+  CHECK(p["open_saddle_sides"] == false);
+  CHECK(p["saddle_side_fit"] == 2);
+  CHECK(p["saddle_side_reach"] == 0.3);
+  CHECK(p["saddle_side_rigid"] == 0.5);
+  CHECK(p["merge_cut_at_point"] == false);
+  CHECK(p["exact_charts"] == false);
+  CHECK(p["min_arc_vertices"] == 9);
+  CHECK(p["samples_per_unit"] == 256);
+  CHECK(p["end_reach"] == 0.07);
+  CHECK(run("--no-end-prefer-limb")["parameters"]["end_prefer_limb"] == false);
+  // The switches act on the result: no fit, no elastic node on arcs shorter than the tube's.
+  const auto nofit = run("--no-fit");
+  CHECK(nofit["parameters"]["position"] == "weighted");
+  int elastic = 0;
+  for (const auto& n : nofit["nodes"])
+    if (n["type"] == "elastic") {
+      ++elastic;
+      CHECK(n["fitted"] == false);
+    }
+  CHECK(elastic >= 1);
+  CHECK(run("--min-arc-vertices 100000")["counts"]["elastic"] == 0);
+  // Out of range: a usage error (2) naming the option.
+  for (const char* bad : {"--end-trim 0", "--end-trim 1.5", "--rigid-fraction -1", "--saddle-side-rigid 0",
+                          "--saddle-side-fit 3", "--saddle-side-reach -0.1", "--min-relative 2", "--cutoff -1",
+                          "--min-arc-vertices -1", "--samples-per-unit 0", "--end-trim x", "--end-reach -1"}) {
+    const auto r = test::run_reebtool("motion --frames " + dir + " -o - " + bad);
+    INFO(bad << ": " << r.err);
+    CHECK(r.exit_code == 2);
+    const std::string opt = std::string(bad).substr(0, std::string(bad).find(' '));
+    CHECK(r.err.find(opt) != std::string::npos);
+  }
+}
+
 TEST_CASE("shared data: horse gallop (capped) and rigged cylinder", "[dynamic][data]") {
   REEB_REQUIRE_SHARED_DATA(data);
   Animation horse = load_animation_folder(data + "/anim/horse-gallop");
@@ -639,12 +718,8 @@ TEST_CASE("end_trim_fraction: a quadruped's front hip is fitted from the vertice
   // rigid motion turns about a point displaced into the leg: the fit lands low (0.0048 of the diagonal).
   // With each side trimmed to the half its own rigid motion carries best, the height error shrinks. (The
   // hip bent alone gives an interior node already at 0.14 % of the diagonal.)
-  auto probe = [](double trim) {
-    MotionParams p;
-    p.end_trim_fraction = trim;
-    return nearest_in_random_pose(shapes::Kind::quadruped, 1, "front_l_hip", p);
-  };
-  const NearestNode on = probe(0.5), off = probe(1.0);
+  const auto [on, off] = on_and_off(shapes::Kind::quadruped, 1, "front_l_hip",
+                                    [](MotionParams& p, bool on) { p.end_trim_fraction = on ? 0.5 : 1.0; });
   INFO("front left hip: nearest elastic node " << on.fraction << " of the diagonal, |dy| " << on.dy
                                                << " of the height (trimmed); " << off.fraction << ", " << off.dy
                                                << " (untrimmed)");
@@ -655,9 +730,26 @@ TEST_CASE("end_trim_fraction: a quadruped's front hip is fitted from the vertice
   CHECK(on.fraction < off.fraction);
   MotionParams bad;
   bad.end_trim_fraction = 0;
-  Mesh m = tube(10, 8, 2.0, 0.2);
-  Animation anim = animation_from_meshes(bend_frames(m, 0.0, 0.2, 40, 3));
-  CHECK_THROWS_AS(analyze_motion(anim, bad), InvalidInputError);
+  check_rejected(bad);
+}
+
+TEST_CASE("end_reach: a shoulder whose L_d peak lies a little way up the arm is an arc-end node", "[dynamic]") {
+  // Random pose 3 of the generated humanoid: the right shoulder (inside the torso) bends 30 degrees. On the arm's
+  // arc, which starts at the shoulder's saddle, the filtered measure rises from the saddle end to a peak 0.067 f_I
+  // up the arm (the blend zone cut by the saddle), so the end rule rejects the end; the peak then merges with the
+  // elbow's (0.147 apart) into one interior node, fitted at the elbow, and the shoulder has no node. Taken as the
+  // limb root's arc-end node, it lands near the shoulder.
+  const auto [on, off] =
+      on_and_off(shapes::Kind::humanoid, 3, "shoulder_r", [](MotionParams& p, bool on) { p.end_reach = on ? 0.07 : 0.0; });
+  INFO("right shoulder: nearest elastic node " << on.fraction << " of the diagonal (end_reach 0.07), " << off.fraction
+                                               << " (off)");
+  CHECK(on.arc_end);
+  CHECK(on.fitted);
+  CHECK(on.fraction < 0.015);
+  CHECK(off.fraction > 0.05);
+  MotionParams bad;
+  bad.end_reach = -0.1;
+  check_rejected(bad);
 }
 
 TEST_CASE("end_merge_prefer_limb: two front legs at one saddle keep the limb's arc-end node", "[dynamic]") {
@@ -665,12 +757,8 @@ TEST_CASE("end_merge_prefer_limb: two front legs at one saddle keep the limb's a
   // the chest's arc (saddle to saddle) ends there too. The right leg's arc-end node and the chest arc's one
   // fall within a contour radius and are one joint; by the larger measure the chest's node was kept and the
   // right hip's nearest node was a body node 0.026 of the diagonal away.
-  auto probe = [](bool prefer) {
-    MotionParams p;
-    p.end_merge_prefer_limb = prefer;
-    return nearest_in_random_pose(shapes::Kind::quadruped, 3, "front_r_hip", p);
-  };
-  const NearestNode on = probe(true), off = probe(false);
+  const auto [on, off] = on_and_off(shapes::Kind::quadruped, 3, "front_r_hip",
+                                    [](MotionParams& p, bool on) { p.end_merge_prefer_limb = on; });
   INFO("front right hip: nearest elastic node " << on.fraction << " of the diagonal (limb preferred), "
                                                 << off.fraction << " (larger measure)");
   CHECK(on.arc_end);
