@@ -113,8 +113,9 @@ struct SkeletonParams {
 /// articulated`): the defaults plus constrictions at minima of the perpendicular-section girth
 /// (section_prominence 0.02), a branch joint at each protrusion's base (limb_base_offset 0, limb_base_merge 0.6)
 /// and no constriction that doubles the joint before it (joint_merge_radius 0.75). On the generated hands,
-/// humanoids and quadrupeds it reaches recall >= 90 % and precision >= 80 % where the thesis measure does not; on
-/// scanned and sculpted meshes it keeps about half of the thesis measure's constrictions (docs/skeleton.md).
+/// humanoids and quadrupeds (seeds 1-20) it reaches recall >= 90 % and precision >= 80 % where the thesis measure
+/// does not (seeds 21-30: humanoid recall 89.5 %); on scanned and sculpted meshes it keeps about half of the thesis
+/// measure's constrictions (docs/skeleton.md).
 inline SkeletonParams articulated_params() {
   SkeletonParams p;
   p.section_prominence = 0.02;
