@@ -977,14 +977,76 @@ void advise_vertex_storage(Mesh& mesh, std::size_t nv) {
   prepare(mesh.status(v0), nv);
 }
 
-void advise_face_storage(Mesh& mesh, std::size_t ne, std::size_t nf) {
-  const EdgeHandle e0(0);
-  const FaceHandle f0(0);
-  prepare(mesh.edge(e0), ne);
-  prepare(mesh.status(e0), ne);
-  prepare(mesh.status(HalfedgeHandle(0)), 2 * ne);
-  prepare(mesh.face(f0), nf);
-  prepare(mesh.status(f0), nf);
+
+/// Builds the half-edge structure of the checked triangles (consistently
+/// oriented, every edge with one or two faces, every vertex one fan) with the
+/// kernel calls, without add_face: no per-vertex search for existing
+/// half-edges, and every array is written in one sequential pass or one pass
+/// over the faces. The result is the mesh that add_face called on the
+/// triangles in order gives (tests/mesh/test_io_connectivity.cpp checks it
+/// handle by handle):
+/// - edge e is created by the e-th (face, local edge) in face order whose edge
+///   is new; its half-edge 2e runs as in that face, 2e+1 the other way;
+/// - a face's half-edge is the one of its last corner (v2 -> v0);
+/// - next/prev: around each face, and along each boundary loop (unique, since
+///   a boundary vertex has one outgoing boundary half-edge);
+/// - a vertex's half-edge: on the boundary, its outgoing boundary half-edge
+///   (add_face keeps that invariant); inside, the outgoing half-edge of its
+///   last face in order (it was the boundary half-edge of the gap that face
+///   closed).
+/// O(F), two writes per half-edge.
+void connect(Mesh& mesh, const Triangles& tr, const Adjacency& adj, const detail::BigVector<int>& remap,
+             std::size_t n_edges) {
+  const std::size_t nt = tr.t.size();
+  detail::BigVector<int> he;  // half-edge of corner edge 3f+i (t[i] -> t[i+1])
+  detail::reserve_huge(he, 3 * nt);
+  he.resize(3 * nt);
+  bool boundary = false;
+  for (std::size_t f = 0; f < nt; ++f) {
+    const auto& t = tr.t[f];
+    for (int i = 0; i < 3; ++i) {
+      const int g = adj.across[3 * f + i];
+      if (g < 0 || static_cast<std::size_t>(g) > f) {
+        const HalfedgeHandle h =
+            mesh.new_edge(VertexHandle(remap[t[i]]), VertexHandle(remap[t[(i + 1) % 3]]));
+        if (h.idx() == 0) {
+          prepare(mesh.edge(EdgeHandle(0)), n_edges);
+          prepare(mesh.status(EdgeHandle(0)), n_edges);
+          prepare(mesh.status(HalfedgeHandle(0)), 2 * n_edges);
+        }
+        he[3 * f + i] = h.idx();
+        boundary |= g < 0;
+      } else {
+        // The earlier face g runs this edge the other way (t[i+1] -> t[i]).
+        he[3 * f + i] = he[3 * static_cast<std::size_t>(g) + corner_of(tr.t[g], t[(i + 1) % 3])] ^ 1;
+      }
+    }
+  }
+  for (std::size_t f = 0; f < nt; ++f) {
+    const FaceHandle fh = mesh.new_face();
+    if (f == 0) {
+      prepare(mesh.face(fh), nt);
+      prepare(mesh.status(fh), nt);
+    }
+    const int* h = &he[3 * f];
+    mesh.set_halfedge_handle(fh, HalfedgeHandle(h[2]));
+    for (int i = 0; i < 3; ++i) {
+      mesh.set_face_handle(HalfedgeHandle(h[i]), fh);
+      mesh.set_next_halfedge_handle(HalfedgeHandle(h[i]), HalfedgeHandle(h[(i + 1) % 3]));
+      mesh.set_halfedge_handle(VertexHandle(remap[tr.t[f][i]]), HalfedgeHandle(h[i]));
+    }
+  }
+  if (!boundary) return;
+  // Boundary half-edge opposite corner edge t[i] -> t[i+1] runs t[i+1] -> t[i].
+  detail::BigVector<int> out;  // the outgoing boundary half-edge of each vertex
+  detail::assign_huge(out, mesh.n_vertices(), -1);
+  for (std::size_t k = 0; k < 3 * nt; ++k)
+    if (adj.across[k] < 0) out[remap[tr.t[k / 3][(k % 3 + 1) % 3]]] = he[k] ^ 1;
+  for (std::size_t k = 0; k < 3 * nt; ++k)
+    if (adj.across[k] < 0)
+      mesh.set_next_halfedge_handle(HalfedgeHandle(he[k] ^ 1), HalfedgeHandle(out[remap[tr.t[k / 3][k % 3]]]));
+  for (std::size_t v = 0; v < out.size(); ++v)
+    if (out[v] >= 0) mesh.set_halfedge_handle(VertexHandle(static_cast<int>(v)), HalfedgeHandle(out[v]));
 }
 
 Mesh build(const std::string& path, Soup& soup, LoadReport& rep, const LoadParams& params) {
@@ -1034,21 +1096,7 @@ Mesh build(const std::string& path, Soup& soup, LoadReport& rep, const LoadParam
     const VertexHandle vh = mesh.add_vertex(points[v]);
     if (vh.idx() == 0) advise_vertex_storage(mesh, n_vertices);
   }
-  std::vector<std::size_t> failed_sources;
-  for (std::size_t f = 0; f < tr.t.size(); ++f) {
-    const auto& t = tr.t[f];
-    auto fh = mesh.add_face(VertexHandle(remap[t[0]]), VertexHandle(remap[t[1]]), VertexHandle(remap[t[2]]));
-    if (!fh.is_valid()) failed_sources.push_back(tr.source[f]);
-    else if (mesh.n_faces() == 1) advise_face_storage(mesh, n_edges, n_faces);
-  }
-  if (!failed_sources.empty()) {
-    // Should not happen after the checks above; still never silent.
-    std::sort(failed_sources.begin(), failed_sources.end());
-    const std::size_t n = static_cast<std::size_t>(
-        std::unique(failed_sources.begin(), failed_sources.end()) - failed_sources.begin());
-    rep.dropped_faces += n;
-    rep.drop_reasons.push_back(plural(n, "face", "faces") + " rejected by the half-edge structure (complex topology)");
-  }
+  connect(mesh, tr, adj, remap, n_edges);
   if (mesh.n_faces() == 0) fail(path, "no usable faces");
   return mesh;
 }
