@@ -339,34 +339,38 @@ DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver, i
   detail::assign_huge(r.component, nv, -1);
   detail::assign_huge(r.f1, nv, kInf);
   detail::assign_huge(r.f2, nv, kInf);
-  // Each component's vertices are gathered in one buffer reserved at #V,
-  // then copied to a vector of their exact size (no growth by doubling).
-  std::vector<int> stack, members;
+  // Components are labelled by a depth-first search from their lowest vertex,
+  // and counted; then one ascending scan lists each component's vertices in
+  // increasing index (no sort), into vectors of their exact size.
+  std::vector<int> stack, sizes;
   detail::reserve_huge(stack, nv);
-  detail::reserve_huge(members, nv);
   for (int s = 0; s < nv; ++s) {
     if (r.component[s] >= 0 || solver.begin(s) == solver.end(s)) continue;
-    Diameter d;
-    d.component = static_cast<int>(r.components.size());
-    r.component[s] = d.component;
+    const int c = static_cast<int>(sizes.size());
+    int size = 0;
+    r.component[s] = c;
     stack.assign(1, s);
-    members.clear();
     while (!stack.empty()) {
       const int v = stack.back();
       stack.pop_back();
-      members.push_back(v);
+      ++size;
       for (int k = solver.begin(v); k < solver.end(v); ++k) {
         const int n = solver.neighbor(k);
         if (r.component[n] < 0) {
-          r.component[n] = d.component;
+          r.component[n] = c;
           stack.push_back(n);
         }
       }
     }
-    std::sort(members.begin(), members.end());
-    detail::copy_huge(d.vertices, members.begin(), members.end());
-    r.components.push_back(std::move(d));
+    sizes.push_back(size);
   }
+  r.components.resize(sizes.size());
+  for (std::size_t c = 0; c < sizes.size(); ++c) {
+    r.components[c].component = static_cast<int>(c);
+    detail::reserve_huge(r.components[c].vertices, static_cast<std::size_t>(sizes[c]));
+  }
+  for (int v = 0; v < nv; ++v)
+    if (r.component[v] >= 0) r.components[static_cast<std::size_t>(r.component[v])].vertices.push_back(v);
   // Area-weighted centroids of the components.
   const std::size_t nc = r.components.size();
   std::vector<Vec3> weighted(nc, Vec3(0, 0, 0));
