@@ -823,38 +823,55 @@ void Sweep::sweep_saddle(int v, int d, int k) {
 void connect_charts(const Mesh& mesh, std::vector<int>& chart, int ncharts) {
   const int nf = static_cast<int>(chart.size());
   const int ne = static_cast<int>(mesh.n_edges());
-  auto face = [&](int h) { return mesh.face_handle(HalfedgeHandle(h)).idx(); };
-  std::vector<int> uf, size, target, best(ncharts), best_size(ncharts);
+  // The two faces of every edge, read from the mesh once for all rounds.
+  std::vector<int> ef;
+  fill_huge(ef, 2 * static_cast<std::size_t>(ne), 0);
+  for (int h = 0; h < 2 * ne; ++h) ef[h] = mesh.face_handle(HalfedgeHandle(h)).idx();
+  // Pieces: union-find over the faces, linked by size (short trees). A piece
+  // is named by its `root`: the face that the plain rule "the root of a's
+  // set goes under the root of b's set", applied edge by edge in order, would
+  // leave as its root (the tie-breaks below depend on that name); `root` is
+  // kept on each tree's actual root.
+  std::vector<int> uf, sz, root, target, best(ncharts), best_size(ncharts);
   fill_huge(uf, nf, 0);
-  fill_huge(size, nf, 0);
+  fill_huge(sz, nf, 0);
+  fill_huge(root, nf, 0);
   fill_huge(target, nf, -1);
   auto find = [&](int x) {
     while (uf[x] != x) x = uf[x] = uf[uf[x]];
     return x;
   };
+  auto piece = [&](int x) { return root[find(x)]; };
   for (int round = 0; round < 8; ++round) {
     std::iota(uf.begin(), uf.end(), 0);
+    std::iota(root.begin(), root.end(), 0);
+    std::fill(sz.begin(), sz.end(), 1);
     for (int e = 0; e < ne; ++e) {
-      const int a = face(2 * e), b = face(2 * e + 1);
-      if (chart[a] == chart[b]) uf[find(a)] = find(b);
+      const int a = ef[2 * e], b = ef[2 * e + 1];
+      if (chart[a] != chart[b]) continue;
+      int ra = find(a), rb = find(b);
+      if (ra == rb) continue;
+      const int name = root[rb];
+      if (sz[ra] > sz[rb]) std::swap(ra, rb);
+      uf[ra] = rb;
+      sz[rb] += sz[ra];
+      root[rb] = name;
     }
-    std::fill(size.begin(), size.end(), 0);
-    for (int fi = 0; fi < nf; ++fi) ++size[find(fi)];
     std::fill(best.begin(), best.end(), -1);
     std::fill(best_size.begin(), best_size.end(), 0);
     for (int fi = 0; fi < nf; ++fi) {
       const int r = find(fi);
-      if (r == fi && size[r] > best_size[chart[fi]]) {
-        best_size[chart[fi]] = size[r];
-        best[chart[fi]] = r;
+      if (root[r] == fi && sz[r] > best_size[chart[fi]]) {
+        best_size[chart[fi]] = sz[r];
+        best[chart[fi]] = fi;
       }
     }
     // Pieces to move: vote over their boundary edges.
-    std::vector<std::pair<int, int>> votes;  // (piece root, neighbour chart)
+    std::vector<std::pair<int, int>> votes;  // (piece, neighbour chart)
     for (int e = 0; e < ne; ++e) {
-      const int a = face(2 * e), b = face(2 * e + 1);
+      const int a = ef[2 * e], b = ef[2 * e + 1];
       if (chart[a] == chart[b]) continue;
-      const int ra = find(a), rb = find(b);
+      const int ra = piece(a), rb = piece(b);
       if (ra != best[chart[a]]) votes.emplace_back(ra, chart[b]);
       if (rb != best[chart[b]]) votes.emplace_back(rb, chart[a]);
     }
@@ -876,7 +893,7 @@ void connect_charts(const Mesh& mesh, std::vector<int>& chart, int ncharts) {
       i = j;
     }
     for (int fi = 0; fi < nf; ++fi) {
-      const int t = target[find(fi)];
+      const int t = target[piece(fi)];
       if (t >= 0) chart[fi] = t;
     }
   }
