@@ -50,6 +50,7 @@ json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, con
   j["parameters"] = {{"cutoff", o.motion.cutoff}, {"delta", o.motion.delta}, {"min_relative", o.motion.min_relative},
                      {"arc_relative", o.motion.arc_relative}, {"floor_relative", o.motion.floor_relative},
                      {"merge_ratio", o.motion.merge_ratio}, {"merge_span", o.motion.merge_span},
+                     {"merge_above_threshold", o.motion.merge_above_threshold},
                      {"position", o.motion.joint_fit ? "joint_fit" : o.motion.weighted_position ? "weighted" : "barycenter"},
                      {"band", o.motion.band},
                      {"end_drop", o.motion.end_drop},
@@ -218,6 +219,9 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
                  "above this fraction of the smaller (0 = every maximum)")->check(non_negative)->capture_default_str();
   sub.add_option("--merge-span", o->motion.merge_span,
                  "Largest f_I span of one merged band of maxima (0 = unbounded)")->check(non_negative)->capture_default_str();
+  sub.add_flag("--merge-above-threshold", o->motion.merge_above_threshold,
+               "Merge consecutive maxima only when the measure between them also stays above the arc's threshold "
+               "(one band = one run of elastic contours)");
   sub.add_option("--arc-relative", o->motion.arc_relative,
                  "Per-arc threshold: an arc's maxima also count above this fraction of the arc's own largest "
                  "measure, down to --floor-relative of the mesh's largest (0 = global threshold only)")

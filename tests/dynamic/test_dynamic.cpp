@@ -569,7 +569,8 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   CHECK(d["parameters"]["position"] == "joint_fit");
   const auto j = run("--end-trim 0.5 --end-prefer-limb --rigid-fraction 0.4 --refit-any --end-centroid-prior "
                      "--closed-saddle-sides --saddle-side-fit 2 --saddle-side-reach 0.3 --saddle-side-rigid 0.5 "
-                     "--merge-cut-midway --whole-face-charts --min-arc-vertices 9 --samples-per-unit 256 --end-reach 0.07");
+                     "--merge-cut-midway --whole-face-charts --min-arc-vertices 9 --samples-per-unit 256 --end-reach 0.07 "
+                     "--merge-above-threshold");
   const auto& p = j["parameters"];
   CHECK(p["end_trim"] == 0.5);
   CHECK(p["end_prefer_limb"] == true);
@@ -585,6 +586,8 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   CHECK(p["min_arc_vertices"] == 9);
   CHECK(p["samples_per_unit"] == 256);
   CHECK(p["end_reach"] == 0.07);
+  CHECK(p["merge_above_threshold"] == true);
+  CHECK(d["parameters"]["merge_above_threshold"] == def.merge_above_threshold);
   CHECK(run("--no-end-prefer-limb")["parameters"]["end_prefer_limb"] == false);
   // The switches act on the result: no fit, no elastic node on arcs shorter than the tube's.
   const auto nofit = run("--no-fit");
@@ -750,6 +753,21 @@ TEST_CASE("end_reach: a shoulder whose L_d peak lies a little way up the arm is 
   MotionParams bad;
   bad.end_reach = -0.1;
   check_rejected(bad);
+}
+
+TEST_CASE("merge_above_threshold: a finger joint that bends little keeps its own node", "[dynamic]") {
+  // Random pose 1 of the generated hand: the index PIP bends 18 degrees, the DIP above it 32. On the finger's arc
+  // the filtered measure has a small maximum at the PIP (0.7 % of the mesh's largest, just above the arc's
+  // threshold), a dip below the threshold, then the DIP's lower blend peak (4 %) 0.13 f_I further. The dip is above
+  // merge_ratio times the smaller maximum, so both became one band, fitted between the joints; with bands kept to
+  // runs above the threshold, the PIP's maximum is a node of its own.
+  const auto [on, off] = on_and_off(shapes::Kind::hand, 1, "index_pip",
+                                    [](MotionParams& p, bool on) { p.merge_above_threshold = on; });
+  INFO("index PIP: nearest elastic node " << on.fraction << " of the diagonal (bands above the threshold), "
+                                          << off.fraction << " (off)");
+  CHECK(on.fitted);
+  CHECK(on.fraction < 0.01);
+  CHECK(off.fraction > 0.03);
 }
 
 TEST_CASE("end_merge_prefer_limb: two front legs at one saddle keep the limb's arc-end node", "[dynamic]") {

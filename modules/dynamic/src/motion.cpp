@@ -449,7 +449,10 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         for (std::size_t i = g0; i <= k; ++i) dip = std::min(dip, gh[i]);
         const bool close = params.merge_span <= 0 ||
                            sig.g_hat.position(k) - sig.g_hat.position(groups.back().first) <= params.merge_span;
-        if (close && dip >= params.merge_ratio * std::min(gh[g0], gh[k])) {
+        // merge_above_threshold: one band is one run of elastic contours; a dip below the arc's threshold
+        // separates two elastic regions, however small the smaller maximum.
+        const bool connected = !params.merge_above_threshold || dip >= thr;
+        if (close && connected && dip >= params.merge_ratio * std::min(gh[g0], gh[k])) {
           groups.back().second = k;
           continue;
         }
