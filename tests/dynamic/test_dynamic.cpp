@@ -768,6 +768,16 @@ TEST_CASE("merge_above_threshold: a finger joint that bends little keeps its own
   CHECK(on.fitted);
   CHECK(on.fraction < 0.01);
   CHECK(off.fraction > 0.03);
+  // Random pose 2 of the generated humanoid: the left ankle's two blend peaks, 0.13 f_I apart with a dip below the
+  // threshold at the joint, were one band; split, their two nodes fit one point and are fitted again from the union
+  // band, as the merged band was (the mean of the two fits lay 0.0053 of the diagonal off, the band's fit 0.0035).
+  const auto [ankle_on, ankle_off] = on_and_off(shapes::Kind::humanoid, 2, "ankle_l",
+                                                [](MotionParams& p, bool on) { p.merge_above_threshold = on; });
+  INFO("left ankle: nearest elastic node " << ankle_on.fraction << " of the diagonal (on), " << ankle_off.fraction
+                                           << " (off)");
+  CHECK(ankle_on.fitted);
+  CHECK(ankle_on.fraction < 0.005);
+  CHECK(std::abs(ankle_on.fraction - ankle_off.fraction) < 0.0005);
 }
 
 TEST_CASE("end_merge_prefer_limb: two front legs at one saddle keep the limb's arc-end node", "[dynamic]") {

@@ -404,6 +404,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     double flo, fhi;  // f_I band of the weighted position
     bool end;
     int crit;         // end: the saddle's critical node
+    bool split = false;  // merge_above_threshold: merge_ratio alone would have joined it to the previous band
   };
   std::vector<std::vector<int>> cuts(n_arcs);  // arc vertex indices of the elastic contours, increasing
   std::vector<Candidate> cand;
@@ -442,7 +443,9 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       }
     }
     std::vector<std::pair<std::size_t, std::size_t>> groups;  // first and last peak of each band
+    std::vector<char> split;  // per band: separated from the previous one by merge_above_threshold alone
     for (std::size_t k : peaks) {
+      bool by_threshold = false;
       if (!groups.empty() && params.merge_ratio > 0) {
         const std::size_t g0 = groups.back().second;
         double dip = INFINITY;
@@ -452,24 +455,28 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         // merge_above_threshold: one band is one run of elastic contours; a dip below the arc's threshold
         // separates two elastic regions, however small the smaller maximum.
         const bool connected = !params.merge_above_threshold || dip >= thr;
-        if (close && connected && dip >= params.merge_ratio * std::min(gh[g0], gh[k])) {
+        const bool shallow = close && dip >= params.merge_ratio * std::min(gh[g0], gh[k]);
+        if (shallow && connected) {
           groups.back().second = k;
           continue;
         }
+        by_threshold = shallow;
       }
       groups.push_back({k, k});
+      split.push_back(by_threshold);
     }
     cand.clear();
     auto index_at = [&](double x) {
       auto idx = static_cast<std::size_t>(std::lower_bound(mono[ai].begin(), mono[ai].end(), x) - mono[ai].begin());
       return static_cast<int>(std::min(idx, m - 1));
     };
-    for (const auto& [k0, k1] : groups) {
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      const auto [k0, k1] = groups[g];
       const double x0 = sig.g_hat.position(k0), x1 = sig.g_hat.position(k1);
       std::size_t k = k0;
       for (std::size_t i = k0; i <= k1; ++i)
         if (gh[i] > gh[k]) k = i;
-      cand.push_back({index_at(0.5 * (x0 + x1)), k, x0 - params.band, x1 + params.band, false, -1});
+      cand.push_back({index_at(0.5 * (x0 + x1)), k, x0 - params.band, x1 + params.band, false, -1, split[g] != 0});
     }
     for (int end = 0; end < 2; ++end)
       if (root_peak[end] != SIZE_MAX) {
@@ -589,6 +596,21 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         if (gh[c.k] > gh[q.c.k]) q.c.k = c.k;
         q.r = graph.contour_perimeter[a.vertices[q.c.idx]] / (2.0 * kPi);
         q.fitted = q.fitted && fitted;
+        // merge_above_threshold: two bands whose nodes fit one point are one joint's blend zone (its two
+        // deformation peaks, the dip between them below the threshold): fitted once from the union band,
+        // whose sides lie beyond both peaks, as a merged band is.
+        if (params.merge_above_threshold && c.split && need_band) {
+          q.c.fhi = c.fhi;
+          int own_u = 3;
+          if (params.open_saddle_sides) {
+            if (is_saddle(a.from) && q.c.flo - 2.0 * params.band < fi[gnodes[a.from].vertex]) own_u &= ~1;
+            if (is_saddle(a.to) && q.c.fhi + 2.0 * params.band > fi[gnodes[a.to].vertex]) own_u &= ~2;
+          }
+          bool ufit = false;
+          const Vec3 u = place_node(a.vertices[q.c.idx], q.c.flo, q.c.fhi, 3.0 * q.r, ai, own_u, params.fit_rigid_fraction,
+                                    1.0, ufit);
+          if (ufit) q.position = u, q.fitted = true;
+        }
         continue;
       }
       placed.push_back({c, pos, r, fitted});

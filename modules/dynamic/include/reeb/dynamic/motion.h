@@ -55,6 +55,8 @@ struct MotionParams {
   /// i.e. one band is one connected run of elastic contours. A small maximum at a joint that bends little (a
   /// finger's PIP), separated from the next joint's larger peak by a dip below the threshold, was merged into
   /// that peak's band (the dip was above merge_ratio times the smaller maximum) and the joint had no node.
+  /// Two bands split by this rule alone whose nodes then fit one point (one joint's two blend peaks, ĝ below
+  /// the threshold at the joint) are fitted again from their union band, as the merged band was.
   bool merge_above_threshold = false;
   /// Node position: false = barycenter of the elastic contour (thesis); true = centroid of L_d
   /// (times vertex area) over the band of f_I within `band` of the elastic contour(s), grown over the
