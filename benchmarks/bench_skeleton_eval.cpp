@@ -5,7 +5,7 @@
 //                       [--diagnose] [--junction X] [--perimeter X] [--arcs KIND] [--minima KIND] [--rules KIND|all]
 //                       [--denoise N] [--curv-smooth N] [--curv-weight W] [--cutoff F] [--delta D]
 //                       [--min-depth X] [--profile KIND:TIP] [--branches KIND] [--limb-base X] [--limb-min X]
-//                       [--limb-merge R] [--merge-radius R] [--base-merge-radius R] [--try NAME:key=value,...]...
+//                       [--limb-merge R] [--merge-radius R] [--base-merge-radius R] [--root-merge R] [--try NAME:key=value,...]...
 //                       [--try-kinds KIND|all] [--quick] [--section X] [--sections KIND] [--section-prominence P]
 //                       [--taper T] [--taper-window W] [--real MESH|gen:KIND:SEED]
 //
@@ -702,7 +702,7 @@ void dump_real(const std::string& what, const SkeletonParams& sp) {
 
 // --try SPEC (repeatable): SPEC is "name:key=value,key=value" over the evaluated setting (keys as the options
 // without "--": limb-base, limb-merge, limb-min, min-depth, delta, cutoff, perimeter, section, junction, merge-radius,
-// merge-distance, base-merge-radius). Every pose is analysed once and every setting scored on it (seventh session's rule study).
+// merge-distance, base-merge-radius, root-merge). Every pose is analysed once and every setting scored on it (seventh session's rule study).
 SkeletonParams apply_try(SkeletonParams p, const std::string& spec) {
   std::size_t colon = spec.find(':');
   std::string rest = colon == std::string::npos ? spec : spec.substr(colon + 1);
@@ -730,6 +730,7 @@ SkeletonParams apply_try(SkeletonParams p, const std::string& spec) {
     else if (k == "merge-radius") p.joint_merge_radius = v;
     else if (k == "base-merge-radius") p.base_merge_radius = v;
     else if (k == "merge-distance") p.joint_merge_distance = v;
+    else if (k == "root-merge") p.root_merge_radius = v;
     else throw std::runtime_error("--try: unknown key '" + k + "'");
   }
   return p;
@@ -849,6 +850,7 @@ int main(int argc, char** argv) {
     else if (a == "--limb-merge") base.limb_base_merge = std::stod(next());
     else if (a == "--merge-radius") base.joint_merge_radius = std::stod(next());
     else if (a == "--base-merge-radius") base.base_merge_radius = std::stod(next());
+    else if (a == "--root-merge") base.root_merge_radius = std::stod(next());
     else if (a == "--try") tries.push_back(next());
     else if (a == "--try-kinds") try_kinds = next();
     else if (a == "--real") real = next();

@@ -43,6 +43,7 @@ struct Options {
   double limb_base = sk::SkeletonParams{}.limb_base_offset;
   double limb_merge = sk::SkeletonParams{}.limb_base_merge;
   double merge_radius = sk::SkeletonParams{}.joint_merge_radius;
+  double root_merge = sk::SkeletonParams{}.root_merge_radius;
   int curvature_denoise = sk::PipelineParams{}.curvature_denoise;
   std::string preset = "thesis";
   bool times = false;
@@ -78,6 +79,7 @@ json skeleton_json(const sk::ControlSkeleton& s, const Options& o, const reeb::M
                      {"section_prominence", o.section_prominence}, {"section_taper", o.section_taper},
                      {"limb_base", o.limb_base},
                      {"limb_merge", o.limb_merge}, {"merge_radius", o.merge_radius},
+                     {"root_merge", o.root_merge},
                      {"curvature_denoise", o.curvature_denoise}};
   j["counts"] = {{"root", s.count(sk::JointType::root)},
                  {"branch", s.count(sk::JointType::branch)},
@@ -254,7 +256,7 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
       ->check(CLI::Range(0.0, 1.0));
   sub.add_option("--preset", o->preset,
                  "Default setting: 'thesis' (the thesis' curvature measure) or 'articulated' (characters: --section-prominence "
-                 "0.02 --limb-base 0 --limb-merge 0.6 --merge-radius 0.75; options given explicitly still win)")
+                 "0.015 --limb-base 0 --merge-radius 0.75 --root-merge 1; options given explicitly still win)")
       ->capture_default_str()
       ->check(CLI::IsMember({"thesis", "articulated"}));
   auto* section_opt = sub.add_option("--section-prominence", o->section_prominence,
@@ -282,6 +284,11 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
                  "or of the saddle above it (< 0 = off)")
       ->capture_default_str()
       ->check(CLI::Range(-1.0, 100.0));
+  auto* root_merge_opt = sub.add_option("--root-merge", o->root_merge,
+                 "Beyond the thesis: a root whose minimum lies within this many contour radii of the saddle above it (a cap "
+                 "on the body's surface, not a limb's tip) moves onto that saddle (< 0 = off)")
+      ->capture_default_str()
+      ->check(CLI::Range(-1.0, 100.0));
   sub.add_option("--curvature-denoise", o->curvature_denoise,
                  "Taubin passes on a copy of the positions before the curvature index (0 = thesis; beyond the thesis, for noisy meshes)")
       ->capture_default_str()
@@ -300,6 +307,7 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
       if (limb_base_opt->count() == 0) o->limb_base = a.limb_base_offset;
       if (limb_merge_opt->count() == 0) o->limb_merge = a.limb_base_merge;
       if (merge_radius_opt->count() == 0) o->merge_radius = a.joint_merge_radius;
+      if (root_merge_opt->count() == 0) o->root_merge = a.root_merge_radius;
     }
     std::optional<reebtool::PhaseProbe> probe;
     if (o->times) probe.emplace();
@@ -328,6 +336,7 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
       p.skeleton.limb_base_offset = o->limb_base;
       p.skeleton.limb_base_merge = o->limb_merge;
       p.skeleton.joint_merge_radius = o->merge_radius;
+      p.skeleton.root_merge_radius = o->root_merge;
       p.keep_inside = !o->thesis_barycenters;
       p.curvature_denoise = o->curvature_denoise;
       p.progress = reebtool::make_progress();

@@ -139,6 +139,46 @@ TEST_CASE("skeleton shapes: base_merge_radius drops the protrusion bases that li
   CHECK(bases(6) <= some);
 }
 
+TEST_CASE("skeleton shapes: root_merge_radius moves a root on the body's surface onto its saddle", "[skeleton][shapes]") {
+  REEB_REQUIRE_REEBGRAPH();
+  // The quadruped's minimum of f lies on the torso's surface: a cap, one contour radius from the saddle above it.
+  auto s = make(shapes::Kind::quadruped, 1);
+  PipelineParams off, on, zero;
+  on.skeleton.root_merge_radius = 1;
+  zero.skeleton.root_merge_radius = 0;
+  Mesh m1 = s.mesh, m2 = s.mesh, m3 = s.mesh;
+  ControlSkeleton a = extract_skeleton(m1, off);
+  ControlSkeleton b = extract_skeleton(m2, on);
+  ControlSkeleton c = extract_skeleton(m3, zero);
+  auto root_of = [](const ControlSkeleton& sk) {
+    for (const auto& j : sk.joints)
+      if (j.type == JointType::root) return j.id;
+    return -1;
+  };
+  const int ra = root_of(a), rb = root_of(b);
+  REQUIRE(ra >= 0);
+  REQUIRE(rb >= 0);
+  CHECK(b.count(JointType::root) == 1);
+  CHECK(b.count(JointType::branch) == a.count(JointType::branch) - 1);  // the saddle's joint is now the root
+  CHECK(b.count(JointType::extremity) == a.count(JointType::extremity));
+  CHECK(b.count(JointType::constriction) == a.count(JointType::constriction));
+  // The new root sits where the old root's child (the saddle) was, away from the old root.
+  const auto kids = a.children(ra);
+  REQUIRE(kids.size() == 1);
+  const Joint& saddle = a.joints[kids[0]];
+  CHECK(saddle.type == JointType::branch);
+  CHECK((b.joints[rb].position - saddle.position).norm() < 1e-12);
+  CHECK((b.joints[rb].position - a.joints[ra].position).norm() > 0.01 * bbox_diagonal(s.mesh));
+  // Still a tree with every vertex on a bone.
+  CHECK(b.bones.size() + 1 == b.joints.size());
+  for (const auto& bone : b.bones) CHECK(b.joints[bone.to].parent == bone.from);
+  REQUIRE(b.vertex_bone.size() == s.mesh.n_vertices());
+  for (int v : b.vertex_bone) CHECK((v >= 0 && v < static_cast<int>(b.bones.size())));
+  // A radius of 0 never fires (the minimum is not the saddle's barycenter).
+  CHECK(c.count(JointType::branch) == a.count(JointType::branch));
+  CHECK(c.joints.size() == a.joints.size());
+}
+
 TEST_CASE("skeleton shapes: rotating one bone moves exactly its subtree (item 5)", "[skeleton][shapes][pose]") {
   REEB_REQUIRE_REEBGRAPH();
   auto s = make(shapes::Kind::humanoid, 2);
@@ -227,7 +267,7 @@ TEST_CASE("skeleton shapes: reebtool skeleton + pose round trip", "[skeleton][sh
   CHECK(r.err.find("nope.json") != std::string::npos);
 }
 
-TEST_CASE("skeleton shapes: reebtool skeleton --limb-base --limb-merge --merge-radius --preset reach the library", "[skeleton][shapes][cli]") {
+TEST_CASE("skeleton shapes: reebtool skeleton --limb-base --limb-merge --merge-radius --root-merge --preset reach the library", "[skeleton][shapes][cli]") {
   REEB_REQUIRE_REEBGRAPH();
   auto s = make(shapes::Kind::humanoid, 1);
   std::string dir = test::scratch_dir("skeleton_cli_limb");
@@ -241,11 +281,12 @@ TEST_CASE("skeleton shapes: reebtool skeleton --limb-base --limb-merge --merge-r
     return std::array<int, 4>{j["counts"]["root"].get<int>(), j["counts"]["branch"].get<int>(),
                               j["counts"]["extremity"].get<int>(), j["counts"]["constriction"].get<int>()};
   };
-  auto library = [&](double base, double merge, double radius) {
+  auto library = [&](double base, double merge, double radius, double root = -1) {
     PipelineParams p;
     p.skeleton.limb_base_offset = base;
     p.skeleton.limb_base_merge = merge;
     p.skeleton.joint_merge_radius = radius;
+    p.skeleton.root_merge_radius = root;
     Mesh m = loaded;
     ControlSkeleton sk = extract_skeleton(m, p);
     return std::array<int, 4>{sk.count(JointType::root), sk.count(JointType::branch), sk.count(JointType::extremity),
@@ -260,11 +301,12 @@ TEST_CASE("skeleton shapes: reebtool skeleton --limb-base --limb-merge --merge-r
   const auto merged = counts("--merge-radius 3");
   CHECK(merged == library(-1, -1, 3));
   CHECK(merged[3] <= off[3]);  // merging only drops constrictions
+  CHECK(counts("--root-merge 2") == library(-1, -1, -1, 2));
   // The articulated preset is the four options of the combination, and explicit options still win over it.
-  const auto combo = counts("--section-prominence 0.02 --limb-base 0 --limb-merge 0.6 --merge-radius 0.75");
+  const auto combo = counts("--section-prominence 0.015 --limb-base 0 --merge-radius 0.75 --root-merge 1");
   CHECK(counts("--preset articulated") == combo);
   CHECK(combo != off);
-  CHECK(counts("--preset articulated --section-prominence 0 --limb-base -1 --limb-merge -1 --merge-radius -1") == off);
+  CHECK(counts("--preset articulated --section-prominence 0 --limb-base -1 --merge-radius -1 --root-merge -1") == off);
   CHECK(counts("--preset thesis") == off);
   auto bad_preset = test::run_reebtool("skeleton '" + dir + "/h.off' --preset cartoon");
   CHECK(bad_preset.exit_code != 0);
@@ -273,6 +315,9 @@ TEST_CASE("skeleton shapes: reebtool skeleton --limb-base --limb-merge --merge-r
   auto bad = test::run_reebtool("skeleton '" + dir + "/h.off' --merge-radius 1000");
   CHECK(bad.exit_code != 0);
   CHECK(bad.err.find("--merge-radius") != std::string::npos);
+  auto bad_root = test::run_reebtool("skeleton '" + dir + "/h.off' --root-merge 1000");
+  CHECK(bad_root.exit_code != 0);
+  CHECK(bad_root.err.find("--root-merge") != std::string::npos);
 }
 
 TEST_CASE("skeleton shapes: small ground-truth evaluation, one pose per kind", "[skeleton][shapes][eval]") {

@@ -82,9 +82,9 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
       std::isnan(params.min_persistence) || std::isnan(params.junction_offset) ||
       std::isnan(params.perimeter_prominence) || std::isnan(params.joint_merge_radius) || std::isnan(params.joint_merge_distance) ||
       std::isnan(params.base_merge_radius) || std::isnan(params.section_prominence) ||
-      std::isnan(params.section_taper) || !(params.section_taper_window > 0))
+      std::isnan(params.section_taper) || !(params.section_taper_window > 0) || std::isnan(params.root_merge_radius))
     fail("cutoff, delta, end_margin, tip_offset and depth_window must be >= 0, samples_per_unit and section_taper_window > 0 "
-         "and min_depth a number");
+         "and min_depth and the merge radii numbers");
   auto f_prop = require(mesh, attr::morse_f_initial);
   detail::BigVector<double> fi(nv);
   for (auto v : mesh.vertices()) fi[v.idx()] = f_prop[v];
@@ -117,6 +117,28 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
     int& r = comp_root_node[c];
     if (r < 0 || n.f < nodes[r].f) r = n.id;
   }
+  // --- beyond the thesis (root_merge_radius): a root on the body's surface (a cap around the minimum, within that
+  // many radii of the saddle its only arc reaches) joins that saddle.
+  std::vector<char> collapsed(n_arcs, 0);
+  std::vector<int> cap_saddle(n_nodes, -1);  // per root node: the saddle it joined
+  if (params.root_merge_radius >= 0) {
+    auto points = mesh.points();
+    for (int ai = 0; ai < n_arcs; ++ai) {
+      const auto& a = arcs[ai];
+      const int r = a.from, sd = a.to;
+      if (nodes[r].type != reebgraph::NodeType::minimum || a.vertices.empty()) continue;
+      const int c = std::clamp(nodes[r].component, 0, static_cast<int>(comp_root_node.size()) - 1);
+      if (comp_root_node[c] != r) continue;
+      if (nodes[sd].type != reebgraph::NodeType::split_saddle && nodes[sd].type != reebgraph::NodeType::merge_saddle) continue;
+      if (find(uf, r) == find(uf, sd)) continue;
+      const Vec3 tip(points[nodes[r].vertex][0], points[nodes[r].vertex][1], points[nodes[r].vertex][2]);
+      const double d = (tip - graph.contour_barycenter[nodes[sd].vertex]).norm();
+      if (d > params.root_merge_radius * graph.contour_perimeter[nodes[sd].vertex] / (2.0 * M_PI)) continue;
+      uf[find(uf, sd)] = find(uf, r);
+      collapsed[ai] = 1;
+      cap_saddle[r] = sd;
+    }
+  }
   std::vector<int> node_joint(n_nodes, -1);
   std::vector<int> group_joint(n_nodes, -1);
   for (const auto& n : nodes) {
@@ -141,6 +163,15 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
                comp_root_node[std::clamp(n.component, 0, static_cast<int>(comp_root_node.size()) - 1)] == n.id) {
       j.type = JointType::root;
     }
+  }
+  std::vector<char> cap_root(sk.joints.size(), 0);  // roots that joined their saddle: protrusions may leave them
+  for (int r = 0; r < n_nodes; ++r) {
+    if (cap_saddle[r] < 0) continue;
+    Joint& j = sk.joints[node_joint[r]];
+    j.vertex = nodes[cap_saddle[r]].vertex;
+    j.f_initial = fi[j.vertex];
+    j.position = graph.contour_barycenter[j.vertex];
+    cap_root[j.id] = 1;
   }
   // Extrema alone in their group: extremity (maxima, and minima that are not the root).
   {
@@ -170,7 +201,8 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
       if (ja == jb) continue;
       ++leaving[ja];
       const std::size_t m = a.vertices.size();
-      if (m < 2 || sk.joints[ja].type != JointType::branch || sk.joints[jb].type != JointType::extremity) continue;
+      if (m < 2 || (sk.joints[ja].type != JointType::branch && !cap_root[ja]) || sk.joints[jb].type != JointType::extremity)
+        continue;
       const double f0 = fi[nodes[a.from].vertex];
       double top = f0;
       for (int v : a.vertices) top = std::max(top, fi[v]);
@@ -225,6 +257,7 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
     const int ja = node_joint[a.from], jb = node_joint[a.to];
     const std::size_t m = a.vertices.size();
     if (m == 0 && ja == jb) continue;  // zero-length arc of an unfolded saddle
+    if (collapsed[ai]) continue;       // a root's cap (root_merge_radius): no bone of its own
     // Monotone positions (f_I is not exactly monotone in the sweep order f).
     std::vector<double> mono(m);
     pos.assign(m, 0.0);
@@ -495,6 +528,9 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
   for (const auto& b : sk.bones)
     if (joint_bone[b.from] < 0) joint_bone[b.from] = b.id;  // roots: any bone leaving them
   for (const auto& n : nodes) sk.vertex_bone[n.vertex] = joint_bone[node_joint[n.id]];
+  for (int ai = 0; ai < n_arcs; ++ai)
+    if (collapsed[ai])
+      for (int v : arcs[ai].vertices) sk.vertex_bone[v] = joint_bone[node_joint[arcs[ai].from]];
 
   auto bone_prop = publish(mesh, attr::skeleton_bone);
   for (auto v : mesh.vertices()) bone_prop[v] = sk.vertex_bone[v.idx()];

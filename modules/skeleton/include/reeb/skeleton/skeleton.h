@@ -80,6 +80,10 @@ struct SkeletonParams {
   double junction_offset = -1;  ///< beyond the thesis (<0: off, thesis): a branch joint with exactly one protrusion (all incident
                                 ///< arcs but the widest) moves to that protrusion's first full cross-section this far (f_I) from the saddle
   double junction_ratio = 1.0;  ///< ... only when the protrusion's median perimeter is at most this fraction of the widest arc's
+  double root_merge_radius = -1; ///< beyond the thesis (< 0: off, thesis): a root whose minimum lies within this many radii of the
+                                ///< contour (perimeter / 2 pi) of the saddle its arc leads to is a cap on the body's surface, not
+                                ///< a limb's tip: it joins that saddle, whose joint (at the saddle's contour barycenter) becomes the
+                                ///< root; the cap's vertices join a bone leaving it (docs/skeleton.md, "Eleventh session")
   double limb_base_offset = -1; ///< beyond the thesis (<0: off, thesis): an arc from a saddle to a maximum (a protrusion) gets a
                                 ///< branch joint at its base, the barycenter of its first contour this far (f_I) above the saddle
   double limb_base_min_length = 0.1; ///< ... only when the protrusion's arc spans at least this much f_I
@@ -111,17 +115,17 @@ struct SkeletonParams {
 
 /// Beyond the thesis: the setting for articulated characters (limbs on a body; `reebtool skeleton --preset
 /// articulated`): the defaults plus constrictions at minima of the perpendicular-section girth
-/// (section_prominence 0.02), a branch joint at each protrusion's base (limb_base_offset 0, limb_base_merge 0.6)
-/// and no constriction that doubles the joint before it (joint_merge_radius 0.75). On the generated hands,
-/// humanoids and quadrupeds (seeds 1-20) it reaches recall >= 90 % and precision >= 80 % where the thesis measure
-/// does not (seeds 21-30: humanoid recall 89.5 %); on scanned and sculpted meshes it keeps about half of the thesis
-/// measure's constrictions (docs/skeleton.md).
+/// (section_prominence 0.015), a branch joint at each protrusion's base (limb_base_offset 0), no constriction that
+/// doubles the joint before it (joint_merge_radius 0.75) and a root on the body's surface moved onto its saddle
+/// (root_merge_radius 1). On the generated hands, humanoids and quadrupeds (seeds 1-40, in sets of 10) it reaches
+/// recall >= 90 % and precision >= 80 % where the thesis measure does not; on scanned and sculpted meshes it keeps
+/// about half of the thesis measure's constrictions (docs/skeleton.md, "Eleventh session").
 inline SkeletonParams articulated_params() {
   SkeletonParams p;
-  p.section_prominence = 0.02;
+  p.section_prominence = 0.015;
   p.limb_base_offset = 0;
-  p.limb_base_merge = 0.6;
   p.joint_merge_radius = 0.75;
+  p.root_merge_radius = 1;
   return p;
 }
 
