@@ -73,15 +73,22 @@ TEST_CASE("skeleton data: every real mesh of ../shared/data (item 4)", "[skeleto
   files.push_back(data + "/anim/horse-gallop/0001.obj");
   files.push_back(data + "/anim/cylinder-all/cylinder.obj");
   std::sort(files.begin(), files.end());
+  PipelineParams articulated;
+  articulated.skeleton = articulated_params();
   for (const auto& f : files) {
-    INFO(f);
-    Mesh m = load_mesh(f);
-    ControlSkeleton sk;
-    REQUIRE_NOTHROW(sk = extract_skeleton(m));
-    CHECK(sk.vertex_bone.size() == m.n_vertices());
-    CHECK(sk.count(JointType::root) >= 1);
-    InsideCheck ic = inside_check(m, sk, 300);
-    CHECK(ic.joint_fraction() == 1.0);   // item 2: every joint (keep_inside)
-    CHECK(ic.point_fraction() >= 0.99);  // and at least 99 % of polyline points
+    for (const PipelineParams& p : {PipelineParams{}, articulated}) {
+      INFO(f << (p.skeleton.root_merge_radius >= 0 ? " (articulated preset)" : " (defaults)"));
+      Mesh m = load_mesh(f);
+      ControlSkeleton sk;
+      REQUIRE_NOTHROW(sk = extract_skeleton(m, p));
+      CHECK(sk.vertex_bone.size() == m.n_vertices());
+      for (int b : sk.vertex_bone) CHECK((b >= 0 && b < static_cast<int>(sk.bones.size())));
+      CHECK(sk.count(JointType::root) >= 1);
+      // Up to 1000 sampled polyline points: with 300 the rigged cylinder's ~400 points were sampled every other
+      // one, 0.98995 with the articulated preset where all of them give 0.9925.
+      InsideCheck ic = inside_check(m, sk, 1000);
+      CHECK(ic.joint_fraction() == 1.0);   // item 2: every joint (keep_inside)
+      CHECK(ic.point_fraction() >= 0.99);  // and at least 99 % of polyline points
+    }
   }
 }
