@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "reeb/geodesics/geodesics.h"
+#include "reeb/mesh/attributes.h"
 #include "reeb/morse/morse.h"
 #include "test_support.h"
 
@@ -70,4 +71,26 @@ TEST_CASE("morse function: threads = 1 and 2 give identical results", "[morse]")
     test::append(m, test::icosphere(2, 1.0, Vec3(10, 0, 0)));
     check_same(m);
   }
+}
+
+TEST_CASE("morse function: classify = false changes nothing but the critical points", "[morse]") {
+  Mesh a = test::torus(2.0, 0.6, 120, 40);
+  Mesh b = a;
+  MorseParams with;
+  MorseParams without;
+  without.classify = false;
+  const MorseResult r = compute_morse_function(a, with);
+  const MorseResult s = compute_morse_function(b, without);
+  CHECK(r.features == s.features);
+  CHECK(r.f_initial == s.f_initial);  // bit-identical
+  CHECK(r.f == s.f);
+  CHECK(r.order == s.order);
+  CHECK(r.critical.type.size() == a.n_vertices());
+  CHECK(s.critical.type.empty());
+  CHECK(s.critical.multiplicity.empty());
+  CHECK(has(a, attr::morse_critical));
+  CHECK_FALSE(has(b, attr::morse_critical));
+  CHECK_FALSE(has(b, attr::morse_saddle_multiplicity));
+  CHECK(has(b, attr::morse_f));
+  CHECK(has(b, attr::morse_f_initial));
 }

@@ -533,23 +533,27 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
   }
   record(&MorseTimings::flood, clock.lap());
 
-  res.critical = classify_critical(solver, res.f);
+  if (params.classify) res.critical = classify_critical(solver, res.f);
   record(&MorseTimings::classify, clock.lap());
 
   auto p_fi = publish(mesh, attr::morse_f_initial);
   auto p_f = publish(mesh, attr::morse_f);
   auto p_order = publish(mesh, attr::morse_order);
-  auto p_crit = publish(mesh, attr::morse_critical);
-  auto p_mult = publish(mesh, attr::morse_saddle_multiplicity);
   auto p_feat = publish(mesh, attr::morse_feature);
   for (auto v : mesh.vertices()) {
     const int i = v.idx();
     p_fi[v] = res.f_initial[i];
     p_f[v] = res.f[i];
     p_order[v] = res.order[i];
-    p_crit[v] = static_cast<int>(res.critical.type[i]);
-    p_mult[v] = res.critical.multiplicity[i];
     p_feat[v] = false;
+  }
+  if (params.classify) {
+    auto p_crit = publish(mesh, attr::morse_critical);
+    auto p_mult = publish(mesh, attr::morse_saddle_multiplicity);
+    for (auto v : mesh.vertices()) {
+      p_crit[v] = static_cast<int>(res.critical.type[v.idx()]);
+      p_mult[v] = res.critical.multiplicity[v.idx()];
+    }
   }
   for (auto v : res.features) p_feat[v] = true;
   report_progress(params.progress, "morse: done", 1);

@@ -98,6 +98,11 @@ struct MorseParams {
   /// leaf and skeleton extremity). Filled, the maxima of f are exactly the features (docs/morse.md).
   /// false = f_I straight from the search.
   bool fill_pits = true;
+  /// Classify the critical points of the final f (MorseResult::critical, attr::morse_critical,
+  /// attr::morse_saddle_multiplicity). false skips that step: `critical` stays empty and the two
+  /// attributes are not published; the skeleton pipeline, whose Reeb graph finds the critical
+  /// points itself in its sweep, uses false. f, f_I, the order and the features do not depend on it.
+  bool classify = true;
   /// Progress callback (stage name, fraction).
   ProgressCallback progress;
 };
@@ -155,7 +160,7 @@ struct MorseResult {
 /// the features, so that the maxima of f are exactly the features), and the f_I-driven flood of Algorithm 1 from argmin f_I of
 /// each component: f(v) = rank / #V, injective, one minimum per component.
 /// Publishes attr::morse_f_initial, morse_f, morse_order, morse_critical,
-/// morse_saddle_multiplicity, morse_feature. Expects a closed mesh (cap
+/// morse_saddle_multiplicity (these two when params.classify), morse_feature. Expects a closed mesh (cap
 /// boundaries first); open meshes work with the boundary rules of
 /// classify_critical(). O(V log V). Throws InvalidInputError on an empty
 /// mesh, non-finite coordinates or ε, τ outside [0, 1].
