@@ -85,6 +85,7 @@ ControlSkeleton extract_skeleton(Mesh& mesh, const PipelineParams& params, Stage
   morse::MorseParams mp;
   mp.epsilon = params.epsilon;
   mp.progress = params.progress;
+  mp.classify = false;  // the Reeb graph's sweep finds the critical points itself
   try {
     morse::compute_morse_function(work, mp);
   } catch (...) {
@@ -109,6 +110,7 @@ ControlSkeleton extract_skeleton(Mesh& mesh, const PipelineParams& params, Stage
   reebgraph::ReebParams rp;
   rp.fields = {&ci};
   rp.progress = params.progress;
+  rp.charts = false;  // the skeleton reads arcs, nodes and contour summaries, never the charts
   reebgraph::ReebGraph graph = reebgraph::compute_reeb_graph(work, rp);
   t.reeb = seconds_since(t0);
 

@@ -185,6 +185,10 @@ struct StageTimes {
 /// polyline points outside the (capped) surface are moved inside (inside.h).
 /// With params.curvature_denoise > 0 the contour field is the curvature index
 /// of a Taubin-smoothed copy (denoise.h); the published curvature is the raw one.
+/// Work the skeleton does not read is skipped: the Morse stage's critical
+/// point classification (MorseParams::classify = false, so attr::morse_critical
+/// and morse_saddle_multiplicity are not published) and the Reeb charts
+/// (ReebParams::charts = false, no attr::reeb_chart).
 /// Fills `times` when given.
 ControlSkeleton extract_skeleton(Mesh& mesh, const PipelineParams& params = {}, StageTimes* times = nullptr);
 
