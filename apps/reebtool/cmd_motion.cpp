@@ -219,9 +219,10 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
                  "above this fraction of the smaller (0 = every maximum)")->check(non_negative)->capture_default_str();
   sub.add_option("--merge-span", o->motion.merge_span,
                  "Largest f_I span of one merged band of maxima (0 = unbounded)")->check(non_negative)->capture_default_str();
-  sub.add_flag("--merge-above-threshold", o->motion.merge_above_threshold,
-               "Merge consecutive maxima only when the measure between them also stays above the arc's threshold "
-               "(one band = one run of elastic contours)");
+  sub.add_flag("--merge-above-threshold,!--no-merge-above-threshold", o->motion.merge_above_threshold,
+               std::string("Merge consecutive maxima only when the measure between them also stays above the arc's "
+                           "threshold (one band = one run of elastic contours; default ") +
+                   (o->motion.merge_above_threshold ? "on)" : "off)"));
   sub.add_option("--arc-relative", o->motion.arc_relative,
                  "Per-arc threshold: an arc's maxima also count above this fraction of the arc's own largest "
                  "measure, down to --floor-relative of the mesh's largest (0 = global threshold only)")

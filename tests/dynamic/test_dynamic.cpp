@@ -570,7 +570,7 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   const auto j = run("--end-trim 0.5 --end-prefer-limb --rigid-fraction 0.4 --refit-any --end-centroid-prior "
                      "--closed-saddle-sides --saddle-side-fit 2 --saddle-side-reach 0.3 --saddle-side-rigid 0.5 "
                      "--merge-cut-midway --whole-face-charts --min-arc-vertices 9 --samples-per-unit 256 --end-reach 0.07 "
-                     "--merge-above-threshold");
+                     "--no-merge-above-threshold");
   const auto& p = j["parameters"];
   CHECK(p["end_trim"] == 0.5);
   CHECK(p["end_prefer_limb"] == true);
@@ -586,7 +586,8 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   CHECK(p["min_arc_vertices"] == 9);
   CHECK(p["samples_per_unit"] == 256);
   CHECK(p["end_reach"] == 0.07);
-  CHECK(p["merge_above_threshold"] == true);
+  CHECK(p["merge_above_threshold"] == false);
+  CHECK(run("--merge-above-threshold")["parameters"]["merge_above_threshold"] == true);
   CHECK(d["parameters"]["merge_above_threshold"] == def.merge_above_threshold);
   CHECK(run("--no-end-prefer-limb")["parameters"]["end_prefer_limb"] == false);
   // The switches act on the result: no fit, no elastic node on arcs shorter than the tube's.

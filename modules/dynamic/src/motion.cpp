@@ -395,6 +395,30 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
   auto is_saddle = [&](int node) {
     return gnodes[node].type == reebgraph::NodeType::split_saddle || gnodes[node].type == reebgraph::NodeType::merge_saddle;
   };
+  // Re-centred fits of an interior node fitted at `pos` on arc `ai` (refit_iterations): the band of half-width `half`
+  // moved to the fitted point's level (the arc's vertex nearest to it), fitted again; the new point replaces `pos`
+  // when it fits (and, with refit_keep_better, when its misfit is below `best_misfit`, which is updated).
+  auto recentre = [&](const reebgraph::Arc& a, int ai, Vec3& pos, double& best_misfit, double half, double r) {
+    double level = NAN;
+    for (int it = 0; it < params.refit_iterations; ++it) {
+      int near = -1;
+      double bd = INFINITY;
+      for (int u : a.vertices) {
+        const double d = (p0[u] - pos).sqrnorm();
+        if (d < bd) bd = d, near = u;
+      }
+      if (near < 0 || fi[near] == level) break;
+      level = fi[near];
+      const double rn = graph.contour_perimeter[near] / (2.0 * kPi);
+      bool refitted = false;
+      const Vec3 q = place_node(near, level - half, level + half, 3.0 * std::max(r, rn), ai, 3,
+                                params.fit_rigid_fraction, 1.0, refitted);
+      if (!refitted) break;
+      if (params.refit_keep_better && !(misfit < best_misfit)) break;
+      best_misfit = misfit;
+      pos = q;
+    }
+  };
 
   // Elastic maxima: interior maxima of g_hat above thr are the negative minima of thr - g_hat;
   // with end_drop > 0, also maxima at a saddle end of the arc.
@@ -531,26 +555,8 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         pos = place_node(v, c.flo, c.fhi, 3.0 * r, ai, own, params.fit_rigid_fraction,
                          c.end ? params.end_trim_fraction : 1.0, fitted);
       // Re-centred fits: the band moved to the fitted point's level (the arc's vertex nearest to it).
-      double level = NAN, best_misfit = misfit;
-      for (int it = 0; it < params.refit_iterations && fitted && !c.end; ++it) {
-        int near = -1;
-        double bd = INFINITY;
-        for (int u : a.vertices) {
-          const double d = (p0[u] - pos).sqrnorm();
-          if (d < bd) bd = d, near = u;
-        }
-        if (near < 0 || fi[near] == level) break;
-        level = fi[near];
-        const double rn = graph.contour_perimeter[near] / (2.0 * kPi);
-        bool refitted = false;
-        const double half = 0.5 * (c.fhi - c.flo);  // the first band's half-width, kept
-        const Vec3 q = place_node(near, level - half, level + half, 3.0 * std::max(r, rn), ai, 3,
-                                   params.fit_rigid_fraction, 1.0, refitted);
-        if (!refitted) break;
-        if (params.refit_keep_better && !(misfit < best_misfit)) break;
-        best_misfit = misfit;
-        pos = q;
-      }
+      double best_misfit = misfit;
+      if (fitted && !c.end) recentre(a, ai, pos, best_misfit, 0.5 * (c.fhi - c.flo), r);
       // Saddle-side fit (eighth session): an interior node whose band lies within saddle_side_reach of a
       // saddle end of its arc, where a limb leaves the body (a finger's MCP inside the palm). The blend zone
       // runs from the saddle to the L_d peak, so both sides of the peak's band lie in it and the first fit
@@ -609,7 +615,12 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
           bool ufit = false;
           const Vec3 u = place_node(a.vertices[q.c.idx], q.c.flo, q.c.fhi, 3.0 * q.r, ai, own_u, params.fit_rigid_fraction,
                                     1.0, ufit);
-          if (ufit) q.position = u, q.fitted = true;
+          if (ufit) {
+            Vec3 up = u;
+            double um = misfit;
+            recentre(a, ai, up, um, 0.5 * (q.c.fhi - q.c.flo), q.r);
+            q.position = up, q.fitted = true;
+          }
         }
         continue;
       }

@@ -50,14 +50,14 @@ struct MotionParams {
   /// Largest f_I span of one merged band (first to last maximum); 0 = unbounded. Keeps two neighbouring
   /// joints (a finger's PIP and DIP) apart while the two peaks of one blend zone still merge.
   double merge_span = 0.15;
-  /// Merged bands stay above the threshold (eleventh session, not in the thesis; opt-in): two consecutive maxima
+  /// Merged bands stay above the threshold (eleventh session, not in the thesis; default): two consecutive maxima
   /// merge (merge_ratio) only when the filtered measure between them also stays at or above the arc's threshold,
   /// i.e. one band is one connected run of elastic contours. A small maximum at a joint that bends little (a
   /// finger's PIP), separated from the next joint's larger peak by a dip below the threshold, was merged into
   /// that peak's band (the dip was above merge_ratio times the smaller maximum) and the joint had no node.
   /// Two bands split by this rule alone whose nodes then fit one point (one joint's two blend peaks, ĝ below
   /// the threshold at the joint) are fitted again from their union band, as the merged band was.
-  bool merge_above_threshold = false;
+  bool merge_above_threshold = true;
   /// Node position: false = barycenter of the elastic contour (thesis); true = centroid of L_d
   /// (times vertex area) over the band of f_I within `band` of the elastic contour(s), grown over the
   /// surface from the contour and kept within 3 contour radii of its barycenter (not in the thesis:
