@@ -60,6 +60,7 @@ json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, con
                      {"rigid_fraction", o.motion.fit_rigid_fraction},
                      {"end_trim", o.motion.end_trim_fraction},
                      {"end_prefer_limb", o.motion.end_merge_prefer_limb},
+                     {"end_blend_fit", o.motion.end_blend_fit},
                      {"end_barycenter_prior", o.motion.end_barycenter_prior},
                      {"open_saddle_sides", o.motion.open_saddle_sides},
                      {"saddle_side_fit", o.motion.saddle_side_fit},
@@ -247,6 +248,9 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
                  "Arc-end nodes: each fit side keeps this fraction of its vertices, those its own first rigid fit "
                  "carries best (1 = off)")
       ->check(unit_open)->capture_default_str();
+  sub.add_flag("--end-blend-fit", o->motion.end_blend_fit,
+               "Arc-end nodes: across the fitted rotation axis, the instantaneous rotation centre of the limb's band "
+               "seen from the body side (blend-aware; default off)");
   sub.add_flag("--end-prefer-limb,!--no-end-prefer-limb", o->motion.end_merge_prefer_limb,
                std::string("Arc-end nodes of one saddle that are one joint: keep the node of a limb's arc (saddle to "
                            "extremity) over one of an arc between two saddles, instead of the larger measure (default ") +

@@ -570,7 +570,7 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   const auto j = run("--end-trim 0.5 --end-prefer-limb --rigid-fraction 0.4 --refit-any --end-centroid-prior "
                      "--closed-saddle-sides --saddle-side-fit 2 --saddle-side-reach 0.3 --saddle-side-rigid 0.5 "
                      "--merge-cut-midway --whole-face-charts --min-arc-vertices 9 --samples-per-unit 256 --end-reach 0.07 "
-                     "--no-merge-above-threshold");
+                     "--no-merge-above-threshold --end-blend-fit");
   const auto& p = j["parameters"];
   CHECK(p["end_trim"] == 0.5);
   CHECK(p["end_prefer_limb"] == true);
@@ -587,6 +587,8 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   CHECK(p["samples_per_unit"] == 256);
   CHECK(p["end_reach"] == 0.07);
   CHECK(p["merge_above_threshold"] == false);
+  CHECK(p["end_blend_fit"] == true);
+  CHECK(d["parameters"]["end_blend_fit"] == def.end_blend_fit);
   CHECK(run("--merge-above-threshold")["parameters"]["merge_above_threshold"] == true);
   CHECK(d["parameters"]["merge_above_threshold"] == def.merge_above_threshold);
   CHECK(run("--no-end-prefer-limb")["parameters"]["end_prefer_limb"] == false);
@@ -754,6 +756,24 @@ TEST_CASE("end_reach: a shoulder whose L_d peak lies a little way up the arm is 
   MotionParams bad;
   bad.end_reach = -0.1;
   check_rejected(bad);
+}
+
+TEST_CASE("end_blend_fit: a quadruped's front hip no longer sits low", "[dynamic]") {
+  // Random pose 1 of the generated quadruped: the front left hip's arc-end node, fitted from two rigid sides, sits
+  // low (the limb side holds the blend zone). Seen from the body side, the band's displacements are chords of the
+  // hip's rotation whatever their weights; their rotation centre, across the fitted axis, is nearer the joint.
+  const auto [on, off] = on_and_off(shapes::Kind::quadruped, 1, "front_l_hip",
+                                    [](MotionParams& p, bool on) { p.end_blend_fit = on; });
+  INFO("front left hip: nearest elastic node " << on.fraction << " of the diagonal, |dy| " << on.dy
+                                               << " of the height (blend-aware); " << off.fraction << ", " << off.dy
+                                               << " (two-side fit)");
+  CHECK(on.arc_end);
+  CHECK(off.arc_end);
+  CHECK(on.fitted);
+  CHECK(on.dy < 0.5 * off.dy);
+  // The distance is dominated by the offset along the hip's hinge axis (x, ~0.017 of the diagonal), left to the
+  // two-side fit's prior either way.
+  CHECK(on.fraction < 0.025);
 }
 
 TEST_CASE("merge_above_threshold: a finger joint that bends little keeps its own node", "[dynamic]") {

@@ -285,8 +285,10 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
   // `rigid_fraction`: the fraction of each side (lowest L_d first) the rigid fits take; `trim`: the fraction
   // of each side its own first rigid fit carries best (smallest residual over the frames) that the final
   // fits take (1 = all).
+  // `blend` (end_blend_fit, arc-end nodes): across the fitted rotation axis, the point is the instantaneous rotation
+  // centre of the arc's band vertices in the frame of the body side (below).
   auto place_node = [&](int v, double flo, double fhi, double radius, int ai, int own, double rigid_fraction,
-                        double trim, bool& fitted) -> Vec3 {
+                        double trim, bool& fitted, bool blend = false) -> Vec3 {
     fitted = false;
     misfit = INFINITY;
     const Vec3 c0 = graph.contour_barycenter[v];
@@ -390,6 +392,33 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     fitted = true;
     // |A x - b|^2 summed over the frames = x^T ata x - 2 x^T atb + b^T b.
     misfit = std::max(0.0, x.dot(ata * x) - 2.0 * x.dot(atb) + btb) / std::max(ata.trace(), 1e-300);
+    if (blend && own != 3) {
+      // Blend-aware placement (end_blend_fit): a blended vertex follows a mix of the body's and the limb's motions,
+      // so a limb side holding the blend zone turns about a point displaced into the limb. In the frame of the body
+      // side (the side open past the saddle), the displacement of every band vertex of the limb's arc is a scaled
+      // chord of the relative rotation whatever its weight: (displacement) . (midpoint - c) = 0, least squares over
+      // vertices and frames. Along the rotation axis (the direction the two-side fit leaves open, the least
+      // eigenvector of its normal matrix) the point of that fit is kept.
+      const int ref = (own & 1) == 0 ? 0 : 1;
+      Eigen::Matrix3d mm = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+      for (std::size_t t = 1; t < n_frames; ++t) {
+        rigid_fit(side[ref], t, ra, ta);
+        const std::vector<Vec3>& pt = anim.frames[t];
+        for (int u : queue) {
+          if ((ref == 0 ? fi[u] < flo : fi[u] > fhi) || graph.vertex_arc[u] != ai) continue;
+          const Eigen::Vector3d pu(p0[u][0], p0[u][1], p0[u][2]);
+          const Eigen::Vector3d d = ra.transpose() * (Eigen::Vector3d(pt[u][0], pt[u][1], pt[u][2]) - ta) - pu;
+          mm += d * d.transpose();
+          rhs += d * d.dot(pu + 0.5 * d);
+        }
+      }
+      const double lb = 1e-3 * std::max(mm.trace(), 1e-300);
+      const Eigen::Vector3d xb = (mm + lb * Eigen::Matrix3d::Identity()).ldlt().solve(rhs + lb * x);
+      const Eigen::Vector3d axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(ata).eigenvectors().col(0);
+      const Eigen::Vector3d xc = xb - axis * axis.dot(xb - x);
+      if (xc.allFinite() && (Vec3(xc[0], xc[1], xc[2]) - c0).norm() <= radius) return Vec3(xc[0], xc[1], xc[2]);
+    }
     return Vec3(x[0], x[1], x[2]);
   };
   auto is_saddle = [&](int node) {
@@ -553,7 +582,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       }
       if (need_band)
         pos = place_node(v, c.flo, c.fhi, 3.0 * r, ai, own, params.fit_rigid_fraction,
-                         c.end ? params.end_trim_fraction : 1.0, fitted);
+                         c.end ? params.end_trim_fraction : 1.0, fitted, c.end && params.end_blend_fit);
       // Re-centred fits: the band moved to the fitted point's level (the arc's vertex nearest to it).
       double best_misfit = misfit;
       if (fitted && !c.end) recentre(a, ai, pos, best_misfit, 0.5 * (c.fhi - c.flo), r);

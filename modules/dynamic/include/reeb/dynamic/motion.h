@@ -84,6 +84,12 @@ struct MotionParams {
   /// the larger measure alone (ninth session; default since the tenth, docs/dynamic.md). Two front legs meeting
   /// the body at one saddle between them: the chest arc's end node took the right hip's place.
   bool end_merge_prefer_limb = true;
+  /// Blend-aware arc-end nodes (eleventh session, not in the thesis; opt-in): after the two-side fit, the node's
+  /// position across the fitted rotation axis is the instantaneous rotation centre of the limb arc's band vertices
+  /// seen from the body side (each vertex's displacement in the body side's frame is a scaled chord of the relative
+  /// rotation, whatever its skinning weights), its position along the axis the fit's. The two-side fit's limb side
+  /// holds the blend zone and turns about a point displaced into the limb (the quadruped's front hips sat low).
+  bool end_blend_fit = false;
   /// Arc-end (limb-body) nodes take their contour's barycenter as the fit's prior, i.e. as the point
   /// chosen along a hinge axis, instead of the L_d centroid of the band.
   bool end_barycenter_prior = true;
