@@ -60,6 +60,7 @@ json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, con
                      {"rigid_fraction", o.motion.fit_rigid_fraction},
                      {"end_trim", o.motion.end_trim_fraction},
                      {"end_prefer_limb", o.motion.end_merge_prefer_limb},
+                     {"end_blend_fit", o.motion.end_blend_fit},
                      {"end_barycenter_prior", o.motion.end_barycenter_prior},
                      {"open_saddle_sides", o.motion.open_saddle_sides},
                      {"saddle_side_fit", o.motion.saddle_side_fit},
@@ -219,9 +220,10 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
                  "above this fraction of the smaller (0 = every maximum)")->check(non_negative)->capture_default_str();
   sub.add_option("--merge-span", o->motion.merge_span,
                  "Largest f_I span of one merged band of maxima (0 = unbounded)")->check(non_negative)->capture_default_str();
-  sub.add_flag("--merge-above-threshold", o->motion.merge_above_threshold,
-               "Merge consecutive maxima only when the measure between them also stays above the arc's threshold "
-               "(one band = one run of elastic contours)");
+  sub.add_flag("--merge-above-threshold,!--no-merge-above-threshold", o->motion.merge_above_threshold,
+               std::string("Merge consecutive maxima only when the measure between them also stays above the arc's "
+                           "threshold (one band = one run of elastic contours; default ") +
+                   (o->motion.merge_above_threshold ? "on)" : "off)"));
   sub.add_option("--arc-relative", o->motion.arc_relative,
                  "Per-arc threshold: an arc's maxima also count above this fraction of the arc's own largest "
                  "measure, down to --floor-relative of the mesh's largest (0 = global threshold only)")
@@ -246,6 +248,9 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
                  "Arc-end nodes: each fit side keeps this fraction of its vertices, those its own first rigid fit "
                  "carries best (1 = off)")
       ->check(unit_open)->capture_default_str();
+  sub.add_flag("--end-blend-fit", o->motion.end_blend_fit,
+               "Arc-end nodes: across the fitted rotation axis, the instantaneous rotation centre of the limb's band "
+               "seen from the body side (blend-aware; default off)");
   sub.add_flag("--end-prefer-limb,!--no-end-prefer-limb", o->motion.end_merge_prefer_limb,
                std::string("Arc-end nodes of one saddle that are one joint: keep the node of a limb's arc (saddle to "
                            "extremity) over one of an arc between two saddles, instead of the larger measure (default ") +
