@@ -1,8 +1,8 @@
 // bench_dynamic_eval: motion segmentation (thesis §8.3) against ground truth (issue 9).
 //
 //   bench_dynamic_eval [--poses N] [--first-pose P] [--frames F] [--kinds hand,humanoid,quadruped] [--resolution R]
-//                      [--min-relative X] [--arc-relative A] [--floor-relative F] [--merge-ratio M] [--merge-span S] [--merge-above-threshold] [--delta D] [--cutoff C] [--band B] [--end-drop E]
-//                      [--barycenter] [--no-fit] [--rigid-fraction R] [--end-centroid-prior] [--refit N] [--refit-any] [--closed-saddle-sides] [--merge-cut-midway] [--saddle-side-fit 0|1|2] [--saddle-side-reach F] [--saddle-side-rigid R] [--end-trim T] [--[no-]end-prefer-limb] [--end-reach F] [--data DIR] [--skip-generated]
+//                      [--min-relative X] [--arc-relative A] [--floor-relative F] [--merge-ratio M] [--merge-span S] [--[no-]merge-above-threshold] [--delta D] [--cutoff C] [--band B] [--end-drop E]
+//                      [--barycenter] [--no-fit] [--rigid-fraction R] [--end-centroid-prior] [--refit N] [--refit-any] [--closed-saddle-sides] [--merge-cut-midway] [--saddle-side-fit 0|1|2] [--saddle-side-reach F] [--saddle-side-rigid R] [--end-trim T] [--[no-]end-prefer-limb] [--end-reach F] [--end-blend-fit] [--data DIR] [--skip-generated]
 //                      [--skip-cylinder] [--skip-speed] [--repeats K] [--full-load] [--load-threads N]
 //                      [--verbose] [--json out.json] [--bend JOINT:X,Y,Z ...]
 //
@@ -750,6 +750,7 @@ int main(int argc, char** argv) {
     else if (a == "--merge-ratio") o.motion.merge_ratio = std::stod(next());
     else if (a == "--merge-span") o.motion.merge_span = std::stod(next());
     else if (a == "--merge-above-threshold") o.motion.merge_above_threshold = true;
+    else if (a == "--no-merge-above-threshold") o.motion.merge_above_threshold = false;
     else if (a == "--arc-relative") o.motion.arc_relative = std::stod(next());
     else if (a == "--floor-relative") o.motion.floor_relative = std::stod(next());
     else if (a == "--delta") o.motion.delta = std::stod(next());
@@ -762,6 +763,7 @@ int main(int argc, char** argv) {
     else if (a == "--rigid-fraction") o.motion.fit_rigid_fraction = std::stod(next());
     else if (a == "--end-trim") o.motion.end_trim_fraction = std::stod(next());
     else if (a == "--end-prefer-limb") o.motion.end_merge_prefer_limb = true;
+    else if (a == "--end-blend-fit") o.motion.end_blend_fit = true;
     else if (a == "--no-end-prefer-limb") o.motion.end_merge_prefer_limb = false;
     else if (a == "--end-reach") o.motion.end_reach = std::stod(next());
     else if (a == "--end-centroid-prior") o.motion.end_barycenter_prior = false;

@@ -50,14 +50,14 @@ struct MotionParams {
   /// Largest f_I span of one merged band (first to last maximum); 0 = unbounded. Keeps two neighbouring
   /// joints (a finger's PIP and DIP) apart while the two peaks of one blend zone still merge.
   double merge_span = 0.15;
-  /// Merged bands stay above the threshold (eleventh session, not in the thesis; opt-in): two consecutive maxima
+  /// Merged bands stay above the threshold (eleventh session, not in the thesis; default): two consecutive maxima
   /// merge (merge_ratio) only when the filtered measure between them also stays at or above the arc's threshold,
   /// i.e. one band is one connected run of elastic contours. A small maximum at a joint that bends little (a
   /// finger's PIP), separated from the next joint's larger peak by a dip below the threshold, was merged into
   /// that peak's band (the dip was above merge_ratio times the smaller maximum) and the joint had no node.
   /// Two bands split by this rule alone whose nodes then fit one point (one joint's two blend peaks, ĝ below
   /// the threshold at the joint) are fitted again from their union band, as the merged band was.
-  bool merge_above_threshold = false;
+  bool merge_above_threshold = true;
   /// Node position: false = barycenter of the elastic contour (thesis); true = centroid of L_d
   /// (times vertex area) over the band of f_I within `band` of the elastic contour(s), grown over the
   /// surface from the contour and kept within 3 contour radii of its barycenter (not in the thesis:
@@ -84,6 +84,12 @@ struct MotionParams {
   /// the larger measure alone (ninth session; default since the tenth, docs/dynamic.md). Two front legs meeting
   /// the body at one saddle between them: the chest arc's end node took the right hip's place.
   bool end_merge_prefer_limb = true;
+  /// Blend-aware arc-end nodes (eleventh session, not in the thesis; opt-in): after the two-side fit, the node's
+  /// position across the fitted rotation axis is the instantaneous rotation centre of the limb arc's band vertices
+  /// seen from the body side (each vertex's displacement in the body side's frame is a scaled chord of the relative
+  /// rotation, whatever its skinning weights), its position along the axis the fit's. The two-side fit's limb side
+  /// holds the blend zone and turns about a point displaced into the limb (the quadruped's front hips sat low).
+  bool end_blend_fit = false;
   /// Arc-end (limb-body) nodes take their contour's barycenter as the fit's prior, i.e. as the point
   /// chosen along a hinge axis, instead of the L_d centroid of the band.
   bool end_barycenter_prior = true;
