@@ -148,7 +148,16 @@ TEST_CASE("inside: on a cup the thesis' barycenters leave the solid and keep_ins
     CHECK(sk.bones[b].polyline.front() == sk.joints[sk.bones[b].from].position);
   }
   CHECK(sk.vertex_bone == raw.vertex_bone);
-  // The pipeline does the same by default.
+  // An index from gathered faces (what the pipeline builds on its curvature thread) repairs alike.
+  ControlSkeleton gathered = raw;
+  const SurfaceIndex index(SurfaceIndex::gather(m));
+  const InsideRepair rg = keep_inside(index, gathered);
+  CHECK(rg.joints_moved == r.joints_moved);
+  CHECK(rg.points_moved == r.points_moved);
+  for (std::size_t b = 0; b < sk.bones.size(); ++b) CHECK(gathered.bones[b].polyline == sk.bones[b].polyline);
+  // The pipeline does the same by default (with this many vertices it builds the index on its
+  // second thread, pipeline.cpp kOverlapMinVertices).
+  REQUIRE(m.n_vertices() >= 2000);
   ControlSkeleton def = extract_skeleton(m);
   REQUIRE(def.joints.size() == sk.joints.size());
   for (std::size_t j = 0; j < def.joints.size(); ++j) CHECK(def.joints[j].position == sk.joints[j].position);

@@ -11,6 +11,7 @@
 
 #include "reeb/geodesics/heap.h"
 #include "reeb/mesh/errors.h"
+#include "reeb/mesh/threads.h"
 
 namespace reeb::geodesics {
 namespace {
@@ -467,6 +468,7 @@ DiameterResult approximate_diameters(const Mesh& mesh, GeodesicSolver& solver, i
         }
         r.helper_cpu_seconds += thread_cpu_seconds() - start;
       });
+      detail::place_beside(worker);
     }
     // Double sweep from v0 (thesis eq. 5.1-5.3).
     bool length_sent = false;

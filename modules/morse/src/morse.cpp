@@ -15,6 +15,7 @@
 #include "reeb/mesh/attributes.h"
 #include "reeb/mesh/big_vector.h"
 #include "reeb/mesh/errors.h"
+#include "reeb/mesh/threads.h"
 
 namespace reeb::morse {
 namespace {
@@ -382,6 +383,7 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
         }
         helper_cpu = thread_seconds() - start;
       });
+      detail::place_beside(worker);
       try {
         extrema(0);
       } catch (...) {

@@ -62,22 +62,33 @@ std::vector<Vec3> cube_directions() {
 
 }  // namespace
 
-SurfaceIndex::SurfaceIndex(const Mesh& mesh) : pos_(mesh.points()) {
-  detail::reserve_huge(tri_, mesh.n_faces());
+SurfaceIndex::Faces SurfaceIndex::gather(const Mesh& mesh) {
+  Faces g;
+  g.points = mesh.points();
+  detail::reserve_huge(g.triangles, mesh.n_faces());
   for (auto f : mesh.faces()) {
     if (mesh.status(f).deleted()) continue;
     auto h = mesh.halfedge_handle(f);
     const auto hn = mesh.next_halfedge_handle(h);
-    tri_.push_back({mesh.from_vertex_handle(h).idx(), mesh.to_vertex_handle(h).idx(), mesh.to_vertex_handle(hn).idx()});
+    g.triangles.push_back(
+        {mesh.from_vertex_handle(h).idx(), mesh.to_vertex_handle(h).idx(), mesh.to_vertex_handle(hn).idx()});
   }
+  if (g.triangles.empty()) throw InvalidInputError("keep_inside: the mesh has no faces");
+  g.lo = Vec3(kInf, kInf, kInf);
+  g.hi = -g.lo;
+  for (auto v : mesh.vertices()) {
+    g.lo.minimize(g.points[v.idx()]);
+    g.hi.maximize(g.points[v.idx()]);
+  }
+  return g;
+}
+
+SurfaceIndex::SurfaceIndex(const Mesh& mesh) : SurfaceIndex(gather(mesh)) {}
+
+SurfaceIndex::SurfaceIndex(Faces faces)
+    : pos_(faces.points), tri_(std::move(faces.triangles)), lo_(faces.lo), hi_(faces.hi) {
   const int n = static_cast<int>(tri_.size());
   if (n == 0) throw InvalidInputError("keep_inside: the mesh has no faces");
-  lo_ = Vec3(kInf, kInf, kInf);
-  hi_ = -lo_;
-  for (auto v : mesh.vertices()) {
-    lo_.minimize(pos_[v.idx()]);
-    hi_.maximize(pos_[v.idx()]);
-  }
   // Orientation: the sign of the enclosed volume (divergence theorem), so
   // that an inward-oriented mesh still reads +1 inside.
   double volume6 = 0;
@@ -289,9 +300,14 @@ int SurfaceIndex::first_hits(const Vec3& origin, const Vec3& dir, int k, double*
 }
 
 InsideRepair keep_inside(const Mesh& mesh, ControlSkeleton& skeleton) {
+  if (skeleton.joints.empty() && skeleton.bones.empty()) return {};
+  const SurfaceIndex index(mesh);
+  return keep_inside(index, skeleton);
+}
+
+InsideRepair keep_inside(const SurfaceIndex& index, ControlSkeleton& skeleton) {
   InsideRepair repair;
   if (skeleton.joints.empty() && skeleton.bones.empty()) return repair;
-  const SurfaceIndex index(mesh);
   const std::vector<Vec3> dirs = cube_directions();
   struct Candidate {
     double entry, exit;

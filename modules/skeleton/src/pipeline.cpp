@@ -10,6 +10,7 @@
 #endif
 #include "reeb/mesh/curvature.h"
 #include "reeb/mesh/errors.h"
+#include "reeb/mesh/threads.h"
 #include "reeb/morse/morse.h"
 #include "reeb/reebgraph/reeb_graph.h"
 #include "reeb/skeleton/denoise.h"
@@ -57,7 +58,10 @@ ControlSkeleton extract_skeleton(Mesh& mesh, const PipelineParams& params, Stage
   // The curvature and the Morse function only read positions and connectivity,
   // so on meshes of some size the curvature runs on a second thread beside the
   // Morse stage (whose sequential steps leave a core idle); it is published
-  // after both have finished. Same results as one after the other.
+  // after both have finished. Same results as one after the other. The same
+  // thread then builds keep_inside's index: its faces are gathered here, before
+  // the thread starts, so that the thread reads only the point array while the
+  // Morse stage publishes its attributes.
   t0 = Clock::now();
   CurvatureJob curv(work);
   std::vector<double> ci_denoised;  // the contour field when params.curvature_denoise > 0
@@ -66,16 +70,21 @@ ControlSkeleton extract_skeleton(Mesh& mesh, const PipelineParams& params, Stage
   std::thread curv_thread;
   std::exception_ptr curv_error;
   double curv_wall = 0;
+  std::unique_ptr<SurfaceIndex> index;
+  SurfaceIndex::Faces index_faces;
   if (overlap) {
+    if (params.keep_inside) index_faces = SurfaceIndex::gather(work);
     curv_thread = std::thread([&] {
       const auto c0 = Clock::now();
       try {
         curv.run();
+        curv_wall = seconds_since(c0);  // StageTimes::curvature: the curvature only
+        if (params.keep_inside) index = std::make_unique<SurfaceIndex>(std::move(index_faces));
       } catch (...) {
         curv_error = std::current_exception();
       }
-      curv_wall = seconds_since(c0);
     });
+    detail::place_beside(curv_thread);
   } else {
     curv.run();
   }
@@ -118,7 +127,10 @@ ControlSkeleton extract_skeleton(Mesh& mesh, const PipelineParams& params, Stage
   SkeletonParams sp = params.skeleton;
   if (!sp.progress) sp.progress = params.progress;
   ControlSkeleton sk = compute_skeleton(work, graph, sp);
-  if (params.keep_inside) keep_inside(work, sk);
+  if (params.keep_inside) {
+    if (index) keep_inside(*index, sk);
+    else keep_inside(work, sk);
+  }
   if (open) {
     // Report on the original vertices only (cap vertices are dropped).
     auto orig = require(work, attr::original_vertex);

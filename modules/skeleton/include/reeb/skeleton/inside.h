@@ -32,6 +32,22 @@ class SurfaceIndex {
   explicit SurfaceIndex(const Mesh& mesh);
   SurfaceIndex(Mesh&&) = delete;  ///< the index would outlive a temporary mesh
 
+  /// What the index reads from a mesh besides its point array: the corner vertex indices of the
+  /// non-deleted faces and the bounding box of the non-deleted vertices.
+  struct Faces {
+    const Vec3* points = nullptr;                   ///< the mesh's point array
+    std::vector<std::array<int, 3>> triangles;      ///< one per non-deleted face
+    Vec3 lo{0, 0, 0}, hi{0, 0, 0};                  ///< bounding box of the non-deleted vertices
+  };
+  /// Gathers Faces from `mesh` (O(V + F), on the calling thread). Throws InvalidInputError when the
+  /// mesh has no face.
+  static Faces gather(const Mesh& mesh);
+  /// Builds the index from gathered faces, reading nothing of the mesh but its point array, so it may
+  /// run on another thread while the mesh gets new properties (its positions and connectivity must not
+  /// change). SurfaceIndex(mesh) is SurfaceIndex(gather(mesh)), bit for bit. Throws InvalidInputError
+  /// when there is no triangle.
+  explicit SurfaceIndex(Faces faces);
+
   /// Result of a ray or segment query.
   struct Crossings {
     int count = 0;            ///< surface crossings (each triangle counted once)
@@ -127,5 +143,9 @@ struct InsideRepair {
 /// the cells along the polylines, plus 14 rays per moved point. `mesh` must be
 /// closed (the pipeline passes its capped copy).
 InsideRepair keep_inside(const Mesh& mesh, ControlSkeleton& skeleton);
+
+/// keep_inside with an index of the closed surface built beforehand (the pipeline builds it on a
+/// second thread); same result as keep_inside(mesh, skeleton) with SurfaceIndex(mesh).
+InsideRepair keep_inside(const SurfaceIndex& index, ControlSkeleton& skeleton);
 
 }  // namespace reeb::skeleton
