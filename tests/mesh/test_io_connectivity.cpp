@@ -164,3 +164,36 @@ TEST_CASE("load_mesh connectivity equals add_face on real meshes", "[mesh][io][d
     CHECK(differences(m, replay_add_face(m)) == 0);
   }
 }
+
+TEST_CASE("load_mesh on large meshes (vertex-fan check beside the assembly) equals the small-mesh path",
+          "[mesh][io]") {
+  // >= 16384 faces: load_mesh checks the vertex fans on a helper thread while
+  // it assembles the mesh, and assembles again when bow-ties were split.
+  Tris two = triangles_of(reeb::test::torus(2, 0.5, 64, 64));  // 8192 faces
+  const int base = static_cast<int>(two.points.size());
+  Tris second = triangles_of(reeb::test::torus(2, 0.5, 64, 64));
+  for (const auto& p : second.points) two.points.push_back(p + Vec3(4, 0, 0));
+  for (auto f : second.faces) {
+    for (int& v : f) v = v == 0 ? 0 : v + base;  // the second torus's vertex 0 is the first's: a bow-tie
+    two.faces.push_back(f);
+  }
+  REQUIRE(two.faces.size() >= 16384);
+  check_same_as_add_face(triangles_of(reeb::test::torus(2, 0.5, 128, 72)), "large_torus");  // 18432 faces
+  const std::string path = (fs::path(reeb::test::scratch_dir("io_connectivity")) / "large_bowtie.off").string();
+  reeb::test::write_text(path, to_off(two));
+  CHECK_THROWS_WITH(load_mesh(path), Catch::Contains("non-manifold vertex 0"));
+  LoadParams split;
+  split.split_nonmanifold_vertices = true;
+  LoadReport rep;
+  const Mesh m = load_mesh(path, &rep, split);
+  CHECK(rep.split_vertices == 1);
+  CHECK(rep.removed_vertices == 1);  // the second torus's own vertex 0
+  REQUIRE(rep.repairs.size() == 2);
+  CHECK(rep.repairs[0].rfind("split 1 non-manifold vertex", 0) == 0);
+  CHECK(rep.repairs[1] == "removed 1 unreferenced vertex");
+  CHECK(m.n_vertices() == two.points.size());
+  CHECK(m.n_faces() == two.faces.size());
+  CHECK(differences(m, replay_add_face(m)) == 0);
+  // The split mesh is two closed tori: every vertex has one fan.
+  for (auto v : m.vertices()) CHECK_FALSE(m.is_boundary(v));
+}

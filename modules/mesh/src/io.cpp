@@ -18,9 +18,13 @@
 #include <numeric>
 #include <sstream>
 #include <string_view>
+#include <exception>
+#include <system_error>
+#include <thread>
 #include <unordered_map>
 
 #include "reeb/mesh/errors.h"
+#include "reeb/mesh/threads.h"
 #include "memory_util.h"
 
 namespace reeb {
@@ -879,11 +883,17 @@ void orient(const std::string& path, Triangles& tr, Adjacency& adj, const LoadPa
 
 int corner_of(const std::array<int, 3>& t, int v) { return t[0] == v ? 0 : t[1] == v ? 1 : 2; }
 
-/// Every vertex must have its faces in one fan (a disk or a half-disk). Other
-/// vertices ("bow-ties") are rejected, or split into one vertex per fan.
-void check_vertex_fans(const std::string& path, Triangles& tr, const Adjacency& adj, detail::BigVector<Vec3>& points,
-                       const LoadParams& params, LoadReport& rep) {
-  const std::size_t nv = points.size(), nt = tr.t.size();
+/// The fans of faces around each vertex: fan[3f+c] labels corner c of face f
+/// within its vertex (0, 1, ...); bad = vertices with more than one fan.
+struct VertexFans {
+  detail::BigVector<int> fan;
+  std::size_t bad = 0, extra_fans = 0;
+  int example = -1, example_fans = 0;
+};
+
+/// Reads tr and adj only (so it may run beside the mesh's assembly, build()).
+VertexFans find_vertex_fans(const Triangles& tr, const Adjacency& adj, std::size_t nv) {
+  const std::size_t nt = tr.t.size();
   detail::BigVector<std::uint32_t> start;
   detail::assign_huge(start, nv + 1, std::uint32_t(0));
   for (const auto& t : tr.t)
@@ -900,10 +910,13 @@ void check_vertex_fans(const std::string& path, Triangles& tr, const Adjacency& 
       for (int v : tr.t[f]) vf[fill[v]++] = static_cast<int>(f);
   }
   // fan_of[corner 3f+c]: fan label of that corner within its vertex.
-  detail::BigVector<int> fan;
+  VertexFans r;
+  detail::BigVector<int>& fan = r.fan;
   detail::assign_huge(fan, 3 * nt, -1);
-  std::size_t bad = 0, extra_fans = 0;
-  int example = -1, example_fans = 0;
+  std::size_t& bad = r.bad;
+  std::size_t& extra_fans = r.extra_fans;
+  int& example = r.example;
+  int& example_fans = r.example_fans;
   for (std::size_t v = 0; v < nv; ++v) {
     int nfans = 0;
     for (std::uint32_t k = start[v]; k < start[v + 1]; ++k) {
@@ -935,6 +948,17 @@ void check_vertex_fans(const std::string& path, Triangles& tr, const Adjacency& 
       extra_fans += static_cast<std::size_t>(nfans - 1);
     }
   }
+  return r;
+}
+
+/// Every vertex must have its faces in one fan (a disk or a half-disk). Other
+/// vertices ("bow-ties") are rejected, or split into one vertex per fan.
+void check_vertex_fans(const std::string& path, Triangles& tr, VertexFans& fans, detail::BigVector<Vec3>& points,
+                       const LoadParams& params, LoadReport& rep) {
+  const std::size_t nv = points.size(), nt = tr.t.size();
+  const detail::BigVector<int>& fan = fans.fan;
+  const std::size_t bad = fans.bad, extra_fans = fans.extra_fans;
+  const int example = fans.example, example_fans = fans.example_fans;
   if (!bad) return;
   if (!params.split_nonmanifold_vertices)
     fail(path, "non-manifold vertex " + std::to_string(example) + ": its faces form " +
@@ -1049,6 +1073,34 @@ void connect(Mesh& mesh, const Triangles& tr, const Adjacency& adj, const detail
     if (out[v] >= 0) mesh.set_halfedge_handle(VertexHandle(static_cast<int>(v)), HalfedgeHandle(out[v]));
 }
 
+/// The mesh of the checked triangles, without the unreferenced vertices when
+/// repairing (their number in `unused`). Reads tr, adj and points only.
+void assemble(const Triangles& tr, const Adjacency& adj, const detail::BigVector<Vec3>& points,
+              const LoadParams& params, Mesh& mesh, std::size_t& unused) {
+  // Unreferenced vertices.
+  detail::BigVector<int> remap;
+  detail::assign_huge(remap, points.size(), -1);
+  for (const auto& t : tr.t)
+    for (int v : t) remap[v] = 0;
+  unused = static_cast<std::size_t>(std::count(remap.begin(), remap.end(), -1));
+  int next = 0;
+  for (auto& r : remap)
+    if (r == 0 || !params.repair || unused == 0) r = next++;
+
+  // Exact element counts (an edge has one or two faces): nothing is reallocated.
+  std::size_t n_edges = 0;
+  for (std::size_t k = 0; k < adj.across.size(); ++k)
+    if (adj.across[k] < 0 || static_cast<std::size_t>(adj.across[k]) > k / 3) ++n_edges;
+  const std::size_t n_vertices = static_cast<std::size_t>(next), n_faces = tr.t.size();
+  mesh.reserve(n_vertices, n_edges, n_faces);
+  for (std::size_t v = 0; v < points.size(); ++v) {
+    if (remap[v] < 0) continue;
+    const VertexHandle vh = mesh.add_vertex(points[v]);
+    if (vh.idx() == 0) advise_vertex_storage(mesh, n_vertices);
+  }
+  connect(mesh, tr, adj, remap, n_edges);
+}
+
 Mesh build(const std::string& path, Soup& soup, LoadReport& rep, const LoadParams& params) {
   if (soup.merge_duplicates && params.repair) merge_exact_duplicates(soup, rep);
   Triangles tr = triangulate(path, soup, rep);
@@ -1068,35 +1120,59 @@ Mesh build(const std::string& path, Soup& soup, LoadReport& rep, const LoadParam
     build_adjacency(path, tr, points.size(), adj);
   }
   orient(path, tr, adj, params, rep);
-  check_vertex_fans(path, tr, adj, points, params, rep);
 
-  // Unreferenced vertices.
-  detail::BigVector<int> remap;
-  detail::assign_huge(remap, points.size(), -1);
-  for (const auto& t : tr.t)
-    for (int v : t) remap[v] = 0;
-  std::size_t unused = static_cast<std::size_t>(std::count(remap.begin(), remap.end(), -1));
-  int next = 0;
-  for (auto& r : remap)
-    if (r == 0 || !params.repair || unused == 0) r = next++;
+  // The vertex-fan check reads tr and adj only, and so does the assembly of
+  // the mesh: on large meshes the check runs on a helper thread beside the
+  // assembly (the check's result is almost always "no bow-tie"; when it is not,
+  // the mesh is assembled again after the repair, or the check's error is
+  // thrown, as in the sequential order). Measured: docs/morse.md, "Eleventh
+  // session, fourth round".
+  VertexFans fans;
+  Mesh mesh;
+  std::size_t unused = 0;
+  constexpr std::size_t min_parallel_faces = 16384;
+  bool assembled = false;
+  if (tr.t.size() >= min_parallel_faces && std::thread::hardware_concurrency() > 1) {
+    std::exception_ptr failed;
+    std::thread helper;
+    try {
+      helper = std::thread([&] {
+        try {
+          fans = find_vertex_fans(tr, adj, points.size());
+        } catch (...) {
+          failed = std::current_exception();
+        }
+      });
+    } catch (const std::system_error&) {
+      // no thread: the check runs below, sequentially
+    }
+    if (helper.joinable()) {
+      detail::place_beside(helper);
+      try {
+        assemble(tr, adj, points, params, mesh, unused);
+      } catch (...) {
+        helper.join();
+        throw;
+      }
+      helper.join();
+      if (failed) std::rethrow_exception(failed);
+      assembled = true;
+    } else {
+      fans = find_vertex_fans(tr, adj, points.size());
+    }
+  } else {
+    fans = find_vertex_fans(tr, adj, points.size());
+  }
+  check_vertex_fans(path, tr, fans, points, params, rep);
+  if (assembled && fans.bad != 0) {  // bow-ties split: the triangles changed
+    mesh.clean();
+    assembled = false;
+  }
+  if (!assembled) assemble(tr, adj, points, params, mesh, unused);
   if (unused && params.repair) {
     rep.removed_vertices = unused;
     rep.repairs.push_back("removed " + plural(unused, "unreferenced vertex", "unreferenced vertices"));
   }
-
-  // Exact element counts (an edge has one or two faces): nothing is reallocated.
-  std::size_t n_edges = 0;
-  for (std::size_t k = 0; k < adj.across.size(); ++k)
-    if (adj.across[k] < 0 || static_cast<std::size_t>(adj.across[k]) > k / 3) ++n_edges;
-  const std::size_t n_vertices = static_cast<std::size_t>(next), n_faces = tr.t.size();
-  Mesh mesh;
-  mesh.reserve(n_vertices, n_edges, n_faces);
-  for (std::size_t v = 0; v < points.size(); ++v) {
-    if (remap[v] < 0) continue;
-    const VertexHandle vh = mesh.add_vertex(points[v]);
-    if (vh.idx() == 0) advise_vertex_storage(mesh, n_vertices);
-  }
-  connect(mesh, tr, adj, remap, n_edges);
   if (mesh.n_faces() == 0) fail(path, "no usable faces");
   return mesh;
 }
