@@ -1026,18 +1026,32 @@ void connect(Mesh& mesh, const Triangles& tr, const Adjacency& adj, const detail
   detail::reserve_huge(he, 3 * nt);
   he.resize(3 * nt);
   bool boundary = false;
+  // new_edge(a, b) for edge e = push_back + resizing every edge and half-edge
+  // property by one + to-vertices b of 2e and a of 2e+1. The first edge is
+  // made so (its arrays are then advised and faulted in), the others are
+  // created together by resize (the same default elements, the same sizes)
+  // and get their to-vertices below: the same mesh, without the per-edge
+  // resizing (~1.2 -> ~0.6 ms at 50k, docs/morse.md, "Eleventh session, fourth round").
+  int next_edge = 0;
   for (std::size_t f = 0; f < nt; ++f) {
     const auto& t = tr.t[f];
     for (int i = 0; i < 3; ++i) {
       const int g = adj.across[3 * f + i];
       if (g < 0 || static_cast<std::size_t>(g) > f) {
-        const HalfedgeHandle h =
-            mesh.new_edge(VertexHandle(remap[t[i]]), VertexHandle(remap[t[(i + 1) % 3]]));
-        if (h.idx() == 0) {
+        const VertexHandle from(remap[t[i]]), to(remap[t[(i + 1) % 3]]);
+        HalfedgeHandle h;
+        if (next_edge == 0) {
+          h = mesh.new_edge(from, to);
           prepare(mesh.edge(EdgeHandle(0)), n_edges);
           prepare(mesh.status(EdgeHandle(0)), n_edges);
           prepare(mesh.status(HalfedgeHandle(0)), 2 * n_edges);
+          mesh.resize(mesh.n_vertices(), n_edges, 0);
+        } else {
+          h = HalfedgeHandle(2 * next_edge);
+          mesh.set_vertex_handle(h, to);
+          mesh.set_vertex_handle(HalfedgeHandle(2 * next_edge + 1), from);
         }
+        ++next_edge;
         he[3 * f + i] = h.idx();
         boundary |= g < 0;
       } else {
@@ -1046,11 +1060,13 @@ void connect(Mesh& mesh, const Triangles& tr, const Adjacency& adj, const detail
       }
     }
   }
+  // Faces likewise (new_face = push_back + resizing every face property by one).
   for (std::size_t f = 0; f < nt; ++f) {
-    const FaceHandle fh = mesh.new_face();
+    const FaceHandle fh = f == 0 ? mesh.new_face() : FaceHandle(static_cast<int>(f));
     if (f == 0) {
       prepare(mesh.face(fh), nt);
       prepare(mesh.status(fh), nt);
+      mesh.resize(mesh.n_vertices(), mesh.n_edges(), nt);
     }
     const int* h = &he[3 * f];
     mesh.set_halfedge_handle(fh, HalfedgeHandle(h[2]));
