@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -313,6 +314,63 @@ TEST_CASE("an explicit elbow rotation moves the wrist about the elbow", "[shapes
   CHECK(std::acos(OpenMesh::dot((w1 - e).normalized(), (w0 - e).normalized())) * 180 / M_PI ==
         Approx(45).margin(1e-6));
   CHECK((find(bent.truth, "wrist_r") - find(rest.truth, "wrist_r")).norm() < 1e-12);
+}
+
+TEST_CASE("animation skinning: a vertex farther than the fall-off from the palm moves rigidly with the thumb",
+          "[shapes]") {
+  // The thumb's CMC alone bent by 40 degrees about its hinge. A vertex of the metacarpal (thumb_1, nearest part)
+  // gets the palm's weight (1 - (d_palm - d_thumb) / sigma)^2, sigma = 2.5 gap = 0.1, so one whose distance to the
+  // palm's ellipsoid (centre (0, 0.45, 0), semi-axes 0.44, 0.5, 0.15: rig.cpp) exceeds sigma plus its own distance
+  // to the thumb must move exactly by the CMC's rotation. With the ellipsoid's Lipschitz bound (|q/r| - 1) * min r
+  // as the skinning distance (before the twelfth session), which shrinks in-plane distances ~3x, most such
+  // vertices were blended. The palm distance here is a brute-force minimum over 180 x 360 surface samples.
+  ShapeParams p;
+  p.kind = Kind::hand;
+  p.resolution = min_resolution(p);
+  Shape rest = generate_shape(p);
+  auto find = [](const GroundTruth& t, const std::string& n) {
+    for (const auto& j : t.joints)
+      if (j.name == n) return j.position;
+    FAIL("no joint " << n);
+    return Vec3(0, 0, 0);
+  };
+  const Vec3 c = find(rest.truth, "thumb_cmc"), dir = (find(rest.truth, "thumb_mcp") - c).normalized();
+  const Vec3 hinge = OpenMesh::cross(dir, Vec3(0, 0, 1)).normalized();
+  p.pose["thumb_cmc"] = hinge * 40.0;
+  std::vector<Shape> frames = generate_animation(p, 2);
+  REQUIRE(frames.size() == 2);
+  const double a = 40.0 * M_PI / 180.0;
+  auto rotate = [&](const Vec3& x) {  // Rodrigues, about `hinge` through c
+    Vec3 v = x - c;
+    return c + v * std::cos(a) + OpenMesh::cross(hinge, v) * std::sin(a) +
+           hinge * (OpenMesh::dot(hinge, v) * (1 - std::cos(a)));
+  };
+  std::vector<Vec3> palm;
+  for (int i = 0; i <= 180; ++i)
+    for (int j = 0; j < 360; ++j) {
+      const double th = M_PI * i / 180, ph = 2 * M_PI * j / 360;
+      palm.emplace_back(0.44 * std::sin(th) * std::cos(ph), 0.45 + 0.5 * std::cos(th), 0.15 * std::sin(th) * std::sin(ph));
+    }
+  const auto& names = rest.truth.part_names;
+  const int thumb_1 = static_cast<int>(std::find(names.begin(), names.end(), "thumb_1") - names.begin());
+  REQUIRE(thumb_1 < static_cast<int>(names.size()));
+  const Mesh& m0 = frames[0].mesh;
+  int far = 0, far_rigid = 0;
+  for (auto vh : m0.vertices()) {
+    bool all = true;  // every face around the vertex labelled thumb_1
+    for (auto fh : m0.vf_range(vh)) all = all && frames[0].truth.face_part[fh.idx()] == thumb_1;
+    if (!all) continue;
+    const Vec3 x0 = m0.point(vh), x1 = frames[1].mesh.point(vh);
+    double d = 1e9;
+    for (const Vec3& q : palm) d = std::min(d, (q - x0).norm());
+    // sigma + sampling error (< 0.01) + the vertex's distance to the thumb's cones (at most the blend, 0.03)
+    if (d < 0.1 + 0.01 + 0.03) continue;
+    ++far;
+    if ((x1 - rotate(x0)).norm() < 1e-9) ++far_rigid;
+  }
+  INFO("metacarpal vertices farther than 0.14 from the palm: " << far << ", moving rigidly with the CMC: " << far_rigid);
+  CHECK(far > 50);
+  CHECK(far_rigid == far);
 }
 
 TEST_CASE("bad parameters throw InvalidInputError", "[shapes]") {

@@ -2,7 +2,8 @@
 // Internal: signed distance primitives, rigid transforms and the smooth union
 // used by the shape generator. Every primitive distance is 1-Lipschitz (exact
 // distances, or for ellipsoids the bound (|q/r| - 1) * min(r)), and so is the
-// smooth union below; the polygoniser's culling relies on that.
+// smooth union below; the polygoniser's culling relies on that. Prim::distance
+// is the Euclidean distance (exact for ellipsoids too), used by the skinning.
 
 #include <algorithm>
 #include <array>
@@ -124,6 +125,39 @@ struct Prim {
       }
     }
     return 0;
+  }
+
+  /// Euclidean distance from p to the primitive's surface, positive outside (skinning weights
+  /// of generate_animation, whose fall-off is a length). eval() is exact for every type but the
+  /// ellipsoid, where its bound (|q/r| - 1) * min(r) shrinks a distance along an axis of
+  /// semi-axis r_i by min(r) / r_i (3.3x along the palm's 0.5 axis). Outside an ellipsoid the
+  /// closest point is x_i = r_i^2 q_i / (t + r_i^2) with t > 0 the root of
+  /// F(t) = sum (r_i q_i / (t + r_i^2))^2 - 1, which is decreasing and convex: Newton from
+  /// t = 0 (where F > 0) stays left of the root and converges monotonically. Inside (only
+  /// grid-error distances for surface vertices) the bound is kept.
+  double distance(const Vec3& p) const {
+    if (type != PrimType::ellipsoid) return eval(p);
+    Vec3 q = frame.transpose_mul(p - a);
+    double k2 = 0;
+    for (int i = 0; i < 3; ++i) k2 += (q[i] / radii[i]) * (q[i] / radii[i]);
+    if (k2 <= 1.0) return (std::sqrt(k2) - 1.0) * rmin_;
+    double t = 0;
+    for (int it = 0; it < 100; ++it) {
+      double f = -1.0, df = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        double r2 = radii[i] * radii[i];
+        double u = radii[i] * q[i] / (t + r2);
+        f += u * u;
+        df -= 2.0 * u * u / (t + r2);
+      }
+      if (f <= 0 || df >= 0) break;
+      double step = -f / df;
+      t += step;
+      if (step <= 1e-13 * (t + rmin_ * rmin_)) break;
+    }
+    Vec3 x;
+    for (int i = 0; i < 3; ++i) x[i] = radii[i] * radii[i] * q[i] / (t + radii[i] * radii[i]);
+    return (q - x).norm();
   }
 
   /// Axis-aligned bounds of the primitive.

@@ -320,7 +320,9 @@ std::vector<Shape> generate_animation(const ShapeParams& params, int frames) {
   std::vector<Vec3> rest_pts(nv);
   for (auto vh : rest.vertices()) rest_pts[vh.idx()] = rest.point(vh);
 
-  // skinning weights: nearest part and its skeleton neighbours, by distance
+  // skinning weights: nearest part and its skeleton neighbours, by Euclidean distance (the
+  // fall-off sigma is a length; the ellipsoids' Lipschitz bound would stretch it along their
+  // long axes, e.g. the palm's weight reached ~3x sigma in the palm's plane)
   const int np = static_cast<int>(rig.parts.size());
   std::vector<std::vector<int>> neighbours(np);
   for (int a = 0; a < np; ++a)
@@ -337,7 +339,7 @@ std::vector<Shape> generate_animation(const ShapeParams& params, int frames) {
   std::vector<double> dist(np);
   for (std::size_t v = 0; v < nv; ++v) {
     std::fill(dist.begin(), dist.end(), std::numeric_limits<double>::infinity());
-    for (const Prim& p : rig.prims) dist[p.part] = std::min(dist[p.part], p.eval(rest_pts[v]));
+    for (const Prim& p : rig.prims) dist[p.part] = std::min(dist[p.part], p.distance(rest_pts[v]));
     int best = static_cast<int>(std::min_element(dist.begin(), dist.end()) - dist.begin());
     double total = 1.0;
     weights[v].push_back({best, 1.0});
