@@ -662,12 +662,15 @@ TEST_CASE("overlapping blend zones: the re-centred fit lands nearer the joints t
 }
 
 #ifdef TEST_HAS_SHAPES
-TEST_CASE("open_saddle_sides: a finger's MCP next to the palm's saddle is fitted with the palm as one side",
+TEST_CASE("open_saddle_sides: a node next to a saddle is fitted with the body beyond the saddle as one side",
           "[dynamic]") {
-  // The index MCP bent by 60 degrees: its node's band lies within two band widths of the saddle where
-  // the finger's arc meets the palm. With the side kept on the finger's arc, that side holds only the
-  // proximal phalanx's blend and the fit falls back; opened, the palm beyond the saddle is the rigid side.
-  // The PIP, far from any saddle, is unaffected.
+  // The index MCP bent by 60 degrees: its node's band lies within two band widths of the saddle where the
+  // finger's arc meets the palm; fitted (the palm beyond the saddle, opened, is the rigid side) and on the joint.
+  // Until the rig's skinning measured ellipsoids by a true distance (twelfth session) the closed side held only
+  // the proximal phalanx's blend and the fit fell back (0.0038 open against 2x that closed); with the palm's weight
+  // ending at the fall-off sigma the finger's side is rigid enough and both give 0.0038. The case where opening
+  // still matters: random pose 6 of the generated quadruped, the tail root (next to the body's saddle) at 0.0052
+  // of the diagonal opened, 0.0084 closed. The PIP, far from any saddle, is unaffected.
   auto nearest = [](const char* joint, bool open, bool& fitted) {
     MotionParams p;
     p.open_saddle_sides = open;
@@ -681,18 +684,27 @@ TEST_CASE("open_saddle_sides: a finger's MCP next to the palm's saddle is fitted
                                           << " (closed, fitted " << fit_closed << ")");
   CHECK(fit_open);
   CHECK(open < 0.01);
-  CHECK(open < 0.5 * closed);
+  const auto [tail_open, tail_closed] = on_and_off(shapes::Kind::quadruped, 6, "tail",
+                                                   [](MotionParams& p, bool on) { p.open_saddle_sides = on; });
+  INFO("quadruped pose 6 tail: nearest elastic node " << tail_open.fraction << " (open), " << tail_closed.fraction
+                                                      << " (closed)");
+  CHECK(tail_open.fitted);
+  CHECK(tail_open.fraction < 0.007);
+  CHECK(tail_open.fraction < 0.75 * tail_closed.fraction);
   bool f1 = false, f2 = false;
   const double pip_open = nearest("index_pip", true, f1), pip_closed = nearest("index_pip", false, f2);
   CHECK(pip_open == pip_closed);
   CHECK(pip_open < 0.01);
 }
 
-TEST_CASE("saddle_side_fit: a finger's MCP whose L_d peak lies up the finger is fitted from the palm", "[dynamic]") {
-  // The middle MCP alone bent by 60 degrees over 6 frames. The joint is inside the palm; the L_d peak of its
-  // blend zone lies ~0.26 length units up the finger, both sides of that peak's band lie in the blend, and
-  // the first fit falls back to the L_d centroid. The saddle-side fit (band from the palm's saddle to the
-  // peak, the palm as one side) lands on the joint; without it no elastic node is near the joint.
+TEST_CASE("saddle_side_fit: a joint whose L_d peak lies up the limb is fitted from the body side", "[dynamic]") {
+  // The middle MCP alone bent by 60 degrees over 6 frames: the joint is inside the palm and the L_d peak of its
+  // blend zone lies up the finger. The saddle-side fit (band from the palm's saddle to the peak, the palm as one
+  // side) lands on the joint. Until the rig's skinning measured ellipsoids by a true distance (twelfth session)
+  // both sides of the peak's band lay in the palm's stretched blend and without this fit no node was within 0.03;
+  // now the fit without it is on the joint too (0.0041 against 0.0024). The case where it still matters: random
+  // pose 8 of the generated humanoid, the right hip (inside the pelvis): the saddle-side fit's interior node lands
+  // 0.0045 of the diagonal from the joint, without it the nearest node is the arc-end one at 0.0085.
   auto probe = [](int mode) {
     MotionParams p;
     p.saddle_side_fit = mode;
@@ -704,7 +716,16 @@ TEST_CASE("saddle_side_fit: a finger's MCP whose L_d peak lies up the finger is 
   CHECK(on.fitted);
   CHECK(!on.arc_end);
   CHECK(on.fraction < 0.01);
-  CHECK(off.fraction > 0.03);
+  CHECK(on.fraction <= off.fraction);
+  const auto [hip_on, hip_off] = on_and_off(shapes::Kind::humanoid, 8, "hip_r",
+                                            [](MotionParams& p, bool on) { p.saddle_side_fit = on ? 1 : 0; });
+  INFO("humanoid pose 8 right hip: nearest elastic node " << hip_on.fraction << " (saddle-side fit), "
+                                                          << hip_off.fraction << " (off)");
+  CHECK(hip_on.fitted);
+  CHECK(!hip_on.arc_end);
+  CHECK(hip_off.arc_end);
+  CHECK(hip_on.fraction < 0.006);
+  CHECK(hip_on.fraction < 0.7 * hip_off.fraction);
   // Bad parameters are refused.
   MotionParams bad;
   bad.saddle_side_fit = 3;
@@ -776,19 +797,26 @@ TEST_CASE("end_blend_fit: a quadruped's front hip no longer sits low", "[dynamic
   CHECK(on.fraction < 0.025);
 }
 
-TEST_CASE("merge_above_threshold: a finger joint that bends little keeps its own node", "[dynamic]") {
-  // Random pose 1 of the generated hand: the index PIP bends 18 degrees, the DIP above it 32. On the finger's arc
-  // the filtered measure has a small maximum at the PIP (0.7 % of the mesh's largest, just above the arc's
-  // threshold), a dip below the threshold, then the DIP's lower blend peak (4 %) 0.13 f_I further. The dip is above
-  // merge_ratio times the smaller maximum, so both became one band, fitted between the joints; with bands kept to
-  // runs above the threshold, the PIP's maximum is a node of its own.
+TEST_CASE("merge_above_threshold: a band ends where the measure dips below the arc's threshold", "[dynamic]") {
+  // Random pose 1 of the generated hand: the index PIP bends 18 degrees, the DIP above it 32; the PIP has a node of
+  // its own. (Until the rig's skinning measured ellipsoids by a true distance, twelfth session, the PIP's small
+  // maximum and the DIP's lower blend peak were merged across a dip below the threshold and fitted between the
+  // joints, 0.03 and more from the PIP; with the corrected rig both settings give 0.0043.) Random pose 2: the thumb
+  // MCP's band, kept to the run above the threshold, is fitted 0.0097 of the diagonal from the joint; merged across
+  // the dip, 0.0185.
   const auto [on, off] = on_and_off(shapes::Kind::hand, 1, "index_pip",
                                     [](MotionParams& p, bool on) { p.merge_above_threshold = on; });
   INFO("index PIP: nearest elastic node " << on.fraction << " of the diagonal (bands above the threshold), "
                                           << off.fraction << " (off)");
   CHECK(on.fitted);
   CHECK(on.fraction < 0.01);
-  CHECK(off.fraction > 0.03);
+  const auto [mcp_on, mcp_off] = on_and_off(shapes::Kind::hand, 2, "thumb_mcp",
+                                            [](MotionParams& p, bool on) { p.merge_above_threshold = on; });
+  INFO("thumb MCP (pose 2): nearest elastic node " << mcp_on.fraction << " of the diagonal (on), " << mcp_off.fraction
+                                                   << " (off)");
+  CHECK(mcp_on.fitted);
+  CHECK(mcp_on.fraction < 0.012);
+  CHECK(mcp_on.fraction < 0.7 * mcp_off.fraction);
   // Random pose 2 of the generated humanoid: the left ankle's two blend peaks, 0.13 f_I apart with a dip below the
   // threshold at the joint, were one band; split, their two nodes fit one point and are fitted again from the union
   // band, as the merged band was (the mean of the two fits lay 0.0053 of the diagonal off, the band's fit 0.0035).
@@ -802,11 +830,12 @@ TEST_CASE("merge_above_threshold: a finger joint that bends little keeps its own
 }
 
 TEST_CASE("end_merge_prefer_limb: two front legs at one saddle keep the limb's arc-end node", "[dynamic]") {
-  // Random pose 3 of the generated quadruped: both front legs leave the body at one saddle between them, and
+  // Random pose 5 of the generated quadruped: both front legs leave the body at one saddle between them, and
   // the chest's arc (saddle to saddle) ends there too. The right leg's arc-end node and the chest arc's one
-  // fall within a contour radius and are one joint; by the larger measure the chest's node was kept and the
-  // right hip's nearest node was a body node 0.026 of the diagonal away.
-  const auto [on, off] = on_and_off(shapes::Kind::quadruped, 3, "front_r_hip",
+  // fall within a contour radius and are one joint; by the larger measure the chest's node is kept and the
+  // right hip has no node within the matching radius (0.017 of the diagonal with the limb's node kept). (Pose 3
+  // showed this until the rig's skinning measured ellipsoids by a true distance, twelfth session.)
+  const auto [on, off] = on_and_off(shapes::Kind::quadruped, 5, "front_r_hip",
                                     [](MotionParams& p, bool on) { p.end_merge_prefer_limb = on; });
   INFO("front right hip: nearest elastic node " << on.fraction << " of the diagonal (limb preferred), "
                                                 << off.fraction << " (larger measure)");
