@@ -568,7 +568,7 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   CHECK(d["parameters"]["end_prefer_limb"] == def.end_merge_prefer_limb);
   CHECK(d["parameters"]["position"] == "joint_fit");
   const auto j = run("--end-trim 0.5 --end-prefer-limb --rigid-fraction 0.4 --refit-any --end-centroid-prior "
-                     "--closed-saddle-sides --saddle-side-fit 2 --saddle-side-reach 0.3 --saddle-side-rigid 0.5 "
+                     "--closed-saddle-sides --saddle-side-fit 0 --saddle-side-reach 0.3 --saddle-side-rigid 0.5 "
                      "--merge-cut-midway --whole-face-charts --min-arc-vertices 9 --samples-per-unit 256 --end-reach 0.07 "
                      "--no-merge-above-threshold --end-blend-fit");
   const auto& p = j["parameters"];
@@ -578,7 +578,8 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   CHECK(p["refit_keep_better"] == false);
   CHECK(p["end_barycenter_prior"] == false);
   CHECK(p["open_saddle_sides"] == false);
-  CHECK(p["saddle_side_fit"] == 2);
+  CHECK(p["saddle_side_fit"] == 0);
+  CHECK(d["parameters"]["saddle_side_fit"] == def.saddle_side_fit);
   CHECK(p["saddle_side_reach"] == 0.3);
   CHECK(p["saddle_side_rigid"] == 0.5);
   CHECK(p["merge_cut_at_point"] == false);
@@ -668,9 +669,11 @@ TEST_CASE("open_saddle_sides: a node next to a saddle is fitted with the body be
   // finger's arc meets the palm; fitted (the palm beyond the saddle, opened, is the rigid side) and on the joint.
   // Until the rig's skinning measured ellipsoids by a true distance (twelfth session) the closed side held only
   // the proximal phalanx's blend and the fit fell back (0.0038 open against 2x that closed); with the palm's weight
-  // ending at the fall-off sigma the finger's side is rigid enough and both give 0.0038. The case where opening
-  // still matters: random pose 6 of the generated quadruped, the tail root (next to the body's saddle) at 0.0052
-  // of the diagonal opened, 0.0084 closed. The PIP, far from any saddle, is unaffected.
+  // ending at the fall-off sigma the finger's side is rigid enough and both give 0.0038. With the twelfth session's
+  // defaults (saddle_side_fit 2) opening changes three joints of poses 1-9 by more than 0.1 % of the diagonal:
+  // random pose 3 of the generated humanoid, the right elbow (its node within reach of the shoulder's saddle),
+  // 0.0021 open against 0.0044 closed, checked here; two left elbows (poses 1, 6) are 0.0014 and 0.0011 closer
+  // closed. The PIP, far from any saddle, is unaffected.
   auto nearest = [](const char* joint, bool open, bool& fitted) {
     MotionParams p;
     p.open_saddle_sides = open;
@@ -684,13 +687,13 @@ TEST_CASE("open_saddle_sides: a node next to a saddle is fitted with the body be
                                           << " (closed, fitted " << fit_closed << ")");
   CHECK(fit_open);
   CHECK(open < 0.01);
-  const auto [tail_open, tail_closed] = on_and_off(shapes::Kind::quadruped, 6, "tail",
-                                                   [](MotionParams& p, bool on) { p.open_saddle_sides = on; });
-  INFO("quadruped pose 6 tail: nearest elastic node " << tail_open.fraction << " (open), " << tail_closed.fraction
-                                                      << " (closed)");
-  CHECK(tail_open.fitted);
-  CHECK(tail_open.fraction < 0.007);
-  CHECK(tail_open.fraction < 0.75 * tail_closed.fraction);
+  const auto [elbow_open, elbow_closed] = on_and_off(shapes::Kind::humanoid, 3, "elbow_r",
+                                                     [](MotionParams& p, bool on) { p.open_saddle_sides = on; });
+  INFO("humanoid pose 3 right elbow: nearest elastic node " << elbow_open.fraction << " (open), "
+                                                            << elbow_closed.fraction << " (closed)");
+  CHECK(elbow_open.fitted);
+  CHECK(elbow_open.fraction < 0.003);
+  CHECK(elbow_open.fraction < 0.7 * elbow_closed.fraction);
   bool f1 = false, f2 = false;
   const double pip_open = nearest("index_pip", true, f1), pip_closed = nearest("index_pip", false, f2);
   CHECK(pip_open == pip_closed);
@@ -726,6 +729,17 @@ TEST_CASE("saddle_side_fit: a joint whose L_d peak lies up the limb is fitted fr
   CHECK(hip_off.arc_end);
   CHECK(hip_on.fraction < 0.006);
   CHECK(hip_on.fraction < 0.7 * hip_off.fraction);
+  // Mode 2 (the default) also re-fits a node whose first fit did not fall back, keeping the lower misfit:
+  // random pose 3 of the generated hand, the thumb CMC's node lands 0.0034 of the diagonal from the joint
+  // (mode 1: 0.0225, the first fit's point up the metacarpal).
+  const auto [cmc_2, cmc_1] = on_and_off(shapes::Kind::hand, 3, "thumb_cmc",
+                                         [](MotionParams& p, bool on) { p.saddle_side_fit = on ? 2 : 1; });
+  INFO("hand pose 3 thumb CMC: nearest elastic node " << cmc_2.fraction << " (mode 2), " << cmc_1.fraction
+                                                      << " (mode 1)");
+  CHECK(cmc_2.fitted);
+  CHECK(cmc_2.fraction < 0.006);
+  CHECK(cmc_1.fraction > 0.015);
+  CHECK(MotionParams{}.saddle_side_fit == 2);
   // Bad parameters are refused.
   MotionParams bad;
   bad.saddle_side_fit = 3;

@@ -116,8 +116,10 @@ struct MotionParams {
   /// finger above the joint inside the palm) is fitted again with the band from the saddle's level to
   /// the node's far edge, the side beyond the saddle taking the body (other arcs), each side's most rigid
   /// `saddle_side_rigid_fraction`. 0 = off; 1 = only when the first fit fell back; 2 = also when it did
-  /// not, kept when its misfit is smaller (measured worse on held-out hands, docs/dynamic.md).
-  int saddle_side_fit = 1;
+  /// not, kept when its misfit is smaller (default since the twelfth session: with the generator's
+  /// skinning fixed no common match of poses 1-9 is farther than with 1, and the hand gains two joints;
+  /// docs/dynamic.md).
+  int saddle_side_fit = 2;
   double saddle_side_reach = 0.2;
   double saddle_side_rigid_fraction = 0.25;  ///< fraction of each side (lowest L_d) the saddle-side fit takes
   /// Maxima of the filtered measure at the saddle end of an arc (where the arc's band is cut by the
