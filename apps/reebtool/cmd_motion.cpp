@@ -257,7 +257,8 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
                    (o->motion.end_merge_prefer_limb ? "on)" : "off)"));
   sub.add_option("--end-reach", o->motion.end_reach,
                  "Limb roots: on a limb's arc, a maximum of the measure within this f_I of the saddle end, rising all "
-                 "the way from the end, is the limb-body joint's arc-end node (0 = off)")
+                 "the way from the end, also gives the limb-body joint an arc-end node (dropped when it fits the "
+                 "maximum's point; 0 = off)")
       ->check(non_negative)->capture_default_str();
   sub.add_flag("--end-centroid-prior", o->end_centroid_prior,
                "Arc-end nodes: the band's L_d centroid as the fit's prior instead of the limb contour's barycenter");

@@ -569,7 +569,7 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   CHECK(d["parameters"]["position"] == "joint_fit");
   const auto j = run("--end-trim 0.5 --end-prefer-limb --rigid-fraction 0.4 --refit-any --end-centroid-prior "
                      "--closed-saddle-sides --saddle-side-fit 0 --saddle-side-reach 0.3 --saddle-side-rigid 0.5 "
-                     "--merge-cut-midway --whole-face-charts --min-arc-vertices 9 --samples-per-unit 256 --end-reach 0.07 "
+                     "--merge-cut-midway --whole-face-charts --min-arc-vertices 9 --samples-per-unit 256 --end-reach 0.05 "
                      "--no-merge-above-threshold --end-blend-fit");
   const auto& p = j["parameters"];
   CHECK(p["end_trim"] == 0.5);
@@ -586,7 +586,8 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   CHECK(p["exact_charts"] == false);
   CHECK(p["min_arc_vertices"] == 9);
   CHECK(p["samples_per_unit"] == 256);
-  CHECK(p["end_reach"] == 0.07);
+  CHECK(p["end_reach"] == 0.05);
+  CHECK(d["parameters"]["end_reach"] == def.end_reach);
   CHECK(p["merge_above_threshold"] == false);
   CHECK(p["end_blend_fit"] == true);
   CHECK(d["parameters"]["end_blend_fit"] == def.end_blend_fit);
@@ -778,8 +779,8 @@ TEST_CASE("end_reach: a shoulder whose L_d peak lies a little way up the arm is 
   // Random pose 3 of the generated humanoid: the right shoulder (inside the torso) bends 30 degrees. On the arm's
   // arc, which starts at the shoulder's saddle, the filtered measure rises from the saddle end to a peak 0.067 f_I
   // up the arm (the blend zone cut by the saddle), so the end rule rejects the end; the peak then merges with the
-  // elbow's (0.147 apart) into one interior node, fitted at the elbow, and the shoulder has no node. Taken as the
-  // limb root's arc-end node, it lands near the shoulder.
+  // elbow's (0.147 apart) into one interior node, fitted at the elbow, and the shoulder has no node. The limb root's
+  // arc-end node added at the saddle end lands near the shoulder.
   const auto [on, off] =
       on_and_off(shapes::Kind::humanoid, 3, "shoulder_r", [](MotionParams& p, bool on) { p.end_reach = on ? 0.07 : 0.0; });
   INFO("right shoulder: nearest elastic node " << on.fraction << " of the diagonal (end_reach 0.07), " << off.fraction
@@ -788,6 +789,20 @@ TEST_CASE("end_reach: a shoulder whose L_d peak lies a little way up the arm is 
   CHECK(on.fitted);
   CHECK(on.fraction < 0.015);
   CHECK(off.fraction > 0.05);
+  // Random pose 6: the right arm's saddle lies low and its first maximum, within reach of the saddle end, is the
+  // elbow's (bend 27 degrees). The maximum keeps its own node (0.0010 of the diagonal from the elbow) and the
+  // shoulder (bend 19 degrees) gets the added arc-end node (0.0060). When the arc-end node replaced the maximum's
+  // (the tenth session's rule) the elbow had no node within its matching radius.
+  MotionParams reach;
+  reach.end_reach = 0.07;
+  const NearestNode elbow = nearest_in_random_pose(shapes::Kind::humanoid, 6, "elbow_r", reach);
+  const NearestNode shoulder = nearest_in_random_pose(shapes::Kind::humanoid, 6, "shoulder_r", reach);
+  INFO("pose 6: right elbow " << elbow.fraction << ", right shoulder " << shoulder.fraction << " of the diagonal");
+  CHECK(!elbow.arc_end);
+  CHECK(elbow.fraction < 0.003);
+  CHECK(shoulder.arc_end);
+  CHECK(shoulder.fraction < 0.01);
+  CHECK(MotionParams{}.end_reach == 0.07);
   MotionParams bad;
   bad.end_reach = -0.1;
   check_rejected(bad);

@@ -458,6 +458,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     bool end;
     int crit;         // end: the saddle's critical node
     bool split = false;  // merge_above_threshold: merge_ratio alone would have joined it to the previous band
+    bool root = false;   // end_reach: the limb root's arc-end node, added next to the maximum's own node
   };
   std::vector<std::vector<int>> cuts(n_arcs);  // arc vertex indices of the elastic contours, increasing
   std::vector<Candidate> cand;
@@ -490,9 +491,10 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         for (std::size_t i = std::min(k, ke); i < std::max(k, ke) && rising; ++i)
           rising = end == 0 ? !(gh[i] > gh[i + 1]) : !(gh[i] < gh[i + 1]);
         if (!rising) continue;
+        // The maximum stays an elastic contour of its own (an interior maximum of the measure, thesis 8.3): a
+        // joint up the limb (an elbow when the arm's saddle lies low) keeps its node; the limb root's node is
+        // added at the saddle end, and dropped below when it fits the maximum's point (one joint).
         root_peak[end] = k;
-        if (end == 0) peaks.erase(peaks.begin());
-        else peaks.pop_back();
       }
     }
     std::vector<std::pair<std::size_t, std::size_t>> groups;  // first and last peak of each band
@@ -536,7 +538,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         const int node = end == 0 ? a.from : a.to;
         const double fe = fi[gnodes[node].vertex];
         cand.push_back({end == 0 ? 1 : static_cast<int>(m) - 1, root_peak[end], fe - params.band, fe + params.band, true,
-                        node_of[node]});
+                        node_of[node], false, true});
       }
     // Saddle ends: the end sample is the largest within delta, above thr, and falls by end_drop within delta.
     if (params.end_drop > 0 && sig.g_hat.step > 0) {
@@ -654,6 +656,16 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         continue;
       }
       placed.push_back({c, pos, r, fitted});
+    }
+    // A limb root's node that fits within a contour radius of an interior node of the arc is that node's joint:
+    // dropped (the interior node's fit stands).
+    for (std::size_t i = 0; i < placed.size(); ++i) {
+      if (!placed[i].c.root) continue;
+      for (const Placed& o : placed)
+        if (!o.c.end && (o.position - placed[i].position).norm() < std::min(placed[i].r, o.r)) {
+          placed.erase(placed.begin() + static_cast<std::ptrdiff_t>(i--));
+          break;
+        }
     }
     for (const Placed& pl : placed) {
       const Candidate& c = pl.c;

@@ -129,11 +129,13 @@ struct MotionParams {
   double end_drop = 0.5;
   /// Limb roots (tenth session, not in the thesis): on a limb's arc (saddle to extremity), the maximum of the
   /// filtered measure nearest the saddle end, when it lies within end_reach (f_I) of it and the measure rises
-  /// all the way from the end to it (one bump cut by the saddle, not a joint up the limb), is the limb-body
-  /// joint's elastic contour at the saddle end (an arc-end node, placed as those are), instead of an interior
-  /// node, and it is not merged with the next maximum. A shoulder inside the torso: the blend zone's peak lies a
-  /// little way up the arm, the end rule above rejects the end, the interior node's fit lands up the arm. 0 = off.
-  double end_reach = 0;
+  /// all the way from the end to it (one bump cut by the saddle), also gives the limb-body joint an elastic
+  /// contour at the saddle end (an arc-end node, placed as those are); the maximum keeps its own node unless the
+  /// two fit one point (within the smaller contour radius: then the arc-end node is dropped). A shoulder inside
+  /// the torso: the blend zone's peak lies a little way up the arm, the end rule above rejects the end, the
+  /// interior node's fit lands up the arm or merges with the elbow's. 0 = off; default 0.07 since the twelfth
+  /// session (before, opt-in, the maximum's node was replaced, which lost an elbow whose peak lay within reach).
+  double end_reach = 0.07;
   /// Face labels from the exact Reeb charts (reebgraph::compute_reeb_charts: a face takes the arc of
   /// its largest piece) instead of the whole-face rule of ReebGraph::face_chart.
   bool exact_charts = true;
