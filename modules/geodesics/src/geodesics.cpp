@@ -216,6 +216,18 @@ GeodesicSolver::GeodesicSolver(const GeodesicSolver& o)
   reached_.assign(o.reached_.begin(), o.reached_.end());
 }
 
+GeodesicSolver::GeodesicSolver(const GeodesicSolver& o, FreshTag)
+    : method_(o.method_), radius_(o.radius_), adj_(o.adj_) {
+  const std::size_t nv = static_cast<std::size_t>(num_vertices());
+  detail::assign_huge(dist_, nv, kInf);
+  detail::assign_huge(source_, nv, -1);
+  detail::assign_huge(slot_, nv, kUnqueued);
+  detail::reserve_huge(touched_, nv);
+  detail::reserve_huge(reached_, nv);
+}
+
+GeodesicSolver GeodesicSolver::fresh() const { return GeodesicSolver(*this, FreshTag{}); }
+
 void GeodesicSolver::reset() {
   for (int v : touched_) {
     dist_[v] = kInf;

@@ -346,6 +346,7 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
   std::vector<int> local;
   detail::assign_huge(local, nv, -1);
   std::vector<double> filled;  // distance to the features with its pits filled (only when it has pits)
+  std::unique_ptr<geodesics::GeodesicSolver> side_solver;  // the helper thread's witness searches
   const std::size_t nc = dr.components.size();
   for (std::size_t c = 0; c < nc; ++c) {
     report_progress(params.progress, "morse: features", static_cast<double>(c) / nc);
@@ -354,30 +355,51 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
     const auto& verts = cm.diameter.vertices;
     const double diam = cm.diameter.length;
 
-    // F1, F2: extrema of f1, f2, persistence-filtered.
+    // F1, F2: extrema of f1, f2, persistence-filtered; then the vertices
+    // within the match radius of each side's witnesses (near1, near2), the two
+    // halves of F1 ∩ε F2 (eq. 5.5) that do not depend on each other.
     Stopwatch step;
     for (std::size_t i = 0; i < verts.size(); ++i) local[verts[i]] = static_cast<int>(i);
+    const double r = params.epsilon * diam;
+    const double rm = (params.match_epsilon > 0 ? params.match_epsilon : params.epsilon) * diam;
     std::vector<int> F[2], W[2];  // candidates (persistent extrema) and witnesses
     int found[2] = {0, 0};
     const std::vector<double>* fields[2] = {&dr.f1, &dr.f2};
-    std::vector<Extremum> ext[2];
+    std::vector<char>* near[2] = {&near1, &near2};
     const std::vector<int>* visits[2] = {&dr.f1_order[c], &dr.f2_order[c]};
     auto extrema = [&](int i) {
       const std::vector<int> ascending = visits[i]->size() == verts.size()
                                              ? ascending_order_from(*fields[i], *visits[i], local)
                                              : ascending_order(*fields[i], verts, local);
-      sweep(solver, *fields[i], verts, local, ascending, true, ext[i]);
-      sweep(solver, *fields[i], verts, local, ascending, false, ext[i]);
+      std::vector<Extremum> ext;
+      sweep(solver, *fields[i], verts, local, ascending, true, ext);
+      sweep(solver, *fields[i], verts, local, ascending, false, ext);
+      found[i] = static_cast<int>(ext.size());
+      for (const auto& e : ext) {
+        if (params.persistence == 0 || e.persistence > params.persistence * diam) F[i].push_back(e.vertex);
+        if (params.persistence == 0 || e.persistence > params.witness * params.persistence * diam)
+          W[i].push_back(e.vertex);
+      }
+    };
+    // The bounded search from side i's witnesses, on solver `s` (only this
+    // side's `near` array is written).
+    auto near_witnesses = [&](int i, geodesics::GeodesicSolver& s) {
+      s.solve(W[i], rm);
+      for (int v : s.reached())
+        if (s.distances()[v] < rm || diam == 0) (*near[i])[v] = 1;
     };
     if (threads >= 2 && verts.size() >= kConcurrentMinVertices) {
-      // f1 and f2 are independent: f2's extrema on a helper thread (sweep()
-      // only reads the shared adjacency, `local` and the fields).
+      // f1 and f2 are independent: f2's side on a helper thread (sweep() only
+      // reads the shared adjacency, `local` and the fields; the helper's
+      // search runs on a solver of its own).
       double helper_cpu = 0;
       std::exception_ptr error;
       std::thread worker([&] {
         const double start = thread_seconds();
         try {
           extrema(1);
+          if (!side_solver) side_solver = std::make_unique<geodesics::GeodesicSolver>(solver.fresh());
+          near_witnesses(1, *side_solver);
         } catch (...) {
           error = std::current_exception();
         }
@@ -386,6 +408,7 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
       detail::place_beside(worker);
       try {
         extrema(0);
+        near_witnesses(0, solver);
       } catch (...) {
         worker.join();
         throw;
@@ -396,14 +419,8 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
     } else {
       extrema(0);
       extrema(1);
-    }
-    for (int i = 0; i < 2; ++i) {
-      found[i] = static_cast<int>(ext[i].size());
-      for (const auto& e : ext[i]) {
-        if (params.persistence == 0 || e.persistence > params.persistence * diam) F[i].push_back(e.vertex);
-        if (params.persistence == 0 || e.persistence > params.witness * params.persistence * diam)
-          W[i].push_back(e.vertex);
-      }
+      near_witnesses(0, solver);
+      near_witnesses(1, solver);
     }
     cm.f1_extrema = found[0];
     cm.f2_extrema = found[1];
@@ -411,15 +428,7 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
     cm.f2_kept = static_cast<int>(F[1].size());
     record(&MorseTimings::extrema, step.lap());
 
-    // F1 ∩ε F2 (eq. 5.5) with three kinds of bounded-radius searches.
-    const double r = params.epsilon * diam;
-    const double rm = (params.match_epsilon > 0 ? params.match_epsilon : params.epsilon) * diam;
-    std::vector<char>* near[2] = {&near1, &near2};
-    for (int i = 0; i < 2; ++i) {
-      solver.solve(W[i], rm);
-      for (int v : solver.reached())
-        if (solver.distances()[v] < rm || diam == 0) (*near[i])[v] = 1;
-    }
+    // F1 ∩ε F2 (eq. 5.5), then the features by blocking searches.
     std::vector<int> candidates;
     for (int i = 0; i < 2; ++i)
       for (int v : F[i])

@@ -60,6 +60,10 @@ class GeodesicSolver {
   /// Shares the adjacency, copies the search state (into memory advised for huge pages).
   GeodesicSolver(const GeodesicSolver& other);
   GeodesicSolver(GeodesicSolver&&) noexcept = default;
+  /// A solver with the same (shared) adjacency, method and radius and no search
+  /// state: its searches give what this one's give. Reads only the immutable
+  /// adjacency, so a helper thread may call it while this solver searches.
+  GeodesicSolver fresh() const;
   GeodesicSolver& operator=(const GeodesicSolver&) = default;
   GeodesicSolver& operator=(GeodesicSolver&&) noexcept = default;
 
@@ -100,6 +104,8 @@ class GeodesicSolver {
     detail::BigVector<double> len;
   };
 
+  struct FreshTag {};
+  GeodesicSolver(const GeodesicSolver& o, FreshTag);
   void reset();
   void dijkstra(const std::vector<int>& sources, double radius);
   void fast_marching(const std::vector<int>& sources, double radius);

@@ -127,8 +127,8 @@ struct ComponentMorse {
 struct MorseTimings {
   double setup = 0;         ///< adjacency, components
   double diameter = 0;      ///< f0, f1, f2 searches
-  double extrema = 0;       ///< link analysis and persistence of f1, f2
-  double intersection = 0;  ///< F1 ∩ε F2
+  double extrema = 0;       ///< persistence of the extrema of f1, f2 and the match-radius searches from their witnesses
+  double intersection = 0;  ///< F1 ∩ε F2 and the features' blocking searches
   double initial = 0;       ///< f_I (multi-source search)
   double flood = 0;         ///< Algorithm 1
   double classify = 0;      ///< critical points of f
