@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "reeb/mesh/big_vector.h"
@@ -18,11 +19,33 @@ void fill_huge(std::vector<T>& v, std::size_t n, const T& x) {
   reeb::detail::assign_huge(v, n, x);
 }
 
+// Order-preserving integer image of a double (-0 maps to +0's image).
+inline std::uint64_t sweep_key(double value) {
+  double x = value == 0.0 ? 0.0 : value;  // -0 == +0
+  std::uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return (b >> 63) ? ~b : (b | (std::uint64_t(1) << 63));
+}
+
+// Below this many vertices sweep_order() sorts (key, index) pairs instead:
+// the radix sort's four passes over 2^16 counters cost ~0.13 ms whatever the
+// size, a sort of 1000 pairs ~6 us (crossover ~5000).
+constexpr int kSweepRadixMin = 4096;
+
 // Sweep order (increasing f, ties by index) into `order`: LSD radix sort
 // (16-bit digits, stable) of the order-preserving integer image of f,
-// starting from index order. O(N).
+// starting from index order. O(N). Small inputs: a sort by (key, index),
+// which gives the same order.
 inline void sweep_order(const std::vector<double>& f, std::vector<int>& order) {
   const int nv = static_cast<int>(f.size());
+  if (nv < kSweepRadixMin) {
+    std::vector<std::pair<std::uint64_t, int>> keyed(nv);
+    for (int v = 0; v < nv; ++v) keyed[v] = {sweep_key(f[v]), v};
+    std::sort(keyed.begin(), keyed.end());
+    order.assign(nv, 0);
+    for (int i = 0; i < nv; ++i) order[i] = keyed[i].second;
+    return;
+  }
   std::vector<std::uint64_t> key, key2;
   std::vector<int> idx2;
   reserve_huge(key, nv);
@@ -30,10 +53,7 @@ inline void sweep_order(const std::vector<double>& f, std::vector<int>& order) {
   fill_huge(idx2, nv, 0);
   fill_huge(order, nv, 0);
   for (int v = 0; v < nv; ++v) {
-    double x = f[v] == 0.0 ? 0.0 : f[v];  // -0 == +0
-    std::uint64_t b;
-    std::memcpy(&b, &x, sizeof b);
-    key.push_back((b >> 63) ? ~b : (b | (std::uint64_t(1) << 63)));
+    key.push_back(sweep_key(f[v]));
     order[v] = v;
   }
   std::vector<int> count(1 << 16);
