@@ -3,7 +3,6 @@
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <optional>
 #include <sstream>
 
@@ -139,15 +138,15 @@ std::string skeleton_json_text(const sk::ControlSkeleton& s, const Options& o, c
   return text;
 }
 
-std::ofstream open_out(const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw reeb::InvalidInputError(path + ": cannot open for writing");
+// The OBJ and PLY texts are formatted in memory, then written by write_file.
+std::ostringstream text_out() {
+  std::ostringstream out;
   out.precision(17);
   return out;
 }
 
 void write_obj(const sk::ControlSkeleton& s, const std::string& path) {
-  auto out = open_out(path);
+  auto out = text_out();
   out << "# reebtool control skeleton: " << s.joints.size() << " joints (first vertices), " << s.bones.size()
       << " bones as polylines\n";
   for (const auto& j : s.joints) out << "v " << j.position[0] << ' ' << j.position[1] << ' ' << j.position[2] << '\n';
@@ -167,11 +166,11 @@ void write_obj(const sk::ControlSkeleton& s, const std::string& path) {
     for (auto id : ids) out << ' ' << id;
     out << '\n';
   }
-  if (!out) throw reeb::InvalidInputError(path + ": write failed");
+  reebtool::write_file(path, {out.str()});
 }
 
 void write_ply(const reeb::Mesh& mesh, const sk::ControlSkeleton& s, const std::string& path) {
-  auto out = open_out(path);
+  auto out = text_out();
   out << "ply\nformat ascii 1.0\ncomment reebtool: mesh coloured by skeleton bone\nelement vertex "
       << mesh.n_vertices()
       << "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar "
@@ -189,7 +188,7 @@ void write_ply(const reeb::Mesh& mesh, const sk::ControlSkeleton& s, const std::
     for (auto v : mesh.fv_range(f)) out << ' ' << v.idx();
     out << '\n';
   }
-  if (!out) throw reeb::InvalidInputError(path + ": write failed");
+  reebtool::write_file(path, {out.str()});
 }
 
 #ifdef REEBTOOL_HAS_RENDER

@@ -62,6 +62,39 @@ TEST_CASE("skeleton data: reebtool skeleton fails cleanly on bad input", "[skele
   CHECK(r.exit_code == 2);
 }
 
+TEST_CASE("skeleton data: reebtool skeleton replaces existing output files exactly", "[skeleton][cli]") {
+  REEB_REQUIRE_REEBGRAPH();
+  std::string dir = test::scratch_dir("skeleton_overwrite");
+  save_mesh(test::icosphere(3), dir + "/ball.off");
+  const std::string outputs = " -o '" + dir + "/%.json' --obj '" + dir + "/%.obj' --ply '" + dir + "/%.ply'";
+  auto with = [&](const std::string& name) {
+    std::string s = outputs;
+    for (std::size_t at; (at = s.find('%')) != std::string::npos;) s.replace(at, 1, name);
+    return s;
+  };
+  auto fresh = test::run_reebtool("skeleton '" + dir + "/ball.off'" + with("fresh"));
+  REQUIRE(fresh.exit_code == 0);
+  // Existing files longer and shorter than the new contents: both end up
+  // holding exactly what a fresh file gets (write_file cuts the longer ones).
+  for (const char* ext : {".json", ".obj", ".ply"}) {
+    const std::string size = test::read_text(dir + "/fresh" + ext);
+    test::write_text(dir + "/long" + ext, std::string(size.size() + 100000, 'x'));
+    test::write_text(dir + "/short" + ext, "x");
+  }
+  for (const char* name : {"long", "short"}) {
+    auto r = test::run_reebtool("skeleton '" + dir + "/ball.off'" + with(name));
+    REQUIRE(r.exit_code == 0);
+    for (const char* ext : {".json", ".obj", ".ply"}) {
+      INFO(name << ext);
+      CHECK(test::read_text(dir + "/" + name + ext) == test::read_text(dir + "/fresh" + ext));
+    }
+  }
+  // An output that cannot be opened: one line, exit 1.
+  auto bad = test::run_reebtool("skeleton '" + dir + "/ball.off' -o '" + dir + "/no/such/dir/x.json'");
+  CHECK(bad.exit_code == 1);
+  CHECK(bad.err.find("x.json: cannot open for writing") != std::string::npos);
+}
+
 TEST_CASE("skeleton data: every real mesh of ../shared/data (item 4)", "[skeleton][data][slow]") {
   REEB_REQUIRE_REEBGRAPH();
   REEB_REQUIRE_SHARED_DATA(data);
