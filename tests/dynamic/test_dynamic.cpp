@@ -808,6 +808,23 @@ TEST_CASE("end_reach: a shoulder whose L_d peak lies a little way up the arm is 
   check_rejected(bad);
 }
 
+TEST_CASE("end_drop: a hind hip whose measure falls by less than half within delta is an arc-end node", "[dynamic]") {
+  // Random pose 5 of the generated quadruped: the hind left hip bends 21 degrees. On the leg's arc the filtered
+  // measure at the saddle end is the largest within delta and falls by 40-50 % there (the knee's peak lies 0.2 f_I
+  // up the leg, beyond end_reach); with end_drop 0.5 the end is rejected and the nearest node is the body arc's
+  // end node, fitted mid-body. With 0.6 (the default since the twelfth session) the leg's arc-end node lands
+  // 0.0035 of the diagonal from the hip.
+  const auto [on, off] = on_and_off(shapes::Kind::quadruped, 5, "hind_l_hip",
+                                    [](MotionParams& p, bool on) { p.end_drop = on ? 0.6 : 0.5; });
+  INFO("hind left hip: nearest elastic node " << on.fraction << " of the diagonal (end_drop 0.6), " << off.fraction
+                                              << " (0.5)");
+  CHECK(on.arc_end);
+  CHECK(on.fitted);
+  CHECK(on.fraction < 0.006);
+  CHECK(off.fraction > 0.02);
+  CHECK(MotionParams{}.end_drop == 0.6);
+}
+
 TEST_CASE("end_blend_fit: a quadruped's front hip no longer sits low", "[dynamic]") {
   // Random pose 1 of the generated quadruped: the front left hip's arc-end node, fitted from two rigid sides, sits
   // low (the limb side holds the blend zone). Seen from the body side, the band's displacements are chords of the

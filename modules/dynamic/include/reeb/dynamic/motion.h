@@ -125,8 +125,9 @@ struct MotionParams {
   /// Maxima of the filtered measure at the saddle end of an arc (where the arc's band is cut by the
   /// topological boundary, so no interior maximum exists) are elastic contours too: the end value must be
   /// at least the threshold, the largest within `delta` of the end, and at least 1 / end_drop times the
-  /// value `delta` away (not in the thesis: limb-body joints, docs/dynamic.md). 0 = off.
-  double end_drop = 0.5;
+  /// value `delta` away (not in the thesis: limb-body joints, docs/dynamic.md). 0 = off. 0.6 since the twelfth
+  /// session (0.5 before: the quadruped's hind hips whose measure falls by 40-50 % within delta were missed).
+  double end_drop = 0.6;
   /// Limb roots (tenth session, not in the thesis): on a limb's arc (saddle to extremity), the maximum of the
   /// filtered measure nearest the saddle end, when it lies within end_reach (f_I) of it and the measure rises
   /// all the way from the end to it (one bump cut by the saddle), also gives the limb-body joint an elastic
