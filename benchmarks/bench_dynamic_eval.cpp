@@ -2,7 +2,7 @@
 //
 //   bench_dynamic_eval [--poses N] [--first-pose P] [--frames F] [--kinds hand,humanoid,quadruped] [--resolution R]
 //                      [--min-relative X] [--arc-relative A] [--floor-relative F] [--merge-ratio M] [--merge-span S] [--[no-]merge-above-threshold] [--delta D] [--cutoff C] [--band B] [--end-drop E]
-//                      [--barycenter] [--no-fit] [--rigid-fraction R] [--end-centroid-prior] [--refit N] [--refit-any] [--closed-saddle-sides] [--merge-cut-midway] [--saddle-side-fit 0|1|2] [--saddle-side-reach F] [--saddle-side-rigid R] [--end-trim T] [--[no-]end-prefer-limb] [--end-reach F] [--end-blend-fit] [--data DIR] [--skip-generated]
+//                      [--barycenter] [--no-fit] [--rigid-fraction R] [--end-centroid-prior] [--refit N] [--refit-any] [--closed-saddle-sides] [--merge-cut-midway] [--saddle-side-fit 0|1|2] [--saddle-side-reach F] [--saddle-side-rigid R] [--end-trim T] [--[no-]end-prefer-limb] [--end-reach F] [--end-blend-fit] [--end-axis-step S] [--data DIR] [--skip-generated]
 //                      [--skip-cylinder] [--skip-speed] [--repeats K] [--full-load] [--load-threads N]
 //                      [--verbose] [--json out.json] [--bend JOINT:X,Y,Z ...]
 //
@@ -764,6 +764,7 @@ int main(int argc, char** argv) {
     else if (a == "--end-trim") o.motion.end_trim_fraction = std::stod(next());
     else if (a == "--end-prefer-limb") o.motion.end_merge_prefer_limb = true;
     else if (a == "--end-blend-fit") o.motion.end_blend_fit = true;
+    else if (a == "--end-axis-step") o.motion.end_axis_step = std::stod(next());
     else if (a == "--no-end-prefer-limb") o.motion.end_merge_prefer_limb = false;
     else if (a == "--end-reach") o.motion.end_reach = std::stod(next());
     else if (a == "--end-centroid-prior") o.motion.end_barycenter_prior = false;

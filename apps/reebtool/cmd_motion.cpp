@@ -61,6 +61,7 @@ json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, con
                      {"end_trim", o.motion.end_trim_fraction},
                      {"end_prefer_limb", o.motion.end_merge_prefer_limb},
                      {"end_blend_fit", o.motion.end_blend_fit},
+                     {"end_axis_step", o.motion.end_axis_step},
                      {"end_barycenter_prior", o.motion.end_barycenter_prior},
                      {"open_saddle_sides", o.motion.open_saddle_sides},
                      {"saddle_side_fit", o.motion.saddle_side_fit},
@@ -248,6 +249,10 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
                  "Arc-end nodes: each fit side keeps this fraction of its vertices, those its own first rigid fit "
                  "carries best (1 = off)")
       ->check(unit_open)->capture_default_str();
+  sub.add_option("--end-axis-step", o->motion.end_axis_step,
+                 "Arc-end nodes at a saddle shared by two limbs: the fit's prior on the limb's axis, through the "
+                 "barycenters of contours 1-3 x this f_I past the band (0 = off)")
+      ->check(non_negative)->capture_default_str();
   sub.add_flag("--end-blend-fit", o->motion.end_blend_fit,
                "Arc-end nodes: across the fitted rotation axis, the instantaneous rotation centre of the limb's band "
                "seen from the body side (blend-aware; default off)");

@@ -570,7 +570,7 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   const auto j = run("--end-trim 0.5 --end-prefer-limb --rigid-fraction 0.4 --refit-any --end-centroid-prior "
                      "--closed-saddle-sides --saddle-side-fit 0 --saddle-side-reach 0.3 --saddle-side-rigid 0.5 "
                      "--merge-cut-midway --whole-face-charts --min-arc-vertices 9 --samples-per-unit 256 --end-reach 0.05 "
-                     "--no-merge-above-threshold --end-blend-fit");
+                     "--no-merge-above-threshold --end-blend-fit --end-axis-step 0.05");
   const auto& p = j["parameters"];
   CHECK(p["end_trim"] == 0.5);
   CHECK(p["end_prefer_limb"] == true);
@@ -590,6 +590,8 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   CHECK(d["parameters"]["end_reach"] == def.end_reach);
   CHECK(p["merge_above_threshold"] == false);
   CHECK(p["end_blend_fit"] == true);
+  CHECK(p["end_axis_step"] == 0.05);
+  CHECK(d["parameters"]["end_axis_step"] == def.end_axis_step);
   CHECK(d["parameters"]["end_blend_fit"] == def.end_blend_fit);
   CHECK(run("--merge-above-threshold")["parameters"]["merge_above_threshold"] == true);
   CHECK(d["parameters"]["merge_above_threshold"] == def.merge_above_threshold);
@@ -608,7 +610,7 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   // Out of range: a usage error (2) naming the option.
   for (const char* bad : {"--end-trim 0", "--end-trim 1.5", "--rigid-fraction -1", "--saddle-side-rigid 0",
                           "--saddle-side-fit 3", "--saddle-side-reach -0.1", "--min-relative 2", "--cutoff -1",
-                          "--min-arc-vertices -1", "--samples-per-unit 0", "--end-trim x", "--end-reach -1"}) {
+                          "--min-arc-vertices -1", "--samples-per-unit 0", "--end-trim x", "--end-reach -1", "--end-axis-step -1"}) {
     const auto r = test::run_reebtool("motion --frames " + dir + " -o - " + bad);
     INFO(bad << ": " << r.err);
     CHECK(r.exit_code == 2);
@@ -823,6 +825,25 @@ TEST_CASE("end_drop: a hind hip whose measure falls by less than half within del
   CHECK(on.fraction < 0.006);
   CHECK(off.fraction > 0.02);
   CHECK(MotionParams{}.end_drop == 0.6);
+}
+
+TEST_CASE("end_axis_step: a front hip at a saddle shared by both front legs is placed on its leg's axis", "[dynamic]") {
+  // Random pose 1 of the generated quadruped: both front legs leave the body at one saddle; the limb's first contour is
+  // a lobe of the saddle's figure-of-eight whose barycenter, the fit's prior along the hip's hinge axis (x), lies
+  // towards the midline: the node sits 0.0177 of the diagonal from the joint, nearly all of it in x. With the prior
+  // on the leg's axis (through the barycenters of three contours 0.05 f_I apart past the band) it halves.
+  const auto [on, off] = on_and_off(shapes::Kind::quadruped, 1, "front_l_hip",
+                                    [](MotionParams& p, bool on) { p.end_axis_step = on ? 0.05 : 0.0; });
+  INFO("front left hip: nearest elastic node " << on.fraction << " of the diagonal (axis prior), " << off.fraction
+                                               << " (contour barycenter)");
+  CHECK(on.arc_end);
+  CHECK(on.fitted);
+  CHECK(on.fraction < 0.012);
+  CHECK(off.fraction > 0.015);
+  CHECK(MotionParams{}.end_axis_step == 0);
+  MotionParams bad;
+  bad.end_axis_step = -0.05;
+  check_rejected(bad);
 }
 
 TEST_CASE("end_blend_fit: a quadruped's front hip no longer sits low", "[dynamic]") {

@@ -99,11 +99,12 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       !(params.merge_span >= 0) || !(params.fit_rigid_fraction > 0) || !(params.fit_rigid_fraction <= 1) ||
       params.saddle_side_fit < 0 || params.saddle_side_fit > 2 || !(params.saddle_side_reach >= 0) ||
       !(params.saddle_side_rigid_fraction > 0) || !(params.saddle_side_rigid_fraction <= 1) ||
-      !(params.end_trim_fraction > 0) || !(params.end_trim_fraction <= 1) || !(params.end_reach >= 0))
+      !(params.end_trim_fraction > 0) || !(params.end_trim_fraction <= 1) || !(params.end_reach >= 0) ||
+      !(params.end_axis_step >= 0))
     fail("cutoff, delta and merge_span must be >= 0, min_relative, arc_relative and floor_relative in [0, 1], "
          "samples_per_unit > 0, min_arc_vertices >= 0, fit_rigid_fraction, saddle_side_rigid_fraction and end_trim_fraction "
          "in (0, 1], "
-         "saddle_side_fit in {0, 1, 2}, saddle_side_reach and end_reach >= 0");
+         "saddle_side_fit in {0, 1, 2}, saddle_side_reach, end_reach and end_axis_step >= 0");
 
   MotionSegmentation res;
   // --- 1. L_d (eq. 8.2).
@@ -287,6 +288,9 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
   // fits take (1 = all).
   // `blend` (end_blend_fit, arc-end nodes): across the fitted rotation axis, the point is the instantaneous rotation
   // centre of the arc's band vertices in the frame of the body side (below).
+  // end_axis_step: the prior of the next place_node call for an arc-end node (set and cleared around it).
+  bool axis_prior_on = false;
+  Vec3 axis_prior(0, 0, 0);
   auto place_node = [&](int v, double flo, double fhi, double radius, int ai, int own, double rigid_fraction,
                         double trim, bool& fitted, bool blend = false) -> Vec3 {
     fitted = false;
@@ -332,7 +336,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     // flank; a hip swinging about a lateral axis keeps that offset).
     const bool bary_prior = params.end_barycenter_prior && own != 3;
     const Vec3 centroid = params.weighted_position && mass > 0 ? Vec3(acc / mass) : c0;  // also the fallback
-    const Vec3 prior = bary_prior ? c0 : centroid;
+    const Vec3 prior = bary_prior ? (axis_prior_on ? axis_prior : c0) : centroid;
     if (!params.joint_fit || side[0].size() < 4 || side[1].size() < 4) return centroid;
     // The rigid fits take the most rigid part of each side: the fraction rigid_fraction of its
     // vertices with the lowest L_d (LBS blend zones reach into the sides).
@@ -582,9 +586,36 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         if (is_saddle(a.from) && c.flo - 2.0 * params.band < fi[gnodes[a.from].vertex]) own &= ~1;
         if (is_saddle(a.to) && c.fhi + 2.0 * params.band > fi[gnodes[a.to].vertex]) own &= ~2;
       }
+      // end_axis_step: at a saddle shared by two or more limb arcs, the prior on the limb's axis.
+      axis_prior_on = false;
+      if (c.end && params.end_axis_step > 0 && need_band) {
+        const int sn = c.idx == 1 ? a.from : a.to;
+        int limbs = 0;
+        for (const auto& aa : arcs)
+          if ((aa.from == sn && !is_saddle(aa.to)) || (aa.to == sn && !is_saddle(aa.from))) ++limbs;
+        if (limbs >= 2) {
+          Vec3 q[3], mean(0, 0, 0);
+          for (int k = 0; k < 3; ++k) {
+            const double fk = c.idx == 1 ? c.fhi + (k + 1) * params.end_axis_step : c.flo - (k + 1) * params.end_axis_step;
+            q[k] = graph.contour_barycenter[a.vertices[index_at(fk)]];
+            mean += q[k] / 3.0;
+          }
+          Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+          for (const Vec3& x : q) {
+            const Eigen::Vector3d d(x[0] - mean[0], x[1] - mean[1], x[2] - mean[2]);
+            cov += d * d.transpose();
+          }
+          const Eigen::Vector3d dir = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
+          const Vec3 cb = graph.contour_barycenter[v];
+          const Eigen::Vector3d m3(mean[0], mean[1], mean[2]);
+          const Eigen::Vector3d pr = m3 + dir * dir.dot(Eigen::Vector3d(cb[0], cb[1], cb[2]) - m3);
+          if (pr.allFinite() && cov.trace() > 0) axis_prior = Vec3(pr[0], pr[1], pr[2]), axis_prior_on = true;
+        }
+      }
       if (need_band)
         pos = place_node(v, c.flo, c.fhi, 3.0 * r, ai, own, params.fit_rigid_fraction,
                          c.end ? params.end_trim_fraction : 1.0, fitted, c.end && params.end_blend_fit);
+      axis_prior_on = false;
       // Re-centred fits: the band moved to the fitted point's level (the arc's vertex nearest to it).
       double best_misfit = misfit;
       if (fitted && !c.end) recentre(a, ai, pos, best_misfit, 0.5 * (c.fhi - c.flo), r);

@@ -90,6 +90,13 @@ struct MotionParams {
   /// rotation, whatever its skinning weights), its position along the axis the fit's. The two-side fit's limb side
   /// holds the blend zone and turns about a point displaced into the limb (the quadruped's front hips sat low).
   bool end_blend_fit = false;
+  /// Arc-end nodes at a saddle shared by two or more limb arcs (twelfth session, not in the thesis; opt-in): the
+  /// fit's prior (which alone places the node along a hinge's axis) is the first contour's barycenter projected
+  /// onto the limb's axis, the line through the barycenters of the limb's contours 1, 2 and 3 x
+  /// `end_axis_step` (f_I) past the band. At a shared saddle the first contour is a lobe of the saddle's
+  /// figure-of-eight, its barycenter pulled towards the other limb (the quadruped's front hips sat 1.8 % of the
+  /// diagonal inwards along their hinge axis). 0 = off.
+  double end_axis_step = 0;
   /// Arc-end (limb-body) nodes take their contour's barycenter as the fit's prior, i.e. as the point
   /// chosen along a hinge axis, instead of the L_d centroid of the band.
   bool end_barycenter_prior = true;
