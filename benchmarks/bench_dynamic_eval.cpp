@@ -2,7 +2,7 @@
 //
 //   bench_dynamic_eval [--poses N] [--first-pose P] [--frames F] [--kinds hand,humanoid,quadruped] [--resolution R]
 //                      [--min-relative X] [--arc-relative A] [--floor-relative F] [--merge-ratio M] [--merge-span S] [--[no-]merge-above-threshold] [--delta D] [--cutoff C] [--band B] [--end-drop E]
-//                      [--barycenter] [--no-fit] [--rigid-fraction R] [--end-centroid-prior] [--refit N] [--refit-any] [--closed-saddle-sides] [--merge-cut-midway] [--saddle-side-fit 0|1|2] [--saddle-side-reach F] [--saddle-side-rigid R] [--end-trim T] [--[no-]end-prefer-limb] [--end-reach F] [--end-blend-fit] [--end-axis-step S] [--data DIR] [--skip-generated]
+//                      [--barycenter] [--no-fit] [--rigid-fraction R] [--end-centroid-prior] [--refit N] [--refit-any] [--closed-saddle-sides] [--merge-cut-midway] [--saddle-side-fit 0|1|2] [--saddle-side-reach F] [--saddle-side-rigid R] [--[no-]saddle-side-split] [--merge-prefer-fit R] [--end-trim T] [--[no-]end-prefer-limb] [--end-reach F] [--end-blend-fit] [--end-axis-step S] [--data DIR] [--skip-generated]
 //                      [--skip-cylinder] [--skip-speed] [--repeats K] [--full-load] [--load-threads N]
 //                      [--verbose] [--json out.json] [--bend JOINT:X,Y,Z ...]
 //
@@ -775,6 +775,9 @@ int main(int argc, char** argv) {
     else if (a == "--saddle-side-fit") o.motion.saddle_side_fit = std::stoi(next());
     else if (a == "--saddle-side-reach") o.motion.saddle_side_reach = std::stod(next());
     else if (a == "--saddle-side-rigid") o.motion.saddle_side_rigid_fraction = std::stod(next());
+    else if (a == "--saddle-side-split") o.motion.saddle_side_split = true;
+    else if (a == "--no-saddle-side-split") o.motion.saddle_side_split = false;
+    else if (a == "--merge-prefer-fit") o.motion.merge_prefer_fit = std::stod(next());
     else if (a == "--skip-generated") o.generated = false;
     else if (a == "--skip-cylinder") o.cylinder = false;
     else if (a == "--skip-speed") o.speed = false;

@@ -67,6 +67,8 @@ json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, con
                      {"saddle_side_fit", o.motion.saddle_side_fit},
                      {"saddle_side_reach", o.motion.saddle_side_reach},
                      {"saddle_side_rigid", o.motion.saddle_side_rigid_fraction},
+                     {"saddle_side_split", o.motion.saddle_side_split},
+                     {"merge_prefer_fit", o.motion.merge_prefer_fit},
                      {"merge_cut_at_point", o.motion.merge_cut_at_point},
                      {"exact_charts", o.motion.exact_charts},
                      {"min_arc_vertices", o.motion.min_arc_vertices},
@@ -280,6 +282,14 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
   sub.add_option("--saddle-side-rigid", o->motion.saddle_side_rigid_fraction,
                  "Fraction of each side (lowest L_d) the saddle-side fit takes")
       ->check(unit_open)->capture_default_str();
+  sub.add_flag("--saddle-side-split,!--no-saddle-side-split", o->motion.saddle_side_split,
+               std::string("Saddle-side fits also tried with the limb side cut to the vertices one rigid motion other "
+                           "than the body's carries, the lower misfit kept (default ") +
+                   (o->motion.saddle_side_split ? "on)" : "off)"));
+  sub.add_option("--merge-prefer-fit", o->motion.merge_prefer_fit,
+                 "Two nodes of an arc fitting one point: when one misfit is below this fraction of the other's, the "
+                 "merged node takes that fit's point instead of the midpoint (0 = always the midpoint)")
+      ->check(unit)->capture_default_str();
   sub.add_flag("--merge-cut-midway", o->merge_cut_midway,
                "Two nodes of an arc merged into one: cut midway between their contours (default: through the merged point)");
   sub.add_flag("--whole-face-charts", o->whole_face_charts,

@@ -570,7 +570,8 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   const auto j = run("--end-trim 0.5 --end-prefer-limb --rigid-fraction 0.4 --refit-any --end-centroid-prior "
                      "--closed-saddle-sides --saddle-side-fit 0 --saddle-side-reach 0.3 --saddle-side-rigid 0.5 "
                      "--merge-cut-midway --whole-face-charts --min-arc-vertices 9 --samples-per-unit 256 --end-reach 0.05 "
-                     "--no-merge-above-threshold --end-blend-fit --end-axis-step 0.05");
+                     "--no-merge-above-threshold --end-blend-fit --end-axis-step 0.05 --no-saddle-side-split "
+                     "--merge-prefer-fit 0.1");
   const auto& p = j["parameters"];
   CHECK(p["end_trim"] == 0.5);
   CHECK(p["end_prefer_limb"] == true);
@@ -593,6 +594,11 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   CHECK(p["end_axis_step"] == 0.05);
   CHECK(d["parameters"]["end_axis_step"] == def.end_axis_step);
   CHECK(d["parameters"]["end_blend_fit"] == def.end_blend_fit);
+  CHECK(p["saddle_side_split"] == false);
+  CHECK(d["parameters"]["saddle_side_split"] == def.saddle_side_split);
+  CHECK(run("--saddle-side-split")["parameters"]["saddle_side_split"] == true);
+  CHECK(p["merge_prefer_fit"] == 0.1);
+  CHECK(d["parameters"]["merge_prefer_fit"] == def.merge_prefer_fit);
   CHECK(run("--merge-above-threshold")["parameters"]["merge_above_threshold"] == true);
   CHECK(d["parameters"]["merge_above_threshold"] == def.merge_above_threshold);
   CHECK(run("--no-end-prefer-limb")["parameters"]["end_prefer_limb"] == false);
@@ -610,7 +616,8 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   // Out of range: a usage error (2) naming the option.
   for (const char* bad : {"--end-trim 0", "--end-trim 1.5", "--rigid-fraction -1", "--saddle-side-rigid 0",
                           "--saddle-side-fit 3", "--saddle-side-reach -0.1", "--min-relative 2", "--cutoff -1",
-                          "--min-arc-vertices -1", "--samples-per-unit 0", "--end-trim x", "--end-reach -1", "--end-axis-step -1"}) {
+                          "--min-arc-vertices -1", "--samples-per-unit 0", "--end-trim x", "--end-reach -1", "--end-axis-step -1",
+                          "--merge-prefer-fit 2"}) {
     const auto r = test::run_reebtool("motion --frames " + dir + " -o - " + bad);
     INFO(bad << ": " << r.err);
     CHECK(r.exit_code == 2);
@@ -751,6 +758,51 @@ TEST_CASE("saddle_side_fit: a joint whose L_d peak lies up the limb is fitted fr
   CHECK_THROWS_AS(analyze_motion(anim, bad), InvalidInputError);
   bad.saddle_side_fit = 1;
   bad.saddle_side_rigid_fraction = 0;
+  CHECK_THROWS_AS(analyze_motion(anim, bad), InvalidInputError);
+}
+#endif
+
+#ifdef TEST_HAS_SHAPES
+TEST_CASE("saddle_side_split: the thumb CMC is fitted from the vertices that move with the metacarpal", "[dynamic]") {
+  // The thumb's arc leaves the palm at a saddle, and its first contours still run over the palm's thenar side, which
+  // moves with the palm: the saddle-side fit's limb side (its lowest-L_d quarter) was palm. Random pose 4 of the
+  // generated hand (CMC bent 16.5 degrees, MCP 35): that fit's two sides moved as one rigid body (no relative
+  // rotation, now refused as no joint) and the CMC had no node within 5 % of the diagonal; with the limb side cut
+  // to the vertices one rigid motion other than the palm's carries, its node lies 0.028 from the joint (its offset
+  // is along the hinge axis, which only the prior places). Random pose 2: 0.043 -> 0.027.
+  const auto [cmc4_on, cmc4_off] = on_and_off(shapes::Kind::hand, 4, "thumb_cmc",
+                                              [](MotionParams& p, bool on) { p.saddle_side_split = on; });
+  INFO("hand pose 4 thumb CMC: nearest elastic node " << cmc4_on.fraction << " (split), " << cmc4_off.fraction
+                                                      << " (not split)");
+  CHECK(cmc4_on.fitted);
+  CHECK(cmc4_on.fraction < 0.035);
+  CHECK(cmc4_off.fraction > 0.05);
+  const auto [cmc2_on, cmc2_off] = on_and_off(shapes::Kind::hand, 2, "thumb_cmc",
+                                              [](MotionParams& p, bool on) { p.saddle_side_split = on; });
+  INFO("hand pose 2 thumb CMC: nearest elastic node " << cmc2_on.fraction << " (split), " << cmc2_off.fraction
+                                                      << " (not split)");
+  CHECK(cmc2_on.fraction < 0.7 * cmc2_off.fraction);
+  CHECK(MotionParams{}.saddle_side_split);
+}
+
+TEST_CASE("merge_prefer_fit: two nodes fitting one joint keep the point of the far better fit", "[dynamic]") {
+  // Random pose 4 of the generated humanoid: the neck's two nodes on the torso's arc fit one point; one fit's
+  // misfit is 160 times lower than the other's and lies 0.003 of the diagonal from the joint, the midpoint 0.020.
+  const auto [neck_on, neck_off] = on_and_off(shapes::Kind::humanoid, 4, "neck", [](MotionParams& p, bool on) {
+    p.merge_prefer_fit = on ? MotionParams{}.merge_prefer_fit : 0.0;
+  });
+  INFO("humanoid pose 4 neck: nearest elastic node " << neck_on.fraction << " (prefer the better fit), "
+                                                     << neck_off.fraction << " (midpoint)");
+  CHECK(neck_on.fitted);
+  CHECK(neck_on.fraction < 0.006);
+  CHECK(neck_off.fraction > 0.015);
+  CHECK(MotionParams{}.merge_prefer_fit > 0);
+  MotionParams bad;
+  bad.merge_prefer_fit = 1.5;
+  Mesh m = tube(10, 8, 2.0, 0.2);
+  Animation anim = animation_from_meshes(bend_frames(m, 0.0, 0.2, 40, 3));
+  CHECK_THROWS_AS(analyze_motion(anim, bad), InvalidInputError);
+  bad.merge_prefer_fit = -0.1;
   CHECK_THROWS_AS(analyze_motion(anim, bad), InvalidInputError);
 }
 #endif

@@ -100,11 +100,11 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       params.saddle_side_fit < 0 || params.saddle_side_fit > 2 || !(params.saddle_side_reach >= 0) ||
       !(params.saddle_side_rigid_fraction > 0) || !(params.saddle_side_rigid_fraction <= 1) ||
       !(params.end_trim_fraction > 0) || !(params.end_trim_fraction <= 1) || !(params.end_reach >= 0) ||
-      !(params.end_axis_step >= 0))
+      !(params.end_axis_step >= 0) || !(params.merge_prefer_fit >= 0) || !(params.merge_prefer_fit <= 1))
     fail("cutoff, delta and merge_span must be >= 0, min_relative, arc_relative and floor_relative in [0, 1], "
          "samples_per_unit > 0, min_arc_vertices >= 0, fit_rigid_fraction, saddle_side_rigid_fraction and end_trim_fraction "
          "in (0, 1], "
-         "saddle_side_fit in {0, 1, 2}, saddle_side_reach, end_reach and end_axis_step >= 0");
+         "saddle_side_fit in {0, 1, 2}, saddle_side_reach, end_reach and end_axis_step >= 0, merge_prefer_fit in [0, 1]");
 
   MotionSegmentation res;
   // --- 1. L_d (eq. 8.2).
@@ -290,6 +290,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
   // centre of the arc's band vertices in the frame of the body side (below).
   // end_axis_step: the prior of the next place_node call for an arc-end node (set and cleared around it).
   bool axis_prior_on = false;
+  bool split_sides_on = false;
   Vec3 axis_prior(0, 0, 0);
   auto place_node = [&](int v, double flo, double fhi, double radius, int ai, int own, double rigid_fraction,
                         double trim, bool& fitted, bool blend = false) -> Vec3 {
@@ -338,6 +339,53 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     const Vec3 centroid = params.weighted_position && mass > 0 ? Vec3(acc / mass) : c0;  // also the fallback
     const Vec3 prior = bary_prior ? (axis_prior_on ? axis_prior : c0) : centroid;
     if (!params.joint_fit || side[0].size() < 4 || side[1].size() < 4) return centroid;
+    // side_split: the limb side keeps only the vertices that one rigid motion other than the body side's carries
+    // (thesis 8.3: elastic boundaries separate nearly rigid portions; a limb arc's first contours still run over
+    // the body next to the saddle, whose vertices move with the body).
+    if (split_sides_on && (own == 1 || own == 2)) {
+      const int limb = own == 2 ? 1 : 0, body = 1 - limb;
+      std::vector<int> bs = side[body];
+      const std::size_t keep = std::max<std::size_t>(
+          4, static_cast<std::size_t>(std::ceil(rigid_fraction * static_cast<double>(bs.size()))));
+      if (keep < bs.size()) {
+        std::nth_element(bs.begin(), bs.begin() + static_cast<std::ptrdiff_t>(keep), bs.end(), [&](int x, int y) {
+          return res.deviation[x] < res.deviation[y] || (res.deviation[x] == res.deviation[y] && x < y);
+        });
+        bs.resize(keep);
+      }
+      const std::vector<int>& ls = side[limb];
+      auto residuals = [&](const std::vector<int>& fitset, std::vector<double>& r2) {
+        r2.assign(ls.size(), 0.0);
+        Eigen::Matrix3d rr;
+        Eigen::Vector3d tt;
+        for (std::size_t t = 1; t < n_frames; ++t) {
+          rigid_fit(fitset, t, rr, tt);
+          const std::vector<Vec3>& pt = anim.frames[t];
+          for (std::size_t i = 0; i < ls.size(); ++i) {
+            const int u = ls[i];
+            r2[i] += (rr * Eigen::Vector3d(p0[u][0], p0[u][1], p0[u][2]) + tt - Eigen::Vector3d(pt[u][0], pt[u][1], pt[u][2]))
+                         .squaredNorm();
+          }
+        }
+      };
+      std::vector<double> rb2, rm2;
+      residuals(bs, rb2);
+      std::vector<double> sorted = rb2;
+      std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+      const double med = sorted[sorted.size() / 2];
+      std::vector<int> cl;
+      for (std::size_t i = 0; i < ls.size(); ++i)
+        if (rb2[i] > med) cl.push_back(ls[i]);
+      for (int it = 0; it < 4 && cl.size() >= 4; ++it) {
+        residuals(cl, rm2);
+        std::vector<int> nc;
+        for (std::size_t i = 0; i < ls.size(); ++i)
+          if (rm2[i] < rb2[i]) nc.push_back(ls[i]);
+        if (nc == cl) break;
+        cl.swap(nc);
+      }
+      if (cl.size() >= 4) side[limb].swap(cl);
+    }
     // The rigid fits take the most rigid part of each side: the fraction rigid_fraction of its
     // vertices with the lowest L_d (LBS blend zones reach into the sides).
     if (rigid_fraction < 1)
@@ -392,6 +440,10 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     const double lambda = 1e-3 * std::max(ata.trace(), 1e-300);
     const Eigen::Vector3d pr(prior[0], prior[1], prior[2]);
     const Eigen::Vector3d x = (ata + lambda * Eigen::Matrix3d::Identity()).ldlt().solve(atb + lambda * pr);
+    // Two sides that move as one rigid body (no relative rotation beyond round-off: sum over the frames of
+    // |R_a - R_b|^2 = 4 (1 - cos theta) per frame) have no joint between them; the misfit per unit of rotation
+    // would be 0 / 0.
+    if (ata.trace() < 1e-10 * static_cast<double>(n_frames - 1)) return centroid;
     if (!x.allFinite() || (Vec3(x[0], x[1], x[2]) - c0).norm() > radius) return centroid;
     fitted = true;
     // |A x - b|^2 summed over the frames = x^T ata x - 2 x^T atb + b^T b.
@@ -571,6 +623,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       Vec3 position;
       double r;
       bool fitted;
+      double misfit = INFINITY;
     };
     std::vector<Placed> placed;
     for (const Candidate& c : cand) {
@@ -638,16 +691,30 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
           const double reach = 3.0 * r + (graph.contour_barycenter[ve] - graph.contour_barycenter[v]).norm();
           bool sfit = false;
           const double rf = params.saddle_side_rigid_fraction;
-          const Vec3 q = end == 0 ? place_node(v, fs, c.fhi, reach, ai, 2, rf, 1.0, sfit)
-                                  : place_node(v, c.flo, fs, reach, ai, 1, rf, 1.0, sfit);
-          if (!sfit || (fitted && !(misfit < best_misfit))) continue;
-          pos = q, fitted = true, best_misfit = misfit;
+          // saddle_side_split: also with the limb side cut down to the vertices one rigid motion other than the
+          // body's carries; each variant is kept when its misfit is the lowest so far.
+          for (int var = 0; var < (params.saddle_side_split ? 2 : 1); ++var) {
+            split_sides_on = var == 1;
+            const Vec3 q = end == 0 ? place_node(v, fs, c.fhi, reach, ai, 2, rf, 1.0, sfit)
+                                    : place_node(v, c.flo, fs, reach, ai, 1, rf, 1.0, sfit);
+            split_sides_on = false;
+            if (!sfit || (fitted && !(misfit < best_misfit))) continue;
+            pos = q, fitted = true, best_misfit = misfit;
+          }
         }
       }
       if (params.joint_fit && !placed.empty() && !c.end && !placed.back().c.end &&
           (placed.back().position - pos).norm() < std::min(r, placed.back().r)) {
         Placed& q = placed.back();
-        q.position = 0.5 * (q.position + pos);
+        // merge_prefer_fit: when one of the two fits carries its point far better (misfit below merge_prefer_fit
+        // times the other's), the merged joint is that fit's point, not the midpoint.
+        const double mp = params.merge_prefer_fit;
+        if (mp > 0 && fitted && q.fitted && (best_misfit < mp * q.misfit || q.misfit < mp * best_misfit)) {
+          if (best_misfit < q.misfit) q.position = pos, q.misfit = best_misfit;
+        } else {
+          q.position = 0.5 * (q.position + pos);
+          q.misfit = std::max(q.misfit, fitted ? best_misfit : INFINITY);
+        }
         if (params.merge_cut_at_point) {
           // The cut through the merged point: the contour of the arc's vertex nearest to it, between
           // the two contours (the joint lies between the two deformation peaks of its blend zone).
@@ -681,12 +748,12 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
             Vec3 up = u;
             double um = misfit;
             recentre(a, ai, up, um, 0.5 * (q.c.fhi - q.c.flo), q.r);
-            q.position = up, q.fitted = true;
+            q.position = up, q.fitted = true, q.misfit = um;
           }
         }
         continue;
       }
-      placed.push_back({c, pos, r, fitted});
+      placed.push_back({c, pos, r, fitted, fitted ? best_misfit : INFINITY});
     }
     // A limb root's node that fits within a contour radius of an interior node of the arc is that node's joint:
     // dropped (the interior node's fit stands).

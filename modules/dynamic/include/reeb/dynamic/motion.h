@@ -129,6 +129,19 @@ struct MotionParams {
   int saddle_side_fit = 2;
   double saddle_side_reach = 0.2;
   double saddle_side_rigid_fraction = 0.25;  ///< fraction of each side (lowest L_d) the saddle-side fit takes
+  /// Saddle-side fits split by rigid motion (twelfth session, second round; not in the thesis, after its §8.3:
+  /// elastic boundaries separate nearly rigid portions): the saddle-side fit is also tried with its limb side cut
+  /// down to the vertices that one rigid motion other than the body side's carries (two-motion assignment: each
+  /// vertex goes to the body side's rigid motion or to the motion fitted on the vertices it does not carry, four
+  /// rounds), each side then its most rigid `saddle_side_rigid_fraction`; the variant with the lower misfit is
+  /// kept. A limb arc's first contours still run over the body next to the saddle (the thumb's arc holds the palm's
+  /// thenar side, which moves with the palm): the lowest-L_d quarter of the limb side was palm, and the two sides
+  /// moved as one body or the fit mixed the palm's and the metacarpal's motions.
+  bool saddle_side_split = true;
+  /// Two consecutive nodes of an arc that fit one point (merged): when one fit's misfit is below merge_prefer_fit
+  /// times the other's, the merged node takes that fit's point instead of the midpoint (twelfth session, second
+  /// round; 0 = always the midpoint). In [0, 1].
+  double merge_prefer_fit = 0.03;
   /// Maxima of the filtered measure at the saddle end of an arc (where the arc's band is cut by the
   /// topological boundary, so no interior maximum exists) are elastic contours too: the end value must be
   /// at least the threshold, the largest within `delta` of the end, and at least 1 / end_drop times the
