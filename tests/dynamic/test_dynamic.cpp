@@ -569,8 +569,8 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   CHECK(d["parameters"]["position"] == "joint_fit");
   const auto j = run("--end-trim 0.5 --end-prefer-limb --rigid-fraction 0.4 --refit-any --end-centroid-prior "
                      "--closed-saddle-sides --saddle-side-fit 0 --saddle-side-reach 0.3 --saddle-side-rigid 0.5 "
-                     "--merge-cut-midway --whole-face-charts --min-arc-vertices 9 --samples-per-unit 256 --end-reach 0.07 "
-                     "--no-merge-above-threshold --end-blend-fit");
+                     "--merge-cut-midway --whole-face-charts --min-arc-vertices 9 --samples-per-unit 256 --end-reach 0.05 "
+                     "--no-merge-above-threshold --end-blend-fit --end-axis-step 0.05");
   const auto& p = j["parameters"];
   CHECK(p["end_trim"] == 0.5);
   CHECK(p["end_prefer_limb"] == true);
@@ -586,9 +586,12 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   CHECK(p["exact_charts"] == false);
   CHECK(p["min_arc_vertices"] == 9);
   CHECK(p["samples_per_unit"] == 256);
-  CHECK(p["end_reach"] == 0.07);
+  CHECK(p["end_reach"] == 0.05);
+  CHECK(d["parameters"]["end_reach"] == def.end_reach);
   CHECK(p["merge_above_threshold"] == false);
   CHECK(p["end_blend_fit"] == true);
+  CHECK(p["end_axis_step"] == 0.05);
+  CHECK(d["parameters"]["end_axis_step"] == def.end_axis_step);
   CHECK(d["parameters"]["end_blend_fit"] == def.end_blend_fit);
   CHECK(run("--merge-above-threshold")["parameters"]["merge_above_threshold"] == true);
   CHECK(d["parameters"]["merge_above_threshold"] == def.merge_above_threshold);
@@ -607,7 +610,7 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   // Out of range: a usage error (2) naming the option.
   for (const char* bad : {"--end-trim 0", "--end-trim 1.5", "--rigid-fraction -1", "--saddle-side-rigid 0",
                           "--saddle-side-fit 3", "--saddle-side-reach -0.1", "--min-relative 2", "--cutoff -1",
-                          "--min-arc-vertices -1", "--samples-per-unit 0", "--end-trim x", "--end-reach -1"}) {
+                          "--min-arc-vertices -1", "--samples-per-unit 0", "--end-trim x", "--end-reach -1", "--end-axis-step -1"}) {
     const auto r = test::run_reebtool("motion --frames " + dir + " -o - " + bad);
     INFO(bad << ": " << r.err);
     CHECK(r.exit_code == 2);
@@ -778,8 +781,8 @@ TEST_CASE("end_reach: a shoulder whose L_d peak lies a little way up the arm is 
   // Random pose 3 of the generated humanoid: the right shoulder (inside the torso) bends 30 degrees. On the arm's
   // arc, which starts at the shoulder's saddle, the filtered measure rises from the saddle end to a peak 0.067 f_I
   // up the arm (the blend zone cut by the saddle), so the end rule rejects the end; the peak then merges with the
-  // elbow's (0.147 apart) into one interior node, fitted at the elbow, and the shoulder has no node. Taken as the
-  // limb root's arc-end node, it lands near the shoulder.
+  // elbow's (0.147 apart) into one interior node, fitted at the elbow, and the shoulder has no node. The limb root's
+  // arc-end node added at the saddle end lands near the shoulder.
   const auto [on, off] =
       on_and_off(shapes::Kind::humanoid, 3, "shoulder_r", [](MotionParams& p, bool on) { p.end_reach = on ? 0.07 : 0.0; });
   INFO("right shoulder: nearest elastic node " << on.fraction << " of the diagonal (end_reach 0.07), " << off.fraction
@@ -788,8 +791,58 @@ TEST_CASE("end_reach: a shoulder whose L_d peak lies a little way up the arm is 
   CHECK(on.fitted);
   CHECK(on.fraction < 0.015);
   CHECK(off.fraction > 0.05);
+  // Random pose 6: the right arm's saddle lies low and its first maximum, within reach of the saddle end, is the
+  // elbow's (bend 27 degrees). The maximum keeps its own node (0.0010 of the diagonal from the elbow) and the
+  // shoulder (bend 19 degrees) gets the added arc-end node (0.0060). When the arc-end node replaced the maximum's
+  // (the tenth session's rule) the elbow had no node within its matching radius.
+  MotionParams reach;
+  reach.end_reach = 0.07;
+  const NearestNode elbow = nearest_in_random_pose(shapes::Kind::humanoid, 6, "elbow_r", reach);
+  const NearestNode shoulder = nearest_in_random_pose(shapes::Kind::humanoid, 6, "shoulder_r", reach);
+  INFO("pose 6: right elbow " << elbow.fraction << ", right shoulder " << shoulder.fraction << " of the diagonal");
+  CHECK(!elbow.arc_end);
+  CHECK(elbow.fraction < 0.003);
+  CHECK(shoulder.arc_end);
+  CHECK(shoulder.fraction < 0.01);
+  CHECK(MotionParams{}.end_reach == 0.07);
   MotionParams bad;
   bad.end_reach = -0.1;
+  check_rejected(bad);
+}
+
+TEST_CASE("end_drop: a hind hip whose measure falls by less than half within delta is an arc-end node", "[dynamic]") {
+  // Random pose 5 of the generated quadruped: the hind left hip bends 21 degrees. On the leg's arc the filtered
+  // measure at the saddle end is the largest within delta and falls by 40-50 % there (the knee's peak lies 0.2 f_I
+  // up the leg, beyond end_reach); with end_drop 0.5 the end is rejected and the nearest node is the body arc's
+  // end node, fitted mid-body. With 0.6 (the default since the twelfth session) the leg's arc-end node lands
+  // 0.0035 of the diagonal from the hip.
+  const auto [on, off] = on_and_off(shapes::Kind::quadruped, 5, "hind_l_hip",
+                                    [](MotionParams& p, bool on) { p.end_drop = on ? 0.6 : 0.5; });
+  INFO("hind left hip: nearest elastic node " << on.fraction << " of the diagonal (end_drop 0.6), " << off.fraction
+                                              << " (0.5)");
+  CHECK(on.arc_end);
+  CHECK(on.fitted);
+  CHECK(on.fraction < 0.006);
+  CHECK(off.fraction > 0.02);
+  CHECK(MotionParams{}.end_drop == 0.6);
+}
+
+TEST_CASE("end_axis_step: a front hip at a saddle shared by both front legs is placed on its leg's axis", "[dynamic]") {
+  // Random pose 1 of the generated quadruped: both front legs leave the body at one saddle; the limb's first contour is
+  // a lobe of the saddle's figure-of-eight whose barycenter, the fit's prior along the hip's hinge axis (x), lies
+  // towards the midline: the node sits 0.0177 of the diagonal from the joint, nearly all of it in x. With the prior
+  // on the leg's axis (through the barycenters of three contours 0.05 f_I apart past the band) it halves.
+  const auto [on, off] = on_and_off(shapes::Kind::quadruped, 1, "front_l_hip",
+                                    [](MotionParams& p, bool on) { p.end_axis_step = on ? 0.05 : 0.0; });
+  INFO("front left hip: nearest elastic node " << on.fraction << " of the diagonal (axis prior), " << off.fraction
+                                               << " (contour barycenter)");
+  CHECK(on.arc_end);
+  CHECK(on.fitted);
+  CHECK(on.fraction < 0.012);
+  CHECK(off.fraction > 0.015);
+  CHECK(MotionParams{}.end_axis_step == 0);
+  MotionParams bad;
+  bad.end_axis_step = -0.05;
   check_rejected(bad);
 }
 

@@ -90,6 +90,13 @@ struct MotionParams {
   /// rotation, whatever its skinning weights), its position along the axis the fit's. The two-side fit's limb side
   /// holds the blend zone and turns about a point displaced into the limb (the quadruped's front hips sat low).
   bool end_blend_fit = false;
+  /// Arc-end nodes at a saddle shared by two or more limb arcs (twelfth session, not in the thesis; opt-in): the
+  /// fit's prior (which alone places the node along a hinge's axis) is the first contour's barycenter projected
+  /// onto the limb's axis, the line through the barycenters of the limb's contours 1, 2 and 3 x
+  /// `end_axis_step` (f_I) past the band. At a shared saddle the first contour is a lobe of the saddle's
+  /// figure-of-eight, its barycenter pulled towards the other limb (the quadruped's front hips sat 1.8 % of the
+  /// diagonal inwards along their hinge axis). 0 = off.
+  double end_axis_step = 0;
   /// Arc-end (limb-body) nodes take their contour's barycenter as the fit's prior, i.e. as the point
   /// chosen along a hinge axis, instead of the L_d centroid of the band.
   bool end_barycenter_prior = true;
@@ -125,15 +132,18 @@ struct MotionParams {
   /// Maxima of the filtered measure at the saddle end of an arc (where the arc's band is cut by the
   /// topological boundary, so no interior maximum exists) are elastic contours too: the end value must be
   /// at least the threshold, the largest within `delta` of the end, and at least 1 / end_drop times the
-  /// value `delta` away (not in the thesis: limb-body joints, docs/dynamic.md). 0 = off.
-  double end_drop = 0.5;
+  /// value `delta` away (not in the thesis: limb-body joints, docs/dynamic.md). 0 = off. 0.6 since the twelfth
+  /// session (0.5 before: the quadruped's hind hips whose measure falls by 40-50 % within delta were missed).
+  double end_drop = 0.6;
   /// Limb roots (tenth session, not in the thesis): on a limb's arc (saddle to extremity), the maximum of the
   /// filtered measure nearest the saddle end, when it lies within end_reach (f_I) of it and the measure rises
-  /// all the way from the end to it (one bump cut by the saddle, not a joint up the limb), is the limb-body
-  /// joint's elastic contour at the saddle end (an arc-end node, placed as those are), instead of an interior
-  /// node, and it is not merged with the next maximum. A shoulder inside the torso: the blend zone's peak lies a
-  /// little way up the arm, the end rule above rejects the end, the interior node's fit lands up the arm. 0 = off.
-  double end_reach = 0;
+  /// all the way from the end to it (one bump cut by the saddle), also gives the limb-body joint an elastic
+  /// contour at the saddle end (an arc-end node, placed as those are); the maximum keeps its own node unless the
+  /// two fit one point (within the smaller contour radius: then the arc-end node is dropped). A shoulder inside
+  /// the torso: the blend zone's peak lies a little way up the arm, the end rule above rejects the end, the
+  /// interior node's fit lands up the arm or merges with the elbow's. 0 = off; default 0.07 since the twelfth
+  /// session (before, opt-in, the maximum's node was replaced, which lost an elbow whose peak lay within reach).
+  double end_reach = 0.07;
   /// Face labels from the exact Reeb charts (reebgraph::compute_reeb_charts: a face takes the arc of
   /// its largest piece) instead of the whole-face rule of ReebGraph::face_chart.
   bool exact_charts = true;
