@@ -120,22 +120,26 @@ std::vector<int> ascending_order_from(const std::vector<double>& f, const std::v
 // or of its sub-level sets, over `vertices` (sorted by index).
 // `local` (#V) maps the vertices of `vertices` to their position and every
 // other vertex to -1; `ascending` is ascending_order(f, vertices, local).
-void sweep(const geodesics::GeodesicSolver& adj, const std::vector<double>& f, const std::vector<int>& vertices,
-           const std::vector<int>& local, const std::vector<int>& ascending, bool maxima,
-           std::vector<Extremum>& out) {
+// `Identity`: `vertices` is 0, 1, ..., #V - 1 (one component, no isolated
+// vertex), so `local` and `vertices` are the identity and are not read.
+template <bool Identity>
+void sweep_impl(const geodesics::GeodesicSolver& adj, const std::vector<double>& f, const std::vector<int>& vertices,
+                const std::vector<int>& local, const std::vector<int>& ascending, bool maxima,
+                std::vector<Extremum>& out) {
   const int n = static_cast<int>(vertices.size());
+  auto global = [&](int i) { return Identity ? i : vertices[i]; };
   // "Earlier" = higher for maxima, lower for minima.
   auto earlier = [&](int a, int b) {
-    return maxima ? below(f, vertices[b], vertices[a]) : below(f, vertices[a], vertices[b]);
+    return maxima ? below(f, global(b), global(a)) : below(f, global(a), global(b));
   };
   detail::BigVector<int> parent(n, -1), birth(n, -1);
   detail::BigVector<int> slot(n, -1);  // index in `out` of the extremum born at local vertex i
   for (int step = 0; step < n; ++step) {
     const int i = maxima ? ascending[n - 1 - step] : ascending[step];
-    const int v = vertices[i];
+    const int v = global(i);
     int root = -1;
     for (int k = adj.begin(v); k < adj.end(v); ++k) {
-      const int j = local[adj.neighbor(k)];
+      const int j = Identity ? adj.neighbor(k) : local[adj.neighbor(k)];
       if (j < 0 || parent[j] < 0) continue;
       int r = find(parent, j);
       if (root < 0) {
@@ -145,7 +149,7 @@ void sweep(const geodesics::GeodesicSolver& adj, const std::vector<double>& f, c
         const bool root_older = earlier(birth[root], birth[r]);
         const int young = root_older ? r : root;
         const int old = root_older ? root : r;
-        out[slot[birth[young]]].persistence = std::abs(f[vertices[birth[young]]] - f[v]);
+        out[slot[birth[young]]].persistence = std::abs(f[global(birth[young])] - f[v]);
         parent[young] = old;
         root = old;
       }
@@ -159,6 +163,17 @@ void sweep(const geodesics::GeodesicSolver& adj, const std::vector<double>& f, c
       parent[i] = root;
     }
   }
+}
+
+void sweep(const geodesics::GeodesicSolver& adj, const std::vector<double>& f, const std::vector<int>& vertices,
+           const std::vector<int>& local, const std::vector<int>& ascending, bool maxima,
+           std::vector<Extremum>& out) {
+  const bool identity = static_cast<int>(vertices.size()) == adj.num_vertices() &&
+                        (vertices.empty() || vertices.back() == adj.num_vertices() - 1);
+  if (identity)
+    sweep_impl<true>(adj, f, vertices, local, ascending, maxima, out);
+  else
+    sweep_impl<false>(adj, f, vertices, local, ascending, maxima, out);
 }
 
 // True when some vertex of `verts` that is not a source has no neighbour
