@@ -1,7 +1,7 @@
 // bench_dynamic_eval: motion segmentation (thesis §8.3) against ground truth (issue 9).
 //
 //   bench_dynamic_eval [--poses N] [--first-pose P] [--frames F] [--kinds hand,humanoid,quadruped] [--resolution R]
-//                      [--min-relative X] [--arc-relative A] [--floor-relative F] [--merge-ratio M] [--merge-span S] [--[no-]merge-above-threshold] [--delta D] [--cutoff C] [--band B] [--end-drop E]
+//                      [--min-relative X] [--arc-relative A] [--floor-relative F] [--threshold-radius-power P] [--merge-ratio M] [--merge-span S] [--[no-]merge-above-threshold] [--delta D] [--cutoff C] [--band B] [--end-drop E]
 //                      [--barycenter] [--no-fit] [--rigid-fraction R] [--end-centroid-prior] [--refit N] [--refit-any] [--closed-saddle-sides] [--merge-cut-midway] [--saddle-side-fit 0|1|2] [--saddle-side-reach F] [--saddle-side-rigid R] [--[no-]saddle-side-split] [--merge-prefer-fit R] [--end-trim T] [--[no-]end-prefer-limb] [--end-reach F] [--end-blend-fit] [--end-axis-step S] [--data DIR] [--skip-generated]
 //                      [--skip-cylinder] [--skip-speed] [--repeats K] [--full-load] [--load-threads N]
 //                      [--verbose] [--json out.json] [--bend JOINT:X,Y,Z ...]
@@ -753,6 +753,7 @@ int main(int argc, char** argv) {
     else if (a == "--no-merge-above-threshold") o.motion.merge_above_threshold = false;
     else if (a == "--arc-relative") o.motion.arc_relative = std::stod(next());
     else if (a == "--floor-relative") o.motion.floor_relative = std::stod(next());
+    else if (a == "--threshold-radius-power") o.motion.threshold_radius_power = std::stod(next());
     else if (a == "--delta") o.motion.delta = std::stod(next());
     else if (a == "--cutoff") o.motion.cutoff = std::stod(next());
     else if (a == "--epsilon") o.motion.epsilon = std::stod(next());

@@ -49,6 +49,7 @@ json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, con
   j["capped_loops"] = anim.cap.loops_capped;
   j["parameters"] = {{"cutoff", o.motion.cutoff}, {"delta", o.motion.delta}, {"min_relative", o.motion.min_relative},
                      {"arc_relative", o.motion.arc_relative}, {"floor_relative", o.motion.floor_relative},
+                     {"threshold_radius_power", o.motion.threshold_radius_power},
                      {"merge_ratio", o.motion.merge_ratio}, {"merge_span", o.motion.merge_span},
                      {"merge_above_threshold", o.motion.merge_above_threshold},
                      {"position", o.motion.joint_fit ? "joint_fit" : o.motion.weighted_position ? "weighted" : "barycenter"},
@@ -233,6 +234,9 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
       ->check(unit)->capture_default_str();
   sub.add_option("--floor-relative", o->motion.floor_relative,
                  "Lowest per-arc threshold, fraction of the mesh's largest measure")->check(unit)->capture_default_str();
+  sub.add_option("--threshold-radius-power", o->motion.threshold_radius_power,
+                 "Opt-in scale-free threshold: an arc's threshold times min(1, (r_arc / r_max)^P), the contour radii "
+                 "at the arc's and at the mesh's largest measure (0 = off)")->check(non_negative)->capture_default_str();
   sub.add_option("--band", o->motion.band, "f_I half-width of the band whose L_d centroid places an elastic node")
       ->check(non_negative)->capture_default_str();
   sub.add_option("--end-drop", o->motion.end_drop,

@@ -991,3 +991,20 @@ TEST_CASE("shared data: a merged node of the rigged cylinder cuts through its fi
   CHECK(at_point < midway);
   CHECK(at_point < 0.1);  // rings are 0.2 apart along x
 }
+
+TEST_CASE("threshold_radius_power: a thin ankle bending 16 degrees is judged on its own contour's scale", "[dynamic]") {
+  // Random pose 3 of the generated humanoid: the right ankle bends 16.1 degrees; its two blend peaks reach 0.86-0.96 %
+  // of the mesh's largest filtered measure (the right hip's saddle end, on a contour several times wider), under the
+  // 1 % threshold, so the leg's arc has no node there. With the threshold scaled by the contour radius ratio
+  // (threshold_radius_power 1, opt-in) the ankle's maximum is admitted and its node lands near the joint.
+  const auto [on, off] = on_and_off(shapes::Kind::humanoid, 3, "ankle_r",
+                                    [](MotionParams& p, bool on) { p.threshold_radius_power = on ? 1.0 : 0.0; });
+  INFO("humanoid pose 3 right ankle: nearest elastic node " << on.fraction << " of the diagonal (power 1), "
+                                                              << off.fraction << " (off)");
+  CHECK(on.fraction < 0.012);
+  CHECK(off.fraction > 0.02);
+  CHECK(MotionParams{}.threshold_radius_power == 0.0);
+  MotionParams bad;
+  bad.threshold_radius_power = -1;
+  check_rejected(bad);
+}

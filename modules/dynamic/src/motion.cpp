@@ -96,6 +96,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
   if (!(params.cutoff >= 0) || !(params.delta >= 0) || !(params.min_relative >= 0) || !(params.min_relative <= 1) ||
       !(params.samples_per_unit > 0) || params.min_arc_vertices < 0 || !(params.arc_relative >= 0) ||
       !(params.arc_relative <= 1) || !(params.floor_relative >= 0) || !(params.floor_relative <= 1) ||
+      !(params.threshold_radius_power >= 0) ||
       !(params.merge_span >= 0) || !(params.fit_rigid_fraction > 0) || !(params.fit_rigid_fraction <= 1) ||
       params.saddle_side_fit < 0 || params.saddle_side_fit > 2 || !(params.saddle_side_reach >= 0) ||
       !(params.saddle_side_rigid_fraction > 0) || !(params.saddle_side_rigid_fraction <= 1) ||
@@ -104,7 +105,8 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     fail("cutoff, delta and merge_span must be >= 0, min_relative, arc_relative and floor_relative in [0, 1], "
          "samples_per_unit > 0, min_arc_vertices >= 0, fit_rigid_fraction, saddle_side_rigid_fraction and end_trim_fraction "
          "in (0, 1], "
-         "saddle_side_fit in {0, 1, 2}, saddle_side_reach, end_reach and end_axis_step >= 0, merge_prefer_fit in [0, 1]");
+         "saddle_side_fit in {0, 1, 2}, saddle_side_reach, end_reach, end_axis_step and "
+         "threshold_radius_power >= 0, merge_prefer_fit in [0, 1]");
 
   MotionSegmentation res;
   // --- 1. L_d (eq. 8.2).
@@ -186,7 +188,13 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
   std::vector<double> pos, val;
   std::vector<std::vector<double>> mono(n_arcs);  // running max of f_I along each arc (monotone positions)
   double gmax = 0;
+  int gmax_arc = -1;
   std::vector<double> arc_max(n_arcs, 0.0);  // largest g_hat of each arc
+  std::vector<double> arc_max_at(n_arcs, 0.0), arc_inner_max(n_arcs, 0.0), arc_inner_at(n_arcs, 0.0);
+  auto is_saddle_node = [&](int node) {
+    const auto t = gnodes[node].type;
+    return t == reebgraph::NodeType::split_saddle || t == reebgraph::NodeType::merge_saddle;
+  };
   for (int ai = 0; ai < n_arcs; ++ai) {
     const auto& a = arcs[ai];
     report_progress(params.progress, "elastic contours", 0.5 * ai / std::max(1, n_arcs));
@@ -208,9 +216,37 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     }
     sig.g = skeleton::resample_arc(pos, val, params.samples_per_unit);
     sig.g_hat = filter.apply(sig.g, params.cutoff);
-    for (double x : sig.g_hat.values)
-      if (std::isfinite(x)) arc_max[ai] = std::max(arc_max[ai], x);
-    if (static_cast<int>(m) >= params.min_arc_vertices) gmax = std::max(gmax, arc_max[ai]);
+    for (std::size_t k = 0; k < sig.g_hat.values.size(); ++k) {
+      const double x = sig.g_hat.values[k];
+      if (!std::isfinite(x)) continue;
+      if (x > arc_max[ai]) arc_max[ai] = x, arc_max_at[ai] = sig.g_hat.position(k);
+      const double skip = params.threshold_radius_power > 0 ? params.delta : 0.0;
+      const double p = sig.g_hat.position(k);
+      const bool near_end = skip > 0 && ((is_saddle_node(a.from) && p - sig.g_hat.position(0) < skip) ||
+                                         (is_saddle_node(a.to) && sig.g_hat.position(sig.g_hat.values.size() - 1) - p < skip));
+      if (!near_end && x > arc_inner_max[ai]) arc_inner_max[ai] = x, arc_inner_at[ai] = p;
+    }
+    if (static_cast<int>(m) >= params.min_arc_vertices && arc_max[ai] > gmax) gmax = arc_max[ai], gmax_arc = ai;
+  }
+  auto radius_at = [&](int ai, double x) {
+    const auto& mv = mono[ai];
+    if (mv.empty()) return 0.0;
+    auto idx = static_cast<std::size_t>(std::lower_bound(mv.begin(), mv.end(), x) - mv.begin());
+    const int v = arcs[ai].vertices[std::min(idx, mv.size() - 1)];
+    return graph.contour_perimeter[v] / (2.0 * kPi);
+  };
+  // threshold_radius_power (opt-in): L_d measures absolute edge-length change, which for one bend angle grows
+  // with the limb's thickness, so a threshold relative to the mesh's largest measure (a thick hip's) asks more
+  // of a thin joint (an ankle). Each arc's threshold is scaled by (r_A / r_G)^p, r_A the contour radius at the
+  // arc's largest measure away from its saddle ends, r_G at the mesh's largest measure (never above 1).
+  std::vector<double> arc_scale(n_arcs, 1.0);
+  if (params.threshold_radius_power > 0 && gmax_arc >= 0) {
+    const double rg = radius_at(gmax_arc, arc_max_at[gmax_arc]);
+    for (int ai = 0; ai < n_arcs; ++ai)
+      if (rg > 0 && arc_inner_max[ai] > 0) {
+        const double ra = radius_at(ai, arc_inner_at[ai]);
+        arc_scale[ai] = std::min(1.0, std::pow(ra / rg, params.threshold_radius_power));
+      }
   }
   // Floor against round-off: a rigid sequence has |d_t - d_t+1| ~ 1e-16 of an edge.
   double mean_edge = 0;
@@ -219,9 +255,9 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
   const double floor = 1e-20 * mean_edge * mean_edge;
   // Threshold of arc ai: min_relative of the mesh's largest g_hat; with arc_relative > 0, an arc whose own
   // largest g_hat is small (a finger: little absolute deformation) is judged on its own scale, down to
-  // floor_relative of the mesh's largest.
-  auto arc_threshold = [&](int ai) {
-    double t = params.min_relative * gmax;
+  // floor_relative of the mesh's largest. `scaled` (threshold_radius_power): times arc_scale[ai].
+  auto arc_threshold = [&](int ai, bool scaled) {
+    double t = params.min_relative * gmax * (scaled ? arc_scale[ai] : 1.0);
     if (params.arc_relative > 0)
       t = std::max(params.floor_relative * gmax, std::min(t, params.arc_relative * arc_max[ai]));
     return std::max(t, floor);
@@ -526,9 +562,11 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     const std::size_t m = a.vertices.size();
     if (gmax <= floor || static_cast<int>(m) < params.min_arc_vertices || sig.g_hat.values.size() < 3) continue;
     const std::vector<double>& gh = sig.g_hat.values;
-    const double thr = arc_threshold(ai);
+    const double thr = arc_threshold(ai, false);
+    // threshold_radius_power: the scale-free threshold admits maxima only; bands, merges and saddle ends keep thr.
+    const double thr_peak = arc_threshold(ai, true);
     skeleton::UniformSignal inv = sig.g_hat;
-    for (double& x : inv.values) x = std::isfinite(x) ? thr - x : 0.0;
+    for (double& x : inv.values) x = std::isfinite(x) ? thr_peak - x : 0.0;
     // Consecutive maxima with no deep dip between them bound one elastic band: merged at their midpoint.
     std::vector<std::size_t> peaks = skeleton::negative_minima(inv, params.delta);
     // Limb roots (end_reach): on a limb's arc (a saddle at one end, an extremity at the other), the maximum

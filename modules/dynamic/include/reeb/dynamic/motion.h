@@ -42,6 +42,11 @@ struct MotionParams {
   /// 0 = the global threshold min_relative * G alone.
   double arc_relative = 0.1;
   double floor_relative = 0.001;  ///< lowest threshold with arc_relative, fraction of the mesh's largest measure
+  /// Opt-in (0 = off): scale-free threshold. An arc's threshold is multiplied by min(1, (r_A / r_G)^p),
+  /// p = threshold_radius_power, r_A the contour radius at the arc's largest measure away from its saddle
+  /// ends (more than delta from them) and r_G the contour radius at the mesh's largest measure. The lower
+  /// threshold only admits maxima; bands, merges and saddle ends keep the unscaled one.
+  double threshold_radius_power = 0;
   /// Two consecutive maxima of one arc whose filtered measure never falls below merge_ratio times the
   /// smaller of the two between them bound one elastic band, whose elastic contour is taken at their
   /// midpoint (in f_I). 0 = every maximum is an elastic contour (thesis literal). Not in the thesis:
