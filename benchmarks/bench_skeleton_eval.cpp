@@ -702,7 +702,7 @@ void dump_real(const std::string& what, const SkeletonParams& sp) {
 
 // --try SPEC (repeatable): SPEC is "name:key=value,key=value" over the evaluated setting (keys as the options
 // without "--": limb-base, limb-merge, limb-min, min-depth, delta, cutoff, perimeter, section, junction, merge-radius,
-// merge-distance, base-merge-radius, root-merge). Every pose is analysed once and every setting scored on it (seventh session's rule study).
+// merge-distance, base-merge-radius, root-merge, bend). Every pose is analysed once and every setting scored on it (seventh session's rule study).
 SkeletonParams apply_try(SkeletonParams p, const std::string& spec) {
   std::size_t colon = spec.find(':');
   std::string rest = colon == std::string::npos ? spec : spec.substr(colon + 1);
@@ -731,6 +731,8 @@ SkeletonParams apply_try(SkeletonParams p, const std::string& spec) {
     else if (k == "base-merge-radius") p.base_merge_radius = v;
     else if (k == "merge-distance") p.joint_merge_distance = v;
     else if (k == "root-merge") p.root_merge_radius = v;
+    else if (k == "bend") p.section_bend = v;
+    else if (k == "bend-reach") p.section_bend_reach = v;
     else throw std::runtime_error("--try: unknown key '" + k + "'");
   }
   return p;
@@ -835,6 +837,7 @@ int main(int argc, char** argv) {
     else if (a == "--perimeter") base.perimeter_prominence = std::stod(next());
     else if (a == "--section") base.section_prominence = std::stod(next());
     else if (a == "--taper") base.section_taper = std::stod(next());
+    else if (a == "--bend") base.section_bend = std::stod(next());
     else if (a == "--taper-window") base.section_taper_window = std::stod(next());
     else if (a == "--denoise" || a == "--pos-smooth") g_position_passes = std::stoi(next());
     else if (a == "--curv-smooth") g_curvature.smoothing_passes = std::stoi(next());

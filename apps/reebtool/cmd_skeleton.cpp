@@ -40,6 +40,8 @@ struct Options {
   double perimeter_prominence = sk::SkeletonParams{}.perimeter_prominence;
   double section_prominence = sk::SkeletonParams{}.section_prominence;
   double section_taper = sk::SkeletonParams{}.section_taper;
+  double section_bend = sk::SkeletonParams{}.section_bend;
+  double section_bend_reach = sk::SkeletonParams{}.section_bend_reach;
   double limb_base = sk::SkeletonParams{}.limb_base_offset;
   double limb_merge = sk::SkeletonParams{}.limb_base_merge;
   double merge_radius = sk::SkeletonParams{}.joint_merge_radius;
@@ -77,6 +79,8 @@ json skeleton_json(const sk::ControlSkeleton& s, const Options& o, const reeb::M
                      {"min_depth", o.min_depth}, {"depth_window", o.depth_window},
                      {"perimeter_prominence", o.perimeter_prominence},
                      {"section_prominence", o.section_prominence}, {"section_taper", o.section_taper},
+                     {"section_bend", o.section_bend},
+                     {"section_bend_reach", o.section_bend_reach},
                      {"limb_base", o.limb_base},
                      {"limb_merge", o.limb_merge}, {"merge_radius", o.merge_radius},
                      {"root_merge", o.root_merge},
@@ -269,6 +273,15 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
                  "+-0.1 of f_I (a tapering limb's joint; 0 = off)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  auto* bend_opt = sub.add_option("--section-bend", o->section_bend,
+                 "With --section-prominence: also a constriction where the skeleton's axis turns by at least this many "
+                 "degrees over one limb radius each side, away from every girth minimum (a joint bent far; 0 = off)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 180.0));
+  auto* bend_reach_opt = sub.add_option("--section-bend-reach", o->section_bend_reach,
+                 "With --section-bend: the length of the axis chords each side of the bend, in limb radii")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 100.0));
   auto* limb_base_opt = sub.add_option("--limb-base", o->limb_base,
                  "Beyond the thesis: a protrusion (arc from a saddle to a maximum) gets a branch joint at its first contour "
                  "this far (f_I) above the saddle (< 0 = off)")
@@ -308,6 +321,8 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
       if (limb_merge_opt->count() == 0) o->limb_merge = a.limb_base_merge;
       if (merge_radius_opt->count() == 0) o->merge_radius = a.joint_merge_radius;
       if (root_merge_opt->count() == 0) o->root_merge = a.root_merge_radius;
+      if (bend_opt->count() == 0) o->section_bend = a.section_bend;
+      if (bend_reach_opt->count() == 0) o->section_bend_reach = a.section_bend_reach;
     }
     std::optional<reebtool::PhaseProbe> probe;
     if (o->times) probe.emplace();
@@ -333,6 +348,8 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
       p.skeleton.perimeter_prominence = o->perimeter_prominence;
       p.skeleton.section_prominence = o->section_prominence;
       p.skeleton.section_taper = o->section_taper;
+      p.skeleton.section_bend = o->section_bend;
+      p.skeleton.section_bend_reach = o->section_bend_reach;
       p.skeleton.limb_base_offset = o->limb_base;
       p.skeleton.limb_base_merge = o->limb_merge;
       p.skeleton.joint_merge_radius = o->merge_radius;

@@ -20,8 +20,8 @@ namespace {
 /// `bend_deg` at z = 0.65 like a knee: rings above the joint rotate about the x axis through (0, 0, 0.65), the
 /// rotation blended in smoothly over +-0.05 (linear blend skinning), so the inside of the bend is squeezed and
 /// the girth of perpendicular sections stays about the same there.
-Mesh bent_tube(double bend_deg, double waist, int around = 48, int rings = 240) {
-  const double R = 0.08, joint = 0.65, h = 0.05, theta = bend_deg * M_PI / 180;
+Mesh bent_tube(double bend_deg, double waist, int around = 48, int rings = 240, double R = 0.08, double joint = 0.65) {
+  const double h = 0.05, theta = bend_deg * M_PI / 180;
   auto radius = [&](double s) {
     double r = R;
     if (s < R) r = std::sqrt(std::max(0.0, R * R - (R - s) * (R - s)));
@@ -221,4 +221,71 @@ TEST_CASE("chord_depth: zero on a line, positive in a valley, NaN past the ends"
   const auto v = girth_minima(valley, 0.1, 0.0, 0.0, 0.1, 0, 100);
   REQUIRE(v.size() == 1);
   CHECK(v[0] == 50);
+}
+
+TEST_CASE("axis_turning: the corner's angle at an L, zero on straight parts, NaN where a chord leaves the range",
+          "[skeleton][section]") {
+  // An axis along x for s in [0, 1], then turned by 50 degrees in the xy plane; girth 2 pi * 0.1 (radius 0.1).
+  const double theta = 50 * M_PI / 180, step = 0.005;
+  std::vector<Vec3> axis;
+  UniformSignal girth;
+  girth.start = 0;
+  girth.step = step;
+  for (int i = 0; i <= 400; ++i) {
+    const double s = i * step;
+    axis.push_back(s <= 1 ? Vec3(s, 0, 0) : Vec3(1 + (s - 1) * std::cos(theta), (s - 1) * std::sin(theta), 0));
+    girth.values.push_back(2 * M_PI * 0.1);
+  }
+  const auto t = axis_turning(girth, axis, 0, 400, 2.0);  // chords of 0.2 each side
+  CHECK(t[200] == Approx(theta).epsilon(1e-9));
+  CHECK(t[100] == Approx(0).margin(1e-6));
+  CHECK(t[300] == Approx(0).margin(1e-6));
+  CHECK(std::isnan(t[10]));   // 0.05 from the start: no chord of 0.2 before it
+  CHECK(std::isnan(t[395]));
+  // Inside a narrower measured range the chords must stay in it too.
+  const auto u = axis_turning(girth, axis, 150, 400, 2.0);
+  CHECK(std::isnan(u[180]));
+  CHECK(u[200] == Approx(theta).epsilon(1e-9));
+  // bend_maxima: the corner (a flat top of equal angles: once), not when below the threshold, and not within
+  // delta of a girth minimum that is already there.
+  const auto b = bend_maxima(t, step, 0.1, 40 * M_PI / 180, {});
+  REQUIRE(b.size() == 1);
+  CHECK(std::abs(static_cast<int>(b[0]) - 200) <= 1);
+  CHECK(bend_maxima(t, step, 0.1, 55 * M_PI / 180, {}).empty());
+  CHECK(bend_maxima(t, step, 0.1, 40 * M_PI / 180, {185}).empty());
+  CHECK(bend_maxima(t, step, 0.1, 40 * M_PI / 180, {100}).size() == 1);
+}
+
+TEST_CASE("cross-section: a bent tube without a waist gets one constriction at the bend from section_bend only",
+          "[skeleton][section]") {
+  REEB_REQUIRE_REEBGRAPH();
+  PipelineParams p;
+  p.skeleton.section_prominence = 0.03;
+  p.skeleton.section_bend = 30;
+  p.skeleton.section_bend_reach = 2;
+  // A rod of radius 0.05 bent at z = 0.8 (the root is at its middle: the bend lies 0.3 from the saddle and 0.2
+  // from the tip, so chords of two radii fit on both sides).
+  for (double bend : {0.0, 15.0}) {
+    INFO("bend " << bend << " degrees");
+    Mesh m = bent_tube(bend, 0.0, 48, 320, 0.05, 0.8);
+    CHECK(extract_skeleton(m, p).count(JointType::constriction) == 0);
+  }
+  for (double bend : {45.0, 60.0, 90.0}) {
+    INFO("bend " << bend << " degrees");
+    Mesh m = bent_tube(bend, 0.0, 48, 320, 0.05, 0.8);
+    ControlSkeleton sk = extract_skeleton(m, p);
+    REQUIRE(sk.count(JointType::constriction) == 1);
+    for (const auto& j : sk.joints)
+      if (j.type == JointType::constriction) {
+        // The joint's point (0, 0, 0.8), where the blended rotation is centred.
+        CHECK((j.position - Vec3(0, 0, 0.8)).norm() < 0.05);
+      }
+    // With a waist too: both, the waist from the girth, the bend from the axis.
+    Mesh w = bent_tube(bend, 0.3, 48, 320, 0.05, 0.8);
+    CHECK(extract_skeleton(w, p).count(JointType::constriction) == 2);
+  }
+  PipelineParams girth_only = p;  // without the rule the bend is not a constriction: the girth stays the same
+  girth_only.skeleton.section_bend = 0;
+  Mesh m = bent_tube(60, 0.0, 48, 320, 0.05, 0.8);
+  CHECK(extract_skeleton(m, girth_only).count(JointType::constriction) == 0);
 }

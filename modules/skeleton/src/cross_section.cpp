@@ -245,15 +245,66 @@ SectionSignal arc_sections(const Mesh& mesh, const reebgraph::ReebGraph& graph, 
 
 UniformSignal section_girth(const Mesh& mesh, const reebgraph::ReebGraph& graph, int arc, VertexValues fi,
                             double samples_per_unit, double cutoff, LowPassFilter& filter, SectionScratch& scratch,
-                            std::pair<std::size_t, std::size_t>* measured) {
+                            std::pair<std::size_t, std::size_t>* measured, std::vector<Vec3>* axis) {
   SectionParams sp;
   sp.samples_per_unit = samples_per_unit;
   sp.axis_cutoff = cutoff;
   SectionSignal sig = arc_sections(mesh, graph, arc, fi, sp, filter, scratch);
   if (measured) *measured = sig.kept_at.empty() ? std::pair<std::size_t, std::size_t>{1, 0}
                                                 : std::pair<std::size_t, std::size_t>{sig.kept_at.front(), sig.kept_at.back()};
+  if (axis) *axis = sig.axis;
   if (sig.girth.values.size() < 3) return sig.girth;
   return filter.apply_gaussian(sig.girth, cutoff);
+}
+
+std::vector<double> axis_turning(const UniformSignal& girth, const std::vector<Vec3>& axis, std::size_t lo,
+                                 std::size_t hi, double reach) {
+  const std::size_t n = axis.size();
+  std::vector<double> out(n, NAN);
+  if (girth.values.size() != n || n < 3 || lo > hi || hi >= n) return out;
+  // Cumulative arc length along the axis, to find the samples one radius away.
+  std::vector<double> len(n, 0.0);
+  for (std::size_t i = 1; i < n; ++i) len[i] = len[i - 1] + (axis[i] - axis[i - 1]).norm();
+  for (std::size_t i = lo; i <= hi; ++i) {
+    const double r = reach * girth.values[i] / (2 * kPi);
+    if (!(r > 0)) continue;
+    std::size_t a = i, b = i;
+    while (a > lo && len[i] - len[a] < r) --a;
+    while (b < hi && len[b] - len[i] < r) ++b;
+    if (len[i] - len[a] < r || len[b] - len[i] < r) continue;  // a chord would leave the measured range
+    const Vec3 u = axis[i] - axis[a], w = axis[b] - axis[i];
+    const double nu = u.norm(), nw = w.norm();
+    if (!(nu > 0) || !(nw > 0)) continue;
+    out[i] = std::acos(std::clamp(u.dot(w) / (nu * nw), -1.0, 1.0));
+  }
+  return out;
+}
+
+std::vector<std::size_t> bend_maxima(const std::vector<double>& turning, double step, double delta, double min_angle,
+                                     const std::vector<std::size_t>& taken) {
+  std::vector<std::size_t> cand;
+  const std::size_t n = turning.size();
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const double t = turning[i];
+    if (!(t >= min_angle)) continue;
+    // Strict on the left, non-strict on the right: a flat top counts once.
+    if (!(t > turning[i - 1] || std::isnan(turning[i - 1])) || !(t >= turning[i + 1] || std::isnan(turning[i + 1])))
+      continue;
+    cand.push_back(i);
+  }
+  std::sort(cand.begin(), cand.end(), [&](std::size_t a, std::size_t b) { return turning[a] > turning[b]; });
+  std::vector<std::size_t> kept = taken, out;
+  const double gap = step > 0 ? delta / step : 0;
+  for (std::size_t c : cand) {
+    bool near = false;
+    for (std::size_t k : kept)
+      if (std::abs(static_cast<double>(c) - static_cast<double>(k)) < gap) near = true;
+    if (near) continue;
+    kept.push_back(c);
+    out.push_back(c);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 }  // namespace reeb::skeleton

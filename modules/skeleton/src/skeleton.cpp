@@ -82,9 +82,9 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
       std::isnan(params.min_persistence) || std::isnan(params.junction_offset) ||
       std::isnan(params.perimeter_prominence) || std::isnan(params.joint_merge_radius) || std::isnan(params.joint_merge_distance) ||
       std::isnan(params.base_merge_radius) || std::isnan(params.section_prominence) ||
-      std::isnan(params.section_taper) || !(params.section_taper_window > 0) || std::isnan(params.root_merge_radius))
-    fail("cutoff, delta, end_margin, tip_offset and depth_window must be >= 0, samples_per_unit and section_taper_window > 0 "
-         "and min_depth and the merge radii numbers");
+      std::isnan(params.section_taper) || std::isnan(params.section_bend) || !(params.section_bend_reach > 0) || !(params.section_taper_window > 0) || std::isnan(params.root_merge_radius))
+    fail("cutoff, delta, end_margin, tip_offset and depth_window must be >= 0, samples_per_unit, section_taper_window and section_bend_reach > 0 "
+         "and min_depth, section_bend and the merge radii numbers");
   auto f_prop = require(mesh, attr::morse_f_initial);
   detail::BigVector<double> fi(nv);
   for (auto v : mesh.vertices()) fi[v.idx()] = f_prop[v];
@@ -294,14 +294,23 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
       sig.g_hat = filter.apply(sig.g, params.cutoff);
       if (params.min_depth > 0) sig.g_smooth = filter.apply_gaussian(sig.g, params.cutoff);
       if (static_cast<int>(m) >= params.min_arc_vertices && !sig.g_hat.values.empty()) {
-        std::vector<std::size_t> minima;
+        std::vector<std::size_t> minima, bends;  // bends: the minima that are section_bend's (sorted)
         if (params.section_prominence > 0) {
           std::pair<std::size_t, std::size_t> measured;
+          std::vector<Vec3> axis;
           sig.section = section_girth(mesh, graph, ai, fi, params.samples_per_unit, params.cutoff, filter, section_scratch,
-                                      &measured);
-          if (sig.section.values.size() == sig.g_hat.values.size())
+                                      &measured, params.section_bend > 0 ? &axis : nullptr);
+          if (sig.section.values.size() == sig.g_hat.values.size()) {
             minima = girth_minima(sig.section, params.delta, params.section_prominence, params.section_taper,
                                   params.section_taper_window, measured.first, measured.second);
+            if (params.section_bend > 0 && axis.size() == sig.section.values.size()) {
+              sig.turning = axis_turning(sig.section, axis, measured.first, measured.second, params.section_bend_reach);
+              bends = bend_maxima(sig.turning, sig.section.step, params.delta,
+                                  params.section_bend * (3.14159265358979323846 / 180), minima);
+              minima.insert(minima.end(), bends.begin(), bends.end());
+              std::sort(minima.begin(), minima.end());
+            }
+          }
         } else if (params.perimeter_prominence > 0) {
           // Same positions and density as g, hence the same grid: indices are interchangeable.
           std::vector<double> per(m);
@@ -322,9 +331,16 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
           if (!cuts.empty() && idx <= cuts.back()) continue;
           if (idx == 0) continue;  // would give an empty segment
           {
-            const bool dup_prev = duplicates_joint(graph, a.vertices[idx],
-                                                   cuts.empty() ? sk.joints[ja].position : sk.joints.back().position,
-                                                   params.joint_merge_radius, merge_distance);
+            // A bend less than delta (f_I) from a branch joint (the protrusion's base or the saddle before it, or
+            // the branch above) is that branch's turn (a limb leaving the body at an angle), not an articulation of
+            // its own: the spacing the thesis asks between constrictions, with the branch as one.
+            const Joint& prev = cuts.empty() ? sk.joints[ja] : sk.joints.back();
+            if (std::binary_search(bends.begin(), bends.end(), k) &&
+                ((prev.type == JointType::branch && x - prev.f_initial < params.delta) ||
+                 (sk.joints[jb].type == JointType::branch && fi[nodes[a.to].vertex] - x < params.delta)))
+              continue;
+            const bool dup_prev = duplicates_joint(graph, a.vertices[idx], prev.position, params.joint_merge_radius,
+                                                   merge_distance);
             const bool dup_next = sk.joints[jb].type == JointType::branch &&
                                   duplicates_joint(graph, a.vertices[idx], sk.joints[jb].position, params.joint_merge_radius,
                                                    merge_distance);

@@ -103,9 +103,23 @@ SectionSignal arc_sections(const Mesh& mesh, const reebgraph::ReebGraph& graph, 
 /// The girth of arc_sections (default SectionParams, grid density samples_per_unit, axis filtered at `cutoff`),
 /// Gaussian-filtered at `cutoff`: the signal of SkeletonParams::section_prominence, on the grid of the arc's g.
 /// With `measured`: the grid range [first, last] between the first and the last section kept (where the girth is
-/// measured rather than extended); {1, 0} when none was.
+/// measured rather than extended); {1, 0} when none was. With `axis`: the filtered axis (one point per grid sample).
 UniformSignal section_girth(const Mesh& mesh, const reebgraph::ReebGraph& graph, int arc, VertexValues fi,
                             double samples_per_unit, double cutoff, LowPassFilter& filter, SectionScratch& scratch,
-                            std::pair<std::size_t, std::size_t>* measured = nullptr);
+                            std::pair<std::size_t, std::size_t>* measured = nullptr, std::vector<Vec3>* axis = nullptr);
+
+/// Beyond the thesis (SkeletonParams::section_bend): the turning angle (radians) of a limb's axis at every grid
+/// sample i of `girth` (the filtered section girth, same grid as `axis`): the angle between the chords
+/// axis[i] - axis[i - h] and axis[i + h] - axis[i], with h `reach` local radii (girth / 2 pi) of arc length each
+/// side; NaN where either chord leaves the measured range [lo, hi] or has no length. A joint bent far has
+/// its girth filled on the inner side of the bend (no girth minimum) but turns the axis. O(n h).
+std::vector<double> axis_turning(const UniformSignal& girth, const std::vector<Vec3>& axis, std::size_t lo, std::size_t hi,
+                                 double reach = 1.0);
+
+/// The strict local maxima of `turning` (axis_turning) of at least `min_angle` (radians), highest first thinned
+/// to be `delta` (f_I, on the grid of `turning`, step `step`) apart from each other and from every index of
+/// `taken` (the girth minima, which win); returned in increasing order.
+std::vector<std::size_t> bend_maxima(const std::vector<double>& turning, double step, double delta, double min_angle,
+                                     const std::vector<std::size_t>& taken);
 
 }  // namespace reeb::skeleton

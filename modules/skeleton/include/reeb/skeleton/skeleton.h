@@ -60,6 +60,7 @@ struct ArcSignal {
   UniformSignal g_smooth;  ///< its Gaussian-filtered version (for SkeletonParams::min_depth; empty when min_depth <= 0)
   UniformSignal perimeter;  ///< Gaussian-filtered contour perimeter on the same grid (only when SkeletonParams::perimeter_prominence > 0)
   UniformSignal section;    ///< Gaussian-filtered perpendicular section girth on the same grid (only when SkeletonParams::section_prominence > 0)
+  std::vector<double> turning;  ///< the axis' turning angle (radians, axis_turning) on the same grid (only when SkeletonParams::section_bend > 0)
   std::vector<std::size_t> minima;  ///< grid indices of the constrictions found on this arc
 };
 
@@ -109,6 +110,11 @@ struct SkeletonParams {
                                 ///< (a tapering limb whose girth pauses at a joint without a local minimum; girth_minima,
                                 ///< filter.h); only where sections were measured; docs/skeleton.md, "Ninth session"
   double section_taper_window = 0.1; ///< ... half-width of that chord (f_I)
+  double section_bend = 0;      ///< beyond the thesis (<= 0: off), with section_prominence: also a constriction where the
+                                ///< arc's axis turns by at least this many degrees over one local radius each side
+                                ///< (axis_turning, cross_section.h), at least delta from every girth minimum and every other
+                                ///< bend: a joint bent far has no girth minimum; docs/skeleton.md, "Twelfth session"
+  double section_bend_reach = 1; ///< ... the chords' length each side, in local radii (girth / 2 pi)
   int polyline_smoothing = 4;   ///< half-window (points) of the moving average applied to bone polylines (0 = raw barycenters)
   ProgressCallback progress;    ///< optional progress report
 };
