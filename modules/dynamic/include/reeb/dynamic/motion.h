@@ -116,8 +116,10 @@ struct MotionParams {
   /// finger above the joint inside the palm) is fitted again with the band from the saddle's level to
   /// the node's far edge, the side beyond the saddle taking the body (other arcs), each side's most rigid
   /// `saddle_side_rigid_fraction`. 0 = off; 1 = only when the first fit fell back; 2 = also when it did
-  /// not, kept when its misfit is smaller (measured worse on held-out hands, docs/dynamic.md).
-  int saddle_side_fit = 1;
+  /// not, kept when its misfit is smaller (default since the twelfth session: with the generator's
+  /// skinning fixed no common match of poses 1-9 is farther than with 1, and the hand gains two joints;
+  /// docs/dynamic.md).
+  int saddle_side_fit = 2;
   double saddle_side_reach = 0.2;
   double saddle_side_rigid_fraction = 0.25;  ///< fraction of each side (lowest L_d) the saddle-side fit takes
   /// Maxima of the filtered measure at the saddle end of an arc (where the arc's band is cut by the
@@ -127,11 +129,13 @@ struct MotionParams {
   double end_drop = 0.5;
   /// Limb roots (tenth session, not in the thesis): on a limb's arc (saddle to extremity), the maximum of the
   /// filtered measure nearest the saddle end, when it lies within end_reach (f_I) of it and the measure rises
-  /// all the way from the end to it (one bump cut by the saddle, not a joint up the limb), is the limb-body
-  /// joint's elastic contour at the saddle end (an arc-end node, placed as those are), instead of an interior
-  /// node, and it is not merged with the next maximum. A shoulder inside the torso: the blend zone's peak lies a
-  /// little way up the arm, the end rule above rejects the end, the interior node's fit lands up the arm. 0 = off.
-  double end_reach = 0;
+  /// all the way from the end to it (one bump cut by the saddle), also gives the limb-body joint an elastic
+  /// contour at the saddle end (an arc-end node, placed as those are); the maximum keeps its own node unless the
+  /// two fit one point (within the smaller contour radius: then the arc-end node is dropped). A shoulder inside
+  /// the torso: the blend zone's peak lies a little way up the arm, the end rule above rejects the end, the
+  /// interior node's fit lands up the arm or merges with the elbow's. 0 = off; default 0.07 since the twelfth
+  /// session (before, opt-in, the maximum's node was replaced, which lost an elbow whose peak lay within reach).
+  double end_reach = 0.07;
   /// Face labels from the exact Reeb charts (reebgraph::compute_reeb_charts: a face takes the arc of
   /// its largest piece) instead of the whole-face rule of ReebGraph::face_chart.
   bool exact_charts = true;
