@@ -733,6 +733,7 @@ SkeletonParams apply_try(SkeletonParams p, const std::string& spec) {
     else if (k == "root-merge") p.root_merge_radius = v;
     else if (k == "bend") p.section_bend = v;
     else if (k == "bend-reach") p.section_bend_reach = v;
+    else if (k == "open-end") p.section_open_end = v;
     else throw std::runtime_error("--try: unknown key '" + k + "'");
   }
   return p;

@@ -41,6 +41,7 @@ struct Options {
   double section_taper = sk::SkeletonParams{}.section_taper;
   double section_bend = sk::SkeletonParams{}.section_bend;
   double section_bend_reach = sk::SkeletonParams{}.section_bend_reach;
+  double section_open_end = sk::SkeletonParams{}.section_open_end;
   double limb_base = sk::SkeletonParams{}.limb_base_offset;
   double limb_merge = sk::SkeletonParams{}.limb_base_merge;
   double merge_radius = sk::SkeletonParams{}.joint_merge_radius;
@@ -80,6 +81,7 @@ json skeleton_json(const sk::ControlSkeleton& s, const Options& o, const reeb::M
                      {"section_prominence", o.section_prominence}, {"section_taper", o.section_taper},
                      {"section_bend", o.section_bend},
                      {"section_bend_reach", o.section_bend_reach},
+                     {"section_open_end", o.section_open_end},
                      {"limb_base", o.limb_base},
                      {"limb_merge", o.limb_merge}, {"merge_radius", o.merge_radius},
                      {"root_merge", o.root_merge},
@@ -259,7 +261,8 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
       ->check(CLI::Range(0.0, 1.0));
   sub.add_option("--preset", o->preset,
                  "Default setting: 'thesis' (the thesis' curvature measure) or 'articulated' (characters: --section-prominence "
-                 "0.015 --limb-base 0 --merge-radius 0.75 --root-merge 1; options given explicitly still win)")
+                 "0.015 --limb-base 0 --merge-radius 0.75 --root-merge 1 --section-bend 25 --section-bend-reach 2 "
+                 "--section-open-end 0.1; options given explicitly still win)")
       ->capture_default_str()
       ->check(CLI::IsMember({"thesis", "articulated"}));
   auto* section_opt = sub.add_option("--section-prominence", o->section_prominence,
@@ -281,6 +284,11 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
                  "With --section-bend: the length of the axis chords each side of the bend, in limb radii")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 100.0));
+  auto* open_end_opt = sub.add_option("--section-open-end", o->section_open_end,
+                 "With --section-prominence: on a limb (saddle to tip) also a constriction at the first measured section "
+                 "when the girth rises by this fraction beyond it before falling (a neck flat down to the body; 0 = off)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
   auto* limb_base_opt = sub.add_option("--limb-base", o->limb_base,
                  "Beyond the thesis: a protrusion (arc from a saddle to a maximum) gets a branch joint at its first contour "
                  "this far (f_I) above the saddle (< 0 = off)")
@@ -322,6 +330,7 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
       if (root_merge_opt->count() == 0) o->root_merge = a.root_merge_radius;
       if (bend_opt->count() == 0) o->section_bend = a.section_bend;
       if (bend_reach_opt->count() == 0) o->section_bend_reach = a.section_bend_reach;
+      if (open_end_opt->count() == 0) o->section_open_end = a.section_open_end;
     }
     std::optional<reebtool::PhaseProbe> probe;
     if (o->times) probe.emplace();
@@ -349,6 +358,7 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
       p.skeleton.section_taper = o->section_taper;
       p.skeleton.section_bend = o->section_bend;
       p.skeleton.section_bend_reach = o->section_bend_reach;
+      p.skeleton.section_open_end = o->section_open_end;
       p.skeleton.limb_base_offset = o->limb_base;
       p.skeleton.limb_base_merge = o->limb_merge;
       p.skeleton.joint_merge_radius = o->merge_radius;

@@ -236,24 +236,29 @@ TEST_CASE("axis_turning: the corner's angle at an L, zero on straight parts, NaN
     axis.push_back(s <= 1 ? Vec3(s, 0, 0) : Vec3(1 + (s - 1) * std::cos(theta), (s - 1) * std::sin(theta), 0));
     girth.values.push_back(2 * M_PI * 0.1);
   }
-  const auto t = axis_turning(girth, axis, 0, 400, 2.0);  // chords of 0.2 each side
+  const AxisTurning turning = axis_turning(girth, axis, 0, 400, 2.0);  // chords of 0.2 each side
+  const auto& t = turning.angle;
   CHECK(t[200] == Approx(theta).epsilon(1e-9));
+  CHECK(std::abs(static_cast<int>(turning.from[200]) - 160) <= 1);  // 0.2 of length: 40 samples, +-1 for rounding
+  CHECK(std::abs(static_cast<int>(turning.to[200]) - 240) <= 1);
   CHECK(t[100] == Approx(0).margin(1e-6));
   CHECK(t[300] == Approx(0).margin(1e-6));
   CHECK(std::isnan(t[10]));   // 0.05 from the start: no chord of 0.2 before it
   CHECK(std::isnan(t[395]));
   // Inside a narrower measured range the chords must stay in it too.
-  const auto u = axis_turning(girth, axis, 150, 400, 2.0);
+  const auto u = axis_turning(girth, axis, 150, 400, 2.0).angle;
   CHECK(std::isnan(u[180]));
   CHECK(u[200] == Approx(theta).epsilon(1e-9));
   // bend_maxima: the corner (a flat top of equal angles: once), not when below the threshold, and not within
   // delta of a girth minimum that is already there.
-  const auto b = bend_maxima(t, step, 0.1, 40 * M_PI / 180, {});
+  const auto b = bend_maxima(turning, step, 0.1, 40 * M_PI / 180, {});
   REQUIRE(b.size() == 1);
   CHECK(std::abs(static_cast<int>(b[0]) - 200) <= 1);
-  CHECK(bend_maxima(t, step, 0.1, 55 * M_PI / 180, {}).empty());
-  CHECK(bend_maxima(t, step, 0.1, 40 * M_PI / 180, {185}).empty());
-  CHECK(bend_maxima(t, step, 0.1, 40 * M_PI / 180, {100}).size() == 1);
+  CHECK(bend_maxima(turning, step, 0.1, 55 * M_PI / 180, {}).empty());
+  CHECK(bend_maxima(turning, step, 0.1, 40 * M_PI / 180, {185}).empty());
+  CHECK(bend_maxima(turning, step, 0.1, 40 * M_PI / 180, {100}).size() == 1);
+  // A girth minimum inside the corner's chords (160-240) but farther than delta (20 samples): the same joint.
+  CHECK(bend_maxima(turning, step, 0.1, 40 * M_PI / 180, {235}).empty());
 }
 
 TEST_CASE("cross-section: a bent tube without a waist gets one constriction at the bend from section_bend only",
@@ -288,4 +293,23 @@ TEST_CASE("cross-section: a bent tube without a waist gets one constriction at t
   girth_only.skeleton.section_bend = 0;
   Mesh m = bent_tube(60, 0.0, 48, 320, 0.05, 0.8);
   CHECK(extract_skeleton(m, girth_only).count(JointType::constriction) == 0);
+}
+
+TEST_CASE("open_end_minimum: a plateau that rises beyond the band's first sample, not a falling or rippling one",
+          "[skeleton][filter]") {
+  UniformSignal neck, arm, ripple;
+  neck.step = arm.step = ripple.step = 0.01;
+  for (int i = 0; i <= 100; ++i) {
+    const double x = i * 0.01;
+    neck.values.push_back(x < 0.3 ? 0.34 : 0.34 + 0.5 * (x - 0.3));  // flat, then widening into the head
+    arm.values.push_back(0.54 - 0.2 * x);                              // narrowing away from the body
+    ripple.values.push_back(0.5 + 0.004 * std::sin(20 * x) - 0.1 * x);  // 0.8 % ripples on a falling girth
+  }
+  CHECK(open_end_minimum(neck, 0, 100, 0.1));
+  CHECK(open_end_minimum(neck, 10, 100, 0.1));
+  CHECK_FALSE(open_end_minimum(neck, 0, 100, 2.0));  // rises by 103 %, not 200 %
+  CHECK_FALSE(open_end_minimum(neck, 0, 20, 0.1));   // the band ends on the plateau: no rise inside it
+  CHECK_FALSE(open_end_minimum(arm, 0, 100, 0.1));
+  CHECK_FALSE(open_end_minimum(ripple, 0, 100, 0.1));
+  CHECK_FALSE(open_end_minimum(neck, 100, 100, 0.1));
 }

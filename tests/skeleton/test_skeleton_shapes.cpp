@@ -179,6 +179,38 @@ TEST_CASE("skeleton shapes: root_merge_radius moves a root on the body's surface
   CHECK(c.joints.size() == a.joints.size());
 }
 
+TEST_CASE("skeleton shapes: section_open_end finds a neck whose girth stays flat down to the shoulders", "[skeleton][shapes]") {
+  REEB_REQUIRE_REEBGRAPH();
+  // Humanoid pose 24 (noise 0.5 %, as in bench_skeleton_eval): the head's measured band starts on the neck's plateau,
+  // so its girth has no interior minimum there (docs/skeleton.md, "Eleventh session" and "Twelfth session").
+  auto s = make(shapes::Kind::humanoid, 24, 0.005);
+  const double diag = bbox_diagonal(s.mesh);
+  Vec3 neck, head;
+  for (const auto& j : s.truth.joints) {
+    if (j.name == "neck") neck = j.position;
+    if (j.name == "head") head = j.position;
+  }
+  auto near_neck = [&](const ControlSkeleton& sk) {
+    int n = 0;
+    for (const auto& j : sk.joints)
+      if (j.type == JointType::constriction &&
+          std::min((j.position - neck).norm(), (j.position - head).norm()) < 0.05 * diag)
+        ++n;
+    return n;
+  };
+  PipelineParams off, on;
+  off.skeleton = articulated_params();
+  off.skeleton.section_open_end = 0;
+  on.skeleton = off.skeleton;
+  on.skeleton.section_open_end = 0.1;
+  Mesh m1 = s.mesh, m2 = s.mesh;
+  const ControlSkeleton a = extract_skeleton(m1, off), b = extract_skeleton(m2, on);
+  CHECK(near_neck(a) == 0);
+  CHECK(near_neck(b) == 1);
+  CHECK(b.count(JointType::constriction) == a.count(JointType::constriction) + 1);
+  CHECK(b.bones.size() + 1 == b.joints.size());
+}
+
 TEST_CASE("skeleton shapes: rotating one bone moves exactly its subtree (item 5)", "[skeleton][shapes][pose]") {
   REEB_REQUIRE_REEBGRAPH();
   auto s = make(shapes::Kind::humanoid, 2);
@@ -302,9 +334,19 @@ TEST_CASE("skeleton shapes: reebtool skeleton --limb-base --limb-merge --merge-r
   CHECK(merged == library(-1, -1, 3));
   CHECK(merged[3] <= off[3]);  // merging only drops constrictions
   CHECK(counts("--root-merge 2") == library(-1, -1, -1, 2));
-  // The articulated preset is the four options of the combination, and explicit options still win over it.
-  const auto combo = counts("--section-prominence 0.015 --limb-base 0 --merge-radius 0.75 --root-merge 1");
+  // The articulated preset is the seven options of the combination (the same as the library's articulated_params()),
+  // and explicit options still win over it.
+  const auto combo = counts("--section-prominence 0.015 --limb-base 0 --merge-radius 0.75 --root-merge 1 "
+                            "--section-bend 25 --section-bend-reach 2 --section-open-end 0.1");
   CHECK(counts("--preset articulated") == combo);
+  {
+    PipelineParams p;
+    p.skeleton = articulated_params();
+    Mesh m = loaded;
+    ControlSkeleton sk = extract_skeleton(m, p);
+    CHECK(combo == (std::array<int, 4>{sk.count(JointType::root), sk.count(JointType::branch),
+                                       sk.count(JointType::extremity), sk.count(JointType::constriction)}));
+  }
   CHECK(combo != off);
   CHECK(counts("--preset articulated --section-prominence 0 --limb-base -1 --merge-radius -1 --root-merge -1") == off);
   CHECK(counts("--preset thesis") == off);

@@ -257,12 +257,15 @@ UniformSignal section_girth(const Mesh& mesh, const reebgraph::ReebGraph& graph,
   return filter.apply_gaussian(sig.girth, cutoff);
 }
 
-std::vector<double> axis_turning(const UniformSignal& girth, const std::vector<Vec3>& axis, std::size_t lo,
-                                 std::size_t hi, double reach) {
+AxisTurning axis_turning(const UniformSignal& girth, const std::vector<Vec3>& axis, std::size_t lo, std::size_t hi,
+                         double reach) {
   const std::size_t n = axis.size();
-  std::vector<double> out(n, NAN);
+  AxisTurning out;
+  out.angle.assign(n, NAN);
+  out.from.assign(n, 0);
+  out.to.assign(n, 0);
   if (girth.values.size() != n || n < 3 || lo > hi || hi >= n) return out;
-  // Cumulative arc length along the axis, to find the samples one radius away.
+  // Cumulative arc length along the axis, to find the samples `reach` radii away.
   std::vector<double> len(n, 0.0);
   for (std::size_t i = 1; i < n; ++i) len[i] = len[i - 1] + (axis[i] - axis[i - 1]).norm();
   for (std::size_t i = lo; i <= hi; ++i) {
@@ -275,24 +278,28 @@ std::vector<double> axis_turning(const UniformSignal& girth, const std::vector<V
     const Vec3 u = axis[i] - axis[a], w = axis[b] - axis[i];
     const double nu = u.norm(), nw = w.norm();
     if (!(nu > 0) || !(nw > 0)) continue;
-    out[i] = std::acos(std::clamp(u.dot(w) / (nu * nw), -1.0, 1.0));
+    out.angle[i] = std::acos(std::clamp(u.dot(w) / (nu * nw), -1.0, 1.0));
+    out.from[i] = a;
+    out.to[i] = b;
   }
   return out;
 }
 
-std::vector<std::size_t> bend_maxima(const std::vector<double>& turning, double step, double delta, double min_angle,
+std::vector<std::size_t> bend_maxima(const AxisTurning& turning, double step, double delta, double min_angle,
                                      const std::vector<std::size_t>& taken) {
+  const auto& t = turning.angle;
   std::vector<std::size_t> cand;
-  const std::size_t n = turning.size();
+  const std::size_t n = t.size();
+  if (turning.from.size() != n || turning.to.size() != n) return cand;
   for (std::size_t i = 1; i + 1 < n; ++i) {
-    const double t = turning[i];
-    if (!(t >= min_angle)) continue;
+    if (!(t[i] >= min_angle)) continue;
     // Strict on the left, non-strict on the right: a flat top counts once.
-    if (!(t > turning[i - 1] || std::isnan(turning[i - 1])) || !(t >= turning[i + 1] || std::isnan(turning[i + 1])))
-      continue;
-    cand.push_back(i);
+    if (!(t[i] > t[i - 1] || std::isnan(t[i - 1])) || !(t[i] >= t[i + 1] || std::isnan(t[i + 1]))) continue;
+    bool own = false;  // a girth minimum within the bend's own chords: the same joint
+    for (std::size_t k : taken) own = own || (k >= turning.from[i] && k <= turning.to[i]);
+    if (!own) cand.push_back(i);
   }
-  std::sort(cand.begin(), cand.end(), [&](std::size_t a, std::size_t b) { return turning[a] > turning[b]; });
+  std::sort(cand.begin(), cand.end(), [&](std::size_t a, std::size_t b) { return t[a] > t[b]; });
   std::vector<std::size_t> kept = taken, out;
   const double gap = step > 0 ? delta / step : 0;
   for (std::size_t c : cand) {

@@ -379,6 +379,17 @@ std::vector<std::size_t> girth_minima(const UniformSignal& perimeter, double del
   return kept;
 }
 
+bool open_end_minimum(const UniformSignal& signal, std::size_t lo, std::size_t hi, double relative) {
+  const auto& q = signal.values;
+  if (q.empty() || lo >= hi || hi >= q.size() || !(q[lo] > 0)) return false;
+  double top = q[lo];
+  for (std::size_t i = lo + 1; i <= hi; ++i) {
+    if (q[i] < (1 - relative) * q[lo]) break;
+    top = std::max(top, q[i]);
+  }
+  return top - q[lo] >= relative * q[lo];
+}
+
 std::vector<std::size_t> negative_minima(const UniformSignal& filtered, double delta) {
   return constriction_minima(filtered, filtered, delta, 0.0, 0.0);
 }

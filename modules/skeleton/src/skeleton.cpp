@@ -82,7 +82,7 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
       std::isnan(params.min_persistence) || std::isnan(params.junction_offset) ||
       std::isnan(params.perimeter_prominence) || std::isnan(params.joint_merge_radius) || std::isnan(params.joint_merge_distance) ||
       std::isnan(params.base_merge_radius) || std::isnan(params.section_prominence) ||
-      std::isnan(params.section_taper) || std::isnan(params.section_bend) || !(params.section_bend_reach > 0) || !(params.section_taper_window > 0) || std::isnan(params.root_merge_radius))
+      std::isnan(params.section_taper) || std::isnan(params.section_bend) || std::isnan(params.section_open_end) || !(params.section_bend_reach > 0) || !(params.section_taper_window > 0) || std::isnan(params.root_merge_radius))
     fail("cutoff, delta, end_margin, tip_offset and depth_window must be >= 0, samples_per_unit, section_taper_window and section_bend_reach > 0 "
          "and min_depth, section_bend and the merge radii numbers");
   auto f_prop = require(mesh, attr::morse_f_initial);
@@ -303,9 +303,22 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
           if (sig.section.values.size() == sig.g_hat.values.size()) {
             minima = girth_minima(sig.section, params.delta, params.section_prominence, params.section_taper,
                                   params.section_taper_window, measured.first, measured.second);
+            if (params.section_open_end > 0 && graph.nodes[a.from].type != reebgraph::NodeType::minimum &&
+                graph.nodes[a.to].type == reebgraph::NodeType::maximum && measured.first < measured.second &&
+                open_end_minimum(sig.section, measured.first, measured.second, params.section_open_end)) {
+              bool near = false;
+              for (std::size_t k : minima)
+                near = near || std::abs(sig.section.position(k) - sig.section.position(measured.first)) < params.delta;
+              if (!near) {
+                minima.push_back(measured.first);
+                std::sort(minima.begin(), minima.end());
+              }
+            }
             if (params.section_bend > 0 && axis.size() == sig.section.values.size()) {
-              sig.turning = axis_turning(sig.section, axis, measured.first, measured.second, params.section_bend_reach);
-              bends = bend_maxima(sig.turning, sig.section.step, params.delta,
+              const AxisTurning turning =
+                  axis_turning(sig.section, axis, measured.first, measured.second, params.section_bend_reach);
+              sig.turning = turning.angle;
+              bends = bend_maxima(turning, sig.section.step, params.delta,
                                   params.section_bend * (3.14159265358979323846 / 180), minima);
               minima.insert(minima.end(), bends.begin(), bends.end());
               std::sort(minima.begin(), minima.end());

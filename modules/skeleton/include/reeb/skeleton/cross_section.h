@@ -113,13 +113,18 @@ UniformSignal section_girth(const Mesh& mesh, const reebgraph::ReebGraph& graph,
 /// axis[i] - axis[i - h] and axis[i + h] - axis[i], with h `reach` local radii (girth / 2 pi) of arc length each
 /// side; NaN where either chord leaves the measured range [lo, hi] or has no length. A joint bent far has
 /// its girth filled on the inner side of the bend (no girth minimum) but turns the axis. O(n h).
-std::vector<double> axis_turning(const UniformSignal& girth, const std::vector<Vec3>& axis, std::size_t lo, std::size_t hi,
-                                 double reach = 1.0);
+struct AxisTurning {
+  std::vector<double> angle;            ///< per grid sample (radians; NaN: undefined)
+  std::vector<std::size_t> from, to;    ///< per grid sample: the chords' outer ends (i - h, i + h)
+};
+AxisTurning axis_turning(const UniformSignal& girth, const std::vector<Vec3>& axis, std::size_t lo, std::size_t hi,
+                         double reach = 1.0);
 
-/// The strict local maxima of `turning` (axis_turning) of at least `min_angle` (radians), highest first thinned
-/// to be `delta` (f_I, on the grid of `turning`, step `step`) apart from each other and from every index of
-/// `taken` (the girth minima, which win); returned in increasing order.
-std::vector<std::size_t> bend_maxima(const std::vector<double>& turning, double step, double delta, double min_angle,
+/// The strict local maxima of `turning.angle` of at least `min_angle` (radians), highest first thinned to be
+/// `delta` (f_I, on the grid of `turning`, step `step`) apart from each other and from every index of `taken`
+/// (the girth minima, which win), and without a `taken` index within their own chords (the same joint, its
+/// girth minimum beside its turn); returned in increasing order.
+std::vector<std::size_t> bend_maxima(const AxisTurning& turning, double step, double delta, double min_angle,
                                      const std::vector<std::size_t>& taken);
 
 }  // namespace reeb::skeleton

@@ -139,6 +139,13 @@ double chord_depth(const UniformSignal& signal, std::size_t i, double window);
 std::vector<std::size_t> girth_minima(const UniformSignal& signal, double delta, double relative, double taper_relative,
                                       double window, std::size_t lo, std::size_t hi);
 
+/// Beyond the thesis (SkeletonParams::section_open_end): whether sample `lo` of `signal`, the first measured
+/// section next to a saddle, is a one-sided minimum: walking up from it, the signal rises by at least
+/// `relative` x signal[lo] before it first falls `relative` x signal[lo] below it (or reaches `hi`). A
+/// limb whose girth only falls towards the body until the measured band ends (a neck on its plateau) has
+/// its narrowest part there. O(hi - lo).
+bool open_end_minimum(const UniformSignal& signal, std::size_t lo, std::size_t hi, double relative);
+
 /// Constrictions of a contour measure: the negative interior strict local
 /// minima of the ideally filtered `filtered` (thesis §6.2.2, as
 /// negative_minima), plus, when min_depth > 0, the interior strict local

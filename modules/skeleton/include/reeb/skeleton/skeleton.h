@@ -115,6 +115,11 @@ struct SkeletonParams {
                                 ///< (axis_turning, cross_section.h), at least delta from every girth minimum and every other
                                 ///< bend: a joint bent far has no girth minimum; docs/skeleton.md, "Twelfth session"
   double section_bend_reach = 1; ///< ... the chords' length each side, in local radii (girth / 2 pi)
+  double section_open_end = 0;  ///< beyond the thesis (<= 0: off), with section_prominence: on a protrusion (saddle to
+                                ///< maximum), also a constriction at the first measured section when it is a one-sided
+                                ///< girth minimum of this prominence (fraction; open_end_minimum, filter.h) at least delta
+                                ///< from the other constrictions: a neck whose girth stays flat until the band ends;
+                                ///< docs/skeleton.md, "Twelfth session"
   int polyline_smoothing = 4;   ///< half-window (points) of the moving average applied to bone polylines (0 = raw barycenters)
   ProgressCallback progress;    ///< optional progress report
 };
@@ -123,15 +128,22 @@ struct SkeletonParams {
 /// articulated`): the defaults plus constrictions at minima of the perpendicular-section girth
 /// (section_prominence 0.015), a branch joint at each protrusion's base (limb_base_offset 0), no constriction that
 /// doubles the joint before it (joint_merge_radius 0.75) and a root on the body's surface moved onto its saddle
-/// (root_merge_radius 1). On the generated hands, humanoids and quadrupeds (seeds 1-40, in sets of 10) it reaches
-/// recall >= 90 % and precision >= 80 % where the thesis measure does not; on scanned and sculpted meshes it keeps
-/// about half of the thesis measure's constrictions (docs/skeleton.md, "Eleventh session").
+/// (root_merge_radius 1), a constriction where the limb's axis turns by 25 degrees over two radii each side
+/// (section_bend, section_bend_reach: a joint bent far fills its girth minimum) and at a limb's first measured
+/// section when the girth only rises beyond it (section_open_end 0.1: a neck flat down to the shoulders). On the
+/// generated hands, humanoids and quadrupeds (seeds 1-50, in sets of 10) it reaches recall >= 90 % and precision
+/// >= 80 % where the thesis measure does not, and joint counts by type agreeing in >= 9 of 10 poses in all sets
+/// but one; on scanned and sculpted meshes it keeps 202 of the thesis measure's 284 constrictions
+/// (docs/skeleton.md, "Eleventh session", "Twelfth session").
 inline SkeletonParams articulated_params() {
   SkeletonParams p;
   p.section_prominence = 0.015;
   p.limb_base_offset = 0;
   p.joint_merge_radius = 0.75;
   p.root_merge_radius = 1;
+  p.section_bend = 25;
+  p.section_bend_reach = 2;
+  p.section_open_end = 0.1;
   return p;
 }
 
