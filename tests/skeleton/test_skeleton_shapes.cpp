@@ -384,14 +384,14 @@ TEST_CASE("skeleton shapes: small ground-truth evaluation, one pose per kind", "
 // The issue's targets (recall >= 90 %, precision >= 80 %, counts agree in >= 9 of
 // 10 poses). Not all are met yet (docs/skeleton.md has the measured table):
 // [!mayfail] reports the misses without failing the run.
-TEST_CASE("skeleton shapes: full ground-truth sweep, 10 poses per kind (items 1-3)", "[skeleton][shapes][eval][slow][!mayfail]") {
-  REEB_REQUIRE_REEBGRAPH();
+namespace {
+void full_sweep(const PipelineParams& params) {
   for (auto kind : {shapes::Kind::hand, shapes::Kind::humanoid, shapes::Kind::quadruped}) {
     int truth = 0, found = 0, joints = 0, correct = 0;
     std::map<std::array<int, 4>, int> counts;
     for (std::uint64_t pose = 1; pose <= 10; ++pose) {
       auto s = make(kind, pose, 0.005);
-      ControlSkeleton sk = extract_skeleton(s.mesh);
+      ControlSkeleton sk = extract_skeleton(s.mesh, params);
       JointMatch m = match_joints(sk, truth_positions(s.truth), 0.05 * bbox_diagonal(s.mesh), s.truth.tips);
       truth += m.truth, found += m.found, joints += m.joints, correct += m.correct;
       InsideCheck ic = inside_check(s.mesh, sk, 200);
@@ -407,6 +407,21 @@ TEST_CASE("skeleton shapes: full ground-truth sweep, 10 poses per kind (items 1-
     CHECK(double(correct) / joints >= 0.8);
     CHECK(mode >= 9);
   }
+}
+}  // namespace
+
+TEST_CASE("skeleton shapes: full ground-truth sweep, 10 poses per kind (items 1-3)", "[skeleton][shapes][eval][slow][!mayfail]") {
+  REEB_REQUIRE_REEBGRAPH();
+  full_sweep(PipelineParams{});
+}
+
+// The same sweep with the articulated preset meets every target on these seeds (docs/skeleton.md, "Twelfth
+// session": hand 94.5/90.0 % and 9/10, humanoid 96.5/95.7 % and 10/10, quadruped 97.0/83.6 % and 9/10).
+TEST_CASE("skeleton shapes: full ground-truth sweep with the articulated preset (items 1-3)", "[skeleton][shapes][eval][slow]") {
+  REEB_REQUIRE_REEBGRAPH();
+  PipelineParams p;
+  p.skeleton = articulated_params();
+  full_sweep(p);
 }
 #endif
 
