@@ -61,11 +61,14 @@ json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, con
                      {"end_trim", o.motion.end_trim_fraction},
                      {"end_prefer_limb", o.motion.end_merge_prefer_limb},
                      {"end_blend_fit", o.motion.end_blend_fit},
+                     {"end_axis_step", o.motion.end_axis_step},
                      {"end_barycenter_prior", o.motion.end_barycenter_prior},
                      {"open_saddle_sides", o.motion.open_saddle_sides},
                      {"saddle_side_fit", o.motion.saddle_side_fit},
                      {"saddle_side_reach", o.motion.saddle_side_reach},
                      {"saddle_side_rigid", o.motion.saddle_side_rigid_fraction},
+                     {"saddle_side_split", o.motion.saddle_side_split},
+                     {"merge_prefer_fit", o.motion.merge_prefer_fit},
                      {"merge_cut_at_point", o.motion.merge_cut_at_point},
                      {"exact_charts", o.motion.exact_charts},
                      {"min_arc_vertices", o.motion.min_arc_vertices},
@@ -248,6 +251,10 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
                  "Arc-end nodes: each fit side keeps this fraction of its vertices, those its own first rigid fit "
                  "carries best (1 = off)")
       ->check(unit_open)->capture_default_str();
+  sub.add_option("--end-axis-step", o->motion.end_axis_step,
+                 "Arc-end nodes at a saddle shared by two limbs: the fit's prior on the limb's axis, through the "
+                 "barycenters of contours 1-3 x this f_I past the band (0 = off)")
+      ->check(non_negative)->capture_default_str();
   sub.add_flag("--end-blend-fit", o->motion.end_blend_fit,
                "Arc-end nodes: across the fitted rotation axis, the instantaneous rotation centre of the limb's band "
                "seen from the body side (blend-aware; default off)");
@@ -275,6 +282,14 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
   sub.add_option("--saddle-side-rigid", o->motion.saddle_side_rigid_fraction,
                  "Fraction of each side (lowest L_d) the saddle-side fit takes")
       ->check(unit_open)->capture_default_str();
+  sub.add_flag("--saddle-side-split,!--no-saddle-side-split", o->motion.saddle_side_split,
+               std::string("Saddle-side fits also tried with the limb side cut to the vertices one rigid motion other "
+                           "than the body's carries, the lower misfit kept (default ") +
+                   (o->motion.saddle_side_split ? "on)" : "off)"));
+  sub.add_option("--merge-prefer-fit", o->motion.merge_prefer_fit,
+                 "Two nodes of an arc fitting one point: when one misfit is below this fraction of the other's, the "
+                 "merged node takes that fit's point instead of the midpoint (0 = always the midpoint)")
+      ->check(unit)->capture_default_str();
   sub.add_flag("--merge-cut-midway", o->merge_cut_midway,
                "Two nodes of an arc merged into one: cut midway between their contours (default: through the merged point)");
   sub.add_flag("--whole-face-charts", o->whole_face_charts,

@@ -570,7 +570,8 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   const auto j = run("--end-trim 0.5 --end-prefer-limb --rigid-fraction 0.4 --refit-any --end-centroid-prior "
                      "--closed-saddle-sides --saddle-side-fit 0 --saddle-side-reach 0.3 --saddle-side-rigid 0.5 "
                      "--merge-cut-midway --whole-face-charts --min-arc-vertices 9 --samples-per-unit 256 --end-reach 0.05 "
-                     "--no-merge-above-threshold --end-blend-fit");
+                     "--no-merge-above-threshold --end-blend-fit --end-axis-step 0.05 --no-saddle-side-split "
+                     "--merge-prefer-fit 0.1");
   const auto& p = j["parameters"];
   CHECK(p["end_trim"] == 0.5);
   CHECK(p["end_prefer_limb"] == true);
@@ -590,7 +591,14 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   CHECK(d["parameters"]["end_reach"] == def.end_reach);
   CHECK(p["merge_above_threshold"] == false);
   CHECK(p["end_blend_fit"] == true);
+  CHECK(p["end_axis_step"] == 0.05);
+  CHECK(d["parameters"]["end_axis_step"] == def.end_axis_step);
   CHECK(d["parameters"]["end_blend_fit"] == def.end_blend_fit);
+  CHECK(p["saddle_side_split"] == false);
+  CHECK(d["parameters"]["saddle_side_split"] == def.saddle_side_split);
+  CHECK(run("--saddle-side-split")["parameters"]["saddle_side_split"] == true);
+  CHECK(p["merge_prefer_fit"] == 0.1);
+  CHECK(d["parameters"]["merge_prefer_fit"] == def.merge_prefer_fit);
   CHECK(run("--merge-above-threshold")["parameters"]["merge_above_threshold"] == true);
   CHECK(d["parameters"]["merge_above_threshold"] == def.merge_above_threshold);
   CHECK(run("--no-end-prefer-limb")["parameters"]["end_prefer_limb"] == false);
@@ -608,7 +616,8 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   // Out of range: a usage error (2) naming the option.
   for (const char* bad : {"--end-trim 0", "--end-trim 1.5", "--rigid-fraction -1", "--saddle-side-rigid 0",
                           "--saddle-side-fit 3", "--saddle-side-reach -0.1", "--min-relative 2", "--cutoff -1",
-                          "--min-arc-vertices -1", "--samples-per-unit 0", "--end-trim x", "--end-reach -1"}) {
+                          "--min-arc-vertices -1", "--samples-per-unit 0", "--end-trim x", "--end-reach -1", "--end-axis-step -1",
+                          "--merge-prefer-fit 2"}) {
     const auto r = test::run_reebtool("motion --frames " + dir + " -o - " + bad);
     INFO(bad << ": " << r.err);
     CHECK(r.exit_code == 2);
@@ -754,6 +763,51 @@ TEST_CASE("saddle_side_fit: a joint whose L_d peak lies up the limb is fitted fr
 #endif
 
 #ifdef TEST_HAS_SHAPES
+TEST_CASE("saddle_side_split: the thumb CMC is fitted from the vertices that move with the metacarpal", "[dynamic]") {
+  // The thumb's arc leaves the palm at a saddle, and its first contours still run over the palm's thenar side, which
+  // moves with the palm: the saddle-side fit's limb side (its lowest-L_d quarter) was palm. Random pose 4 of the
+  // generated hand (CMC bent 16.5 degrees, MCP 35): that fit's two sides moved as one rigid body (no relative
+  // rotation, now refused as no joint) and the CMC had no node within 5 % of the diagonal; with the limb side cut
+  // to the vertices one rigid motion other than the palm's carries, its node lies 0.028 from the joint (its offset
+  // is along the hinge axis, which only the prior places). Random pose 2: 0.043 -> 0.027.
+  const auto [cmc4_on, cmc4_off] = on_and_off(shapes::Kind::hand, 4, "thumb_cmc",
+                                              [](MotionParams& p, bool on) { p.saddle_side_split = on; });
+  INFO("hand pose 4 thumb CMC: nearest elastic node " << cmc4_on.fraction << " (split), " << cmc4_off.fraction
+                                                      << " (not split)");
+  CHECK(cmc4_on.fitted);
+  CHECK(cmc4_on.fraction < 0.035);
+  CHECK(cmc4_off.fraction > 0.05);
+  const auto [cmc2_on, cmc2_off] = on_and_off(shapes::Kind::hand, 2, "thumb_cmc",
+                                              [](MotionParams& p, bool on) { p.saddle_side_split = on; });
+  INFO("hand pose 2 thumb CMC: nearest elastic node " << cmc2_on.fraction << " (split), " << cmc2_off.fraction
+                                                      << " (not split)");
+  CHECK(cmc2_on.fraction < 0.7 * cmc2_off.fraction);
+  CHECK(MotionParams{}.saddle_side_split);
+}
+
+TEST_CASE("merge_prefer_fit: two nodes fitting one joint keep the point of the far better fit", "[dynamic]") {
+  // Random pose 4 of the generated humanoid: the neck's two nodes on the torso's arc fit one point; one fit's
+  // misfit is 160 times lower than the other's and lies 0.003 of the diagonal from the joint, the midpoint 0.020.
+  const auto [neck_on, neck_off] = on_and_off(shapes::Kind::humanoid, 4, "neck", [](MotionParams& p, bool on) {
+    p.merge_prefer_fit = on ? MotionParams{}.merge_prefer_fit : 0.0;
+  });
+  INFO("humanoid pose 4 neck: nearest elastic node " << neck_on.fraction << " (prefer the better fit), "
+                                                     << neck_off.fraction << " (midpoint)");
+  CHECK(neck_on.fitted);
+  CHECK(neck_on.fraction < 0.006);
+  CHECK(neck_off.fraction > 0.015);
+  CHECK(MotionParams{}.merge_prefer_fit > 0);
+  MotionParams bad;
+  bad.merge_prefer_fit = 1.5;
+  Mesh m = tube(10, 8, 2.0, 0.2);
+  Animation anim = animation_from_meshes(bend_frames(m, 0.0, 0.2, 40, 3));
+  CHECK_THROWS_AS(analyze_motion(anim, bad), InvalidInputError);
+  bad.merge_prefer_fit = -0.1;
+  CHECK_THROWS_AS(analyze_motion(anim, bad), InvalidInputError);
+}
+#endif
+
+#ifdef TEST_HAS_SHAPES
 TEST_CASE("end_trim_fraction: a quadruped's front hip is fitted from the vertices that move rigidly", "[dynamic]") {
   // Random pose 1 of the generated quadruped: the front left hip (hinge x) is an arc-end node. Both sides of
   // its band hold blended vertices (the leg's upper blend zone, the body around the leg's root), whose best
@@ -805,6 +859,42 @@ TEST_CASE("end_reach: a shoulder whose L_d peak lies a little way up the arm is 
   CHECK(MotionParams{}.end_reach == 0.07);
   MotionParams bad;
   bad.end_reach = -0.1;
+  check_rejected(bad);
+}
+
+TEST_CASE("end_drop: a hind hip whose measure falls by less than half within delta is an arc-end node", "[dynamic]") {
+  // Random pose 5 of the generated quadruped: the hind left hip bends 21 degrees. On the leg's arc the filtered
+  // measure at the saddle end is the largest within delta and falls by 40-50 % there (the knee's peak lies 0.2 f_I
+  // up the leg, beyond end_reach); with end_drop 0.5 the end is rejected and the nearest node is the body arc's
+  // end node, fitted mid-body. With 0.6 (the default since the twelfth session) the leg's arc-end node lands
+  // 0.0035 of the diagonal from the hip.
+  const auto [on, off] = on_and_off(shapes::Kind::quadruped, 5, "hind_l_hip",
+                                    [](MotionParams& p, bool on) { p.end_drop = on ? 0.6 : 0.5; });
+  INFO("hind left hip: nearest elastic node " << on.fraction << " of the diagonal (end_drop 0.6), " << off.fraction
+                                              << " (0.5)");
+  CHECK(on.arc_end);
+  CHECK(on.fitted);
+  CHECK(on.fraction < 0.006);
+  CHECK(off.fraction > 0.02);
+  CHECK(MotionParams{}.end_drop == 0.6);
+}
+
+TEST_CASE("end_axis_step: a front hip at a saddle shared by both front legs is placed on its leg's axis", "[dynamic]") {
+  // Random pose 1 of the generated quadruped: both front legs leave the body at one saddle; the limb's first contour is
+  // a lobe of the saddle's figure-of-eight whose barycenter, the fit's prior along the hip's hinge axis (x), lies
+  // towards the midline: the node sits 0.0177 of the diagonal from the joint, nearly all of it in x. With the prior
+  // on the leg's axis (through the barycenters of three contours 0.05 f_I apart past the band) it halves.
+  const auto [on, off] = on_and_off(shapes::Kind::quadruped, 1, "front_l_hip",
+                                    [](MotionParams& p, bool on) { p.end_axis_step = on ? 0.05 : 0.0; });
+  INFO("front left hip: nearest elastic node " << on.fraction << " of the diagonal (axis prior), " << off.fraction
+                                               << " (contour barycenter)");
+  CHECK(on.arc_end);
+  CHECK(on.fitted);
+  CHECK(on.fraction < 0.012);
+  CHECK(off.fraction > 0.015);
+  CHECK(MotionParams{}.end_axis_step == 0);
+  MotionParams bad;
+  bad.end_axis_step = -0.05;
   check_rejected(bad);
 }
 

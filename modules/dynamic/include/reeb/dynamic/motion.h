@@ -90,6 +90,13 @@ struct MotionParams {
   /// rotation, whatever its skinning weights), its position along the axis the fit's. The two-side fit's limb side
   /// holds the blend zone and turns about a point displaced into the limb (the quadruped's front hips sat low).
   bool end_blend_fit = false;
+  /// Arc-end nodes at a saddle shared by two or more limb arcs (twelfth session, not in the thesis; opt-in): the
+  /// fit's prior (which alone places the node along a hinge's axis) is the first contour's barycenter projected
+  /// onto the limb's axis, the line through the barycenters of the limb's contours 1, 2 and 3 x
+  /// `end_axis_step` (f_I) past the band. At a shared saddle the first contour is a lobe of the saddle's
+  /// figure-of-eight, its barycenter pulled towards the other limb (the quadruped's front hips sat 1.8 % of the
+  /// diagonal inwards along their hinge axis). 0 = off.
+  double end_axis_step = 0;
   /// Arc-end (limb-body) nodes take their contour's barycenter as the fit's prior, i.e. as the point
   /// chosen along a hinge axis, instead of the L_d centroid of the band.
   bool end_barycenter_prior = true;
@@ -122,11 +129,25 @@ struct MotionParams {
   int saddle_side_fit = 2;
   double saddle_side_reach = 0.2;
   double saddle_side_rigid_fraction = 0.25;  ///< fraction of each side (lowest L_d) the saddle-side fit takes
+  /// Saddle-side fits split by rigid motion (twelfth session, second round; not in the thesis, after its §8.3:
+  /// elastic boundaries separate nearly rigid portions): the saddle-side fit is also tried with its limb side cut
+  /// down to the vertices that one rigid motion other than the body side's carries (two-motion assignment: each
+  /// vertex goes to the body side's rigid motion or to the motion fitted on the vertices it does not carry, four
+  /// rounds), each side then its most rigid `saddle_side_rigid_fraction`; the variant with the lower misfit is
+  /// kept. A limb arc's first contours still run over the body next to the saddle (the thumb's arc holds the palm's
+  /// thenar side, which moves with the palm): the lowest-L_d quarter of the limb side was palm, and the two sides
+  /// moved as one body or the fit mixed the palm's and the metacarpal's motions.
+  bool saddle_side_split = true;
+  /// Two consecutive nodes of an arc that fit one point (merged): when one fit's misfit is below merge_prefer_fit
+  /// times the other's, the merged node takes that fit's point instead of the midpoint (twelfth session, second
+  /// round; 0 = always the midpoint). In [0, 1].
+  double merge_prefer_fit = 0.03;
   /// Maxima of the filtered measure at the saddle end of an arc (where the arc's band is cut by the
   /// topological boundary, so no interior maximum exists) are elastic contours too: the end value must be
   /// at least the threshold, the largest within `delta` of the end, and at least 1 / end_drop times the
-  /// value `delta` away (not in the thesis: limb-body joints, docs/dynamic.md). 0 = off.
-  double end_drop = 0.5;
+  /// value `delta` away (not in the thesis: limb-body joints, docs/dynamic.md). 0 = off. 0.6 since the twelfth
+  /// session (0.5 before: the quadruped's hind hips whose measure falls by 40-50 % within delta were missed).
+  double end_drop = 0.6;
   /// Limb roots (tenth session, not in the thesis): on a limb's arc (saddle to extremity), the maximum of the
   /// filtered measure nearest the saddle end, when it lies within end_reach (f_I) of it and the measure rises
   /// all the way from the end to it (one bump cut by the saddle), also gives the limb-body joint an elastic
