@@ -3,6 +3,8 @@
 // 2 usage error.
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <map>
@@ -58,6 +60,22 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return 2;
+  }
+  // CLI11's Range lets NaN through (every comparison with it is false) and reads "inf" or 1e999 as a number: no
+  // option of any subcommand takes a non-finite number (positional arguments are paths and are not checked).
+  for (auto& [sub, run] : runners) {
+    if (!sub->parsed()) continue;
+    for (const CLI::Option* opt : sub->get_options()) {
+      if (!opt->nonpositional()) continue;
+      for (const std::string& r : opt->results()) {
+        char* end = nullptr;
+        const double v = std::strtod(r.c_str(), &end);
+        if (end != r.c_str() && *end == '\0' && !std::isfinite(v)) {
+          std::cerr << "reebtool " << sub->get_name() << ": " << opt->get_name() << ": not a finite number: " << r << '\n';
+          return 2;
+        }
+      }
+    }
   }
 
   try {

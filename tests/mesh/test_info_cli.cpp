@@ -214,6 +214,21 @@ TEST_CASE("reebtool info on the bad-file corpus", "[mesh][cli]") {
   CHECK(run_reebtool("info").exit_code == 2);
 }
 
+TEST_CASE("reebtool: a non-finite number for any option is a usage error naming the option", "[mesh][cli]") {
+  // CLI11's range checks let NaN through; main() rejects every non-finite option value before a command runs.
+  const std::string mesh = "'" + scratch_dir("nan_option") + "/none.off'";  // never read
+  for (const std::string& args : {"skeleton " + mesh + " --root-merge nan", "skeleton " + mesh + " --delta inf",
+                                  "skeleton " + mesh + " --section-bend -nan", "features " + mesh + " --epsilon nan", "skeleton " + mesh + " --cutoff 1e999"}) {
+    INFO(args);
+    const RunResult r = run_reebtool(args);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("not a finite number") != std::string::npos);
+    CHECK(r.err.find("--") != std::string::npos);
+  }
+  // A finite value still reaches the command (which then fails on the missing file, exit 1).
+  CHECK(run_reebtool("skeleton " + mesh + " --root-merge 1").exit_code == 1);
+}
+
 TEST_CASE("reebtool info --json counts on every shared mesh match independent counts", "[mesh][cli][data]") {
   REEB_REQUIRE_SHARED_DATA(data);
   const auto files = shared_meshes(data);
