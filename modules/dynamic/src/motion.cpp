@@ -551,6 +551,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     int crit;         // end: the saddle's critical node
     bool split = false;  // merge_above_threshold: merge_ratio alone would have joined it to the previous band
     bool root = false;   // end_reach: the limb root's arc-end node, added next to the maximum's own node
+    bool weak = false;   // threshold_radius_power: a band whose maximum only the scaled threshold admits
   };
   std::vector<std::vector<int>> cuts(n_arcs);  // arc vertex indices of the elastic contours, increasing
   std::vector<Candidate> cand;
@@ -626,6 +627,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       for (std::size_t i = k0; i <= k1; ++i)
         if (gh[i] > gh[k]) k = i;
       cand.push_back({index_at(0.5 * (x0 + x1)), k, x0 - params.band, x1 + params.band, false, -1, split[g] != 0});
+      cand.back().weak = gh[k] < thr;
     }
     for (int end = 0; end < 2; ++end)
       if (root_peak[end] != SIZE_MAX) {
@@ -791,6 +793,9 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         }
         continue;
       }
+      // A maximum only the scaled threshold admits needs a joint: two sides that rotate relative to each other
+      // about a point in the neighbourhood (fitted); a thin tip's deformation has none.
+      if (c.weak && !fitted) continue;
       placed.push_back({c, pos, r, fitted, fitted ? best_misfit : INFINITY});
     }
     // A limb root's node that fits within a contour radius of an interior node of the arc is that node's joint:
