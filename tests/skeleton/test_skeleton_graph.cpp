@@ -255,6 +255,15 @@ TEST_CASE("skeleton: bad input throws", "[skeleton][graph]") {
   p = {};
   p.base_merge_radius = std::nan("");
   CHECK_THROWS_AS(compute_skeleton(m, g, p), InvalidInputError);
+  p = {};
+  p.section_bend = std::nan("");
+  CHECK_THROWS_AS(compute_skeleton(m, g, p), InvalidInputError);
+  p = {};
+  p.section_bend_reach = 0;
+  CHECK_THROWS_AS(compute_skeleton(m, g, p), InvalidInputError);
+  p = {};
+  p.section_open_end = std::nan("");
+  CHECK_THROWS_AS(compute_skeleton(m, g, p), InvalidInputError);
   Mesh bare = peanut(0.5);
   auto gb = g;
   CHECK_THROWS_AS(compute_skeleton(bare, gb), MissingAttributeError);

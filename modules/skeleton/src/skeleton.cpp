@@ -82,9 +82,10 @@ ControlSkeleton compute_skeleton(Mesh& mesh, const reebgraph::ReebGraph& graph, 
       std::isnan(params.min_persistence) || std::isnan(params.junction_offset) ||
       std::isnan(params.perimeter_prominence) || std::isnan(params.joint_merge_radius) || std::isnan(params.joint_merge_distance) ||
       std::isnan(params.base_merge_radius) || std::isnan(params.section_prominence) ||
-      std::isnan(params.section_taper) || std::isnan(params.section_bend) || std::isnan(params.section_open_end) || !(params.section_bend_reach > 0) || !(params.section_taper_window > 0) || std::isnan(params.root_merge_radius))
-    fail("cutoff, delta, end_margin, tip_offset and depth_window must be >= 0, samples_per_unit, section_taper_window and section_bend_reach > 0 "
-         "and min_depth, section_bend and the merge radii numbers");
+      std::isnan(params.section_taper) || std::isnan(params.section_bend) || std::isnan(params.section_open_end) ||
+      !(params.section_bend_reach > 0) || !(params.section_taper_window > 0) || std::isnan(params.root_merge_radius))
+    fail("cutoff, delta, end_margin, tip_offset and depth_window must be >= 0, samples_per_unit, section_taper_window "
+         "and section_bend_reach > 0, and min_depth, section_bend, section_open_end and the merge radii numbers");
   auto f_prop = require(mesh, attr::morse_f_initial);
   detail::BigVector<double> fi(nv);
   for (auto v : mesh.vertices()) fi[v.idx()] = f_prop[v];
