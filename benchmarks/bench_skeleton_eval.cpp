@@ -734,6 +734,7 @@ SkeletonParams apply_try(SkeletonParams p, const std::string& spec) {
     else if (k == "bend") p.section_bend = v;
     else if (k == "bend-reach") p.section_bend_reach = v;
     else if (k == "open-end") p.section_open_end = v;
+    else if (k == "end-margin") p.end_margin = v;
     else throw std::runtime_error("--try: unknown key '" + k + "'");
   }
   return p;

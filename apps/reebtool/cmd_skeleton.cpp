@@ -250,7 +250,8 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
   sub.add_option("--cutoff", o->cutoff, "Low-pass cut-off f_tau, cycles per unit of f_I (eq. 6.5)")->capture_default_str();
   sub.add_option("--delta", o->delta, "Minimal f_I spacing of constrictions on an arc")->capture_default_str();
   sub.add_option("--epsilon", o->epsilon, "Feature-vertex radius of the Morse function (eq. 5.5)")->capture_default_str();
-  sub.add_option("--end-margin", o->end_margin, "Drop constrictions closer than this (f_I) to an arc end")->capture_default_str();
+  auto* end_margin_opt =
+      sub.add_option("--end-margin", o->end_margin, "Drop constrictions closer than this (f_I) to an arc end")->capture_default_str();
   sub.add_option("--min-depth", o->min_depth,
                  "Minima of g_hat this far below their surroundings are constrictions even when positive (0 = thesis: negative only)")
       ->capture_default_str();
@@ -262,7 +263,7 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
   sub.add_option("--preset", o->preset,
                  "Default setting: 'thesis' (the thesis' curvature measure) or 'articulated' (characters: --section-prominence "
                  "0.015 --limb-base 0 --merge-radius 0.75 --root-merge 1 --section-bend 25 --section-bend-reach 2 "
-                 "--section-open-end 0.1; options given explicitly still win)")
+                 "--section-open-end 0.1 --end-margin 0.07; options given explicitly still win)")
       ->capture_default_str()
       ->check(CLI::IsMember({"thesis", "articulated"}));
   auto* section_opt = sub.add_option("--section-prominence", o->section_prominence,
@@ -331,6 +332,7 @@ REEBTOOL_COMMAND("skeleton", "control skeleton (joints, bones, vertex-to-bone ma
       if (bend_opt->count() == 0) o->section_bend = a.section_bend;
       if (bend_reach_opt->count() == 0) o->section_bend_reach = a.section_bend_reach;
       if (open_end_opt->count() == 0) o->section_open_end = a.section_open_end;
+      if (end_margin_opt->count() == 0) o->end_margin = a.end_margin;
     }
     std::optional<reebtool::PhaseProbe> probe;
     if (o->times) probe.emplace();

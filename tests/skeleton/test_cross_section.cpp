@@ -257,8 +257,11 @@ TEST_CASE("axis_turning: the corner's angle at an L, zero on straight parts, NaN
   CHECK(bend_maxima(turning, step, 0.1, 55 * M_PI / 180, {}).empty());
   CHECK(bend_maxima(turning, step, 0.1, 40 * M_PI / 180, {185}).empty());
   CHECK(bend_maxima(turning, step, 0.1, 40 * M_PI / 180, {100}).size() == 1);
-  // A girth minimum inside the corner's chords (160-240) but farther than delta (20 samples): the same joint.
+  // A girth minimum inside the corner's chords (160-240) and half again (140-260) but farther than delta (20
+  // samples): the same joint; beyond that, another one.
   CHECK(bend_maxima(turning, step, 0.1, 40 * M_PI / 180, {235}).empty());
+  CHECK(bend_maxima(turning, step, 0.1, 40 * M_PI / 180, {255}).empty());
+  CHECK(bend_maxima(turning, step, 0.1, 40 * M_PI / 180, {265}).size() == 1);
 }
 
 TEST_CASE("cross-section: a bent tube without a waist gets one constriction at the bend from section_bend only",

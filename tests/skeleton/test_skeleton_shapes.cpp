@@ -334,10 +334,10 @@ TEST_CASE("skeleton shapes: reebtool skeleton --limb-base --limb-merge --merge-r
   CHECK(merged == library(-1, -1, 3));
   CHECK(merged[3] <= off[3]);  // merging only drops constrictions
   CHECK(counts("--root-merge 2") == library(-1, -1, -1, 2));
-  // The articulated preset is the seven options of the combination (the same as the library's articulated_params()),
+  // The articulated preset is the eight options of the combination (the same as the library's articulated_params()),
   // and explicit options still win over it.
   const auto combo = counts("--section-prominence 0.015 --limb-base 0 --merge-radius 0.75 --root-merge 1 "
-                            "--section-bend 25 --section-bend-reach 2 --section-open-end 0.1");
+                            "--section-bend 25 --section-bend-reach 2 --section-open-end 0.1 --end-margin 0.07");
   CHECK(counts("--preset articulated") == combo);
   {
     PipelineParams p;
@@ -348,7 +348,8 @@ TEST_CASE("skeleton shapes: reebtool skeleton --limb-base --limb-merge --merge-r
                                        sk.count(JointType::extremity), sk.count(JointType::constriction)}));
   }
   CHECK(combo != off);
-  CHECK(counts("--preset articulated --section-prominence 0 --limb-base -1 --merge-radius -1 --root-merge -1") == off);
+  CHECK(counts("--preset articulated --section-prominence 0 --limb-base -1 --merge-radius -1 --root-merge -1 --end-margin 0") ==
+        off);
   CHECK(counts("--preset thesis") == off);
   auto bad_preset = test::run_reebtool("skeleton '" + dir + "/h.off' --preset cartoon");
   CHECK(bad_preset.exit_code != 0);
@@ -416,7 +417,7 @@ TEST_CASE("skeleton shapes: full ground-truth sweep, 10 poses per kind (items 1-
 }
 
 // The same sweep with the articulated preset meets every target on these seeds (docs/skeleton.md, "Twelfth
-// session": hand 94.5/90.0 % and 9/10, humanoid 96.5/95.7 % and 10/10, quadruped 97.0/83.6 % and 9/10).
+// session": hand 94.5/90.0 % and 9/10, humanoid 96.5/95.7 % and 10/10, quadruped 97.0/83.6 % and 10/10).
 TEST_CASE("skeleton shapes: full ground-truth sweep with the articulated preset (items 1-3)", "[skeleton][shapes][eval][slow]") {
   REEB_REQUIRE_REEBGRAPH();
   PipelineParams p;

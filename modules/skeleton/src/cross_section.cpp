@@ -295,8 +295,12 @@ std::vector<std::size_t> bend_maxima(const AxisTurning& turning, double step, do
     if (!(t[i] >= min_angle)) continue;
     // Strict on the left, non-strict on the right: a flat top counts once.
     if (!(t[i] > t[i - 1] || std::isnan(t[i - 1])) || !(t[i] >= t[i + 1] || std::isnan(t[i + 1]))) continue;
-    bool own = false;  // a girth minimum within the bend's own chords: the same joint
-    for (std::size_t k : taken) own = own || (k >= turning.from[i] && k <= turning.to[i]);
+    // A girth minimum within the bend's own chords and half again: the same joint, its waist beside its turn (a
+    // knee's girth minimum and the turn of its axis lay 0.18 apart, just outside the chords of two radii).
+    const double lo_w = static_cast<double>(turning.from[i]) - 0.5 * static_cast<double>(i - turning.from[i]);
+    const double hi_w = static_cast<double>(turning.to[i]) + 0.5 * static_cast<double>(turning.to[i] - i);
+    bool own = false;
+    for (std::size_t k : taken) own = own || (static_cast<double>(k) >= lo_w && static_cast<double>(k) <= hi_w);
     if (!own) cand.push_back(i);
   }
   std::sort(cand.begin(), cand.end(), [&](std::size_t a, std::size_t b) { return t[a] > t[b]; });

@@ -122,8 +122,8 @@ AxisTurning axis_turning(const UniformSignal& girth, const std::vector<Vec3>& ax
 
 /// The strict local maxima of `turning.angle` of at least `min_angle` (radians), highest first thinned to be
 /// `delta` (f_I, on the grid of `turning`, step `step`) apart from each other and from every index of `taken`
-/// (the girth minima, which win), and without a `taken` index within their own chords (the same joint, its
-/// girth minimum beside its turn); returned in increasing order.
+/// (the girth minima, which win), and without a `taken` index within their own chords and half again (the same
+/// joint, its girth minimum beside its turn); returned in increasing order.
 std::vector<std::size_t> bend_maxima(const AxisTurning& turning, double step, double delta, double min_angle,
                                      const std::vector<std::size_t>& taken);
 

@@ -130,10 +130,11 @@ struct SkeletonParams {
 /// doubles the joint before it (joint_merge_radius 0.75) and a root on the body's surface moved onto its saddle
 /// (root_merge_radius 1), a constriction where the limb's axis turns by 25 degrees over two radii each side
 /// (section_bend, section_bend_reach: a joint bent far fills its girth minimum) and at a limb's first measured
-/// section when the girth only rises beyond it (section_open_end 0.1: a neck flat down to the shoulders). On the
+/// section when the girth only rises beyond it (section_open_end 0.1: a neck flat down to the shoulders), and no
+/// constriction within 0.07 (f_I) of an arc's end (end_margin: the tip or branch joint already there). On the
 /// generated hands, humanoids and quadrupeds (seeds 1-50, in sets of 10) it reaches recall >= 90 % and precision
-/// >= 80 % where the thesis measure does not, and joint counts by type agreeing in >= 9 of 10 poses in all sets
-/// but one; on scanned and sculpted meshes it keeps 202 of the thesis measure's 284 constrictions
+/// >= 80 % where the thesis measure does not, and joint counts by type agreeing in >= 9 of 10 poses in every set;
+/// on scanned and sculpted meshes it keeps 194 of the thesis measure's 284 constrictions
 /// (docs/skeleton.md, "Eleventh session", "Twelfth session").
 inline SkeletonParams articulated_params() {
   SkeletonParams p;
@@ -144,6 +145,7 @@ inline SkeletonParams articulated_params() {
   p.section_bend = 25;
   p.section_bend_reach = 2;
   p.section_open_end = 0.1;
+  p.end_margin = 0.07;
   return p;
 }
 
