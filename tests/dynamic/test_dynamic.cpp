@@ -1008,3 +1008,38 @@ TEST_CASE("threshold_radius_power: a thin ankle bending 16 degrees is judged on 
   bad.threshold_radius_power = -1;
   check_rejected(bad);
 }
+
+TEST_CASE("threshold_radius_power: a filter lobe on the rigid shin is not an elastic contour", "[dynamic]") {
+  // Random pose 3 of the generated humanoid: the right shin between the knee's and the ankle's blend zones moves
+  // rigidly (L_d ~1e-32 there), but the low-pass filter rings beyond the knee's band (~20 % of the largest
+  // measure): a lobe of 0.99 % stands on the rigid shin, above the scaled threshold. Such a weak maximum needs the
+  // unfiltered measure to be above the rigid floor; without that rule a node was fitted mid-shin (y 0.315, the
+  // ankle at 0.118, the knee at 0.52).
+  shapes::ShapeParams sp;
+  sp.kind = shapes::Kind::humanoid;
+  sp.random_pose = 3;
+  std::vector<shapes::Shape> frames = shapes::generate_animation(sp, 8);
+  Vec3 knee(0, 0, 0), ankle(0, 0, 0);
+  for (const auto& j : frames.front().truth.joints) {
+    if (j.name == "knee_r") knee = j.position;
+    if (j.name == "ankle_r") ankle = j.position;
+  }
+  std::vector<Mesh> meshes;
+  for (auto& f : frames) meshes.push_back(std::move(f.mesh));
+  Animation anim = animation_from_meshes(meshes);
+  MotionParams params;
+  params.threshold_radius_power = 1.0;
+  const MotionSegmentation m = analyze_motion(anim, params);
+  const Vec3 axis = knee - ankle;
+  const double len = axis.norm();
+  int mid_shin = 0, at_ankle = 0;
+  for (const auto& n : m.nodes) {
+    if (n.type != NodeType::elastic) continue;
+    const double t = (n.position - ankle).dot(axis) / (len * len);
+    const double off = (n.position - ankle - axis * t).norm();
+    if (t > 0.3 && t < 0.7 && off < 0.1) ++mid_shin;
+    if ((n.position - ankle).norm() < 0.03) ++at_ankle;
+  }
+  CHECK(mid_shin == 0);
+  CHECK(at_ankle == 1);  // the ankle's own weak maximum stands on deformation and keeps its node
+}

@@ -628,6 +628,17 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         if (gh[i] > gh[k]) k = i;
       cand.push_back({index_at(0.5 * (x0 + x1)), k, x0 - params.band, x1 + params.band, false, -1, split[g] != 0});
       cand.back().weak = gh[k] < thr;
+      // A weak band must also be elastic before filtering: the unfiltered measure between its first and last
+      // maximum is not rigid (at least floor_relative of the largest measure somewhere). The low-pass filter
+      // rings next to a strong band (a knee's ~20 % of the largest measure gives lobes of +-1-2 % on the rigid
+      // shin beyond it, where the unfiltered measure is 0), and a positive lobe is a maximum above a lowered
+      // threshold with no deformation under it.
+      if (cand.back().weak && sig.g.values.size() == gh.size()) {
+        double raw = 0;
+        for (std::size_t i = k0; i <= k1; ++i)
+          if (std::isfinite(sig.g.values[i])) raw = std::max(raw, sig.g.values[i]);
+        if (raw < params.floor_relative * gmax) cand.pop_back();
+      }
     }
     for (int end = 0; end < 2; ++end)
       if (root_peak[end] != SIZE_MAX) {

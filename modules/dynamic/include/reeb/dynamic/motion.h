@@ -45,7 +45,9 @@ struct MotionParams {
   /// Opt-in (0 = off): scale-free threshold. An arc's threshold is multiplied by min(1, (r_A / r_G)^p),
   /// p = threshold_radius_power, r_A the contour radius at the arc's largest measure away from its saddle
   /// ends (more than delta from them) and r_G the contour radius at the mesh's largest measure. The lower
-  /// threshold only admits maxima; bands, merges and saddle ends keep the unscaled one.
+  /// threshold only admits maxima; bands, merges and saddle ends keep the unscaled one. A maximum only the
+  /// lower threshold admits also needs a fitted node and, between its band's first and last maximum, an
+  /// unfiltered measure of at least floor_relative * G (a filter lobe on a rigid part has none).
   double threshold_radius_power = 0;
   /// Two consecutive maxima of one arc whose filtered measure never falls below merge_ratio times the
   /// smaller of the two between them bound one elastic band, whose elastic contour is taken at their
