@@ -135,6 +135,14 @@ bool posable(Kind k) {
   return k == Kind::star || k == Kind::hand || k == Kind::humanoid || k == Kind::quadruped || k == Kind::centaur;
 }
 
+/// The position of truth joint `n` (the test fails when there is none).
+Vec3 find(const GroundTruth& t, const std::string& n) {
+  for (const auto& j : t.joints)
+    if (j.name == n) return j.position;
+  FAIL("no joint " << n);
+  return Vec3(0, 0, 0);
+}
+
 }  // namespace
 
 TEST_CASE("every kind is a closed manifold of the stated genus at three resolutions", "[shapes]") {
@@ -296,12 +304,6 @@ TEST_CASE("an explicit elbow rotation moves the wrist about the elbow", "[shapes
   p.kind = Kind::humanoid;
   p.resolution = min_resolution(p);
   Shape rest = generate_shape(p);
-  auto find = [](const GroundTruth& t, const std::string& n) {
-    for (const auto& j : t.joints)
-      if (j.name == n) return j.position;
-    FAIL("no joint " << n);
-    return Vec3(0, 0, 0);
-  };
   // forearm forward by 45 degrees about the elbow's flexion axis
   Vec3 e = find(rest.truth, "elbow_l"), w0 = find(rest.truth, "wrist_l");
   Vec3 axis = OpenMesh::cross((e - find(rest.truth, "shoulder_l")).normalized(), Vec3(0, 0, 1)).normalized();
@@ -328,12 +330,6 @@ TEST_CASE("animation skinning: a vertex farther than the fall-off from the palm 
   p.kind = Kind::hand;
   p.resolution = min_resolution(p);
   Shape rest = generate_shape(p);
-  auto find = [](const GroundTruth& t, const std::string& n) {
-    for (const auto& j : t.joints)
-      if (j.name == n) return j.position;
-    FAIL("no joint " << n);
-    return Vec3(0, 0, 0);
-  };
   const Vec3 c = find(rest.truth, "thumb_cmc"), dir = (find(rest.truth, "thumb_mcp") - c).normalized();
   const Vec3 hinge = OpenMesh::cross(dir, Vec3(0, 0, 1)).normalized();
   p.pose["thumb_cmc"] = hinge * 40.0;
