@@ -321,7 +321,19 @@ void GeodesicSolver::fast_marching(const std::vector<int>&, double radius) {
         if (t < nd) nd = t;
       }
       if (nd < dist[n]) {
-        if (dist[n] == kInf) touched_.push_back(n);
+        if (dist[n] == kInf) {
+          touched_.push_back(n);
+          // n is now on the front and will be frozen within about a front's
+          // width of pops: ask for its adjacency slots now. Popped vertices
+          // come in front order, not index order, so the slot arrays (3 MB at
+          // 50k triangles, beyond L2) are otherwise a cache miss per array
+          // at every pop. Hints only: nothing is read or changed.
+          const int o = offset_[n];
+          __builtin_prefetch(nbr_ + o);
+          __builtin_prefetch(len_ + o);
+          __builtin_prefetch(left_ + o);
+          __builtin_prefetch(right_ + o);
+        }
         dist[n] = nd;
         source[n] = src;
         heap_push(heap_, slot, nd, n);
