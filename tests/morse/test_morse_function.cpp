@@ -1,6 +1,9 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "reeb/mesh/attributes.h"
 #include "reeb/mesh/errors.h"
@@ -90,6 +93,29 @@ TEST_CASE("morse function: torus and several components", "[morse]") {
   CHECK(r.components[2].diameter.length == Approx(3 * M_PI).epsilon(0.06));  // coarse icosphere(2)
   CHECK(r.components[1].diameter.length == Approx(M_PI).epsilon(0.06));
   CHECK(r.diameter == r.components[2].diameter.length);
+}
+
+TEST_CASE("morse function: a component's flood order does not depend on other components", "[morse]") {
+  // One component: the flood ranks (f_I, index) from the f_I search's freeze
+  // order and pops a bitmap of ranks; with a second component it uses the
+  // heap. Within a component both must pop in the same order.
+  Mesh alone = test::torus(2.0, 0.6, 60, 24);
+  Mesh with = alone;
+  test::append(with, test::icosphere(3, 1.0, Vec3(10, 0, 0)));
+  const MorseResult a = compute_morse_function(alone);
+  const MorseResult b = compute_morse_function(with);
+  REQUIRE(a.components.size() == 1);
+  REQUIRE(b.components.size() == 2);
+  const int n = static_cast<int>(alone.n_vertices());
+  REQUIRE(a.features.size() == b.components[0].features.size());
+  for (int v = 0; v < n; ++v) REQUIRE(a.f_initial[v] == b.f_initial[v]);
+  std::vector<int> by_a(n), by_b;
+  for (int v = 0; v < n; ++v) by_a[a.order[v]] = v;
+  std::vector<std::pair<int, int>> ranked;
+  for (int v = 0; v < n; ++v) ranked.emplace_back(b.order[v], v);
+  std::sort(ranked.begin(), ranked.end());
+  for (const auto& p : ranked) by_b.push_back(p.second);
+  CHECK(by_a == by_b);
 }
 
 TEST_CASE("morse function: tau = 0 is the literal method and keeps every extremum", "[morse]") {

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <ctime>
 #include <cmath>
+#include <cstdint>
 #include <exception>
 #include <limits>
 #include <memory>
@@ -82,6 +83,29 @@ std::vector<int> ascending_order(const std::vector<double>& f, const std::vector
   return order;
 }
 
+// Insertion sort of `keys` (unique pairs), O(n + inversions), for keys that
+// are nearly in order. Gives up past 8n moves and returns false (`keys` is
+// then still a permutation of its input, partly sorted).
+bool insertion_sort_bounded(detail::BigVector<std::pair<double, int>>& keys) {
+  const std::size_t n = keys.size();
+  std::size_t moves = 0;
+  const std::size_t limit = 8 * n;
+  for (std::size_t i = 1; i < n; ++i) {
+    const auto x = keys[i];
+    std::size_t j = i;
+    while (j > 0 && x < keys[j - 1]) {
+      keys[j] = keys[j - 1];
+      --j;
+      if (++moves > limit) {
+        keys[j] = x;
+        return false;
+      }
+    }
+    keys[j] = x;
+  }
+  return true;
+}
+
 // ascending_order() from `visit`, a permutation of `vertices` that is nearly
 // in (f, index) order: the order in which the geodesic search of f froze the
 // vertices (fast marching can freeze a vertex below the one before it, rarely
@@ -93,28 +117,52 @@ std::vector<int> ascending_order_from(const std::vector<double>& f, const std::v
   const std::size_t n = visit.size();
   detail::BigVector<std::pair<double, int>> keys(n);
   for (std::size_t i = 0; i < n; ++i) keys[i] = {f[visit[i]], visit[i]};
-  std::size_t moves = 0;
-  const std::size_t limit = 8 * n;
-  bool sorted = true;
-  for (std::size_t i = 1; i < n && sorted; ++i) {
-    const auto x = keys[i];
-    std::size_t j = i;
-    while (j > 0 && x < keys[j - 1]) {
-      keys[j] = keys[j - 1];
-      --j;
-      if (++moves > limit) {
-        sorted = false;
-        break;
-      }
-    }
-    keys[j] = x;
-  }
-  if (!sorted) std::sort(keys.begin(), keys.end());
+  if (!insertion_sort_bounded(keys)) std::sort(keys.begin(), keys.end());
   std::vector<int> order;
   detail::assign_huge(order, n, 0);
   for (std::size_t i = 0; i < n; ++i) order[i] = local[keys[i].second];
   return order;
 }
+
+// Min-queue of distinct integers in [0, n): a bitmap with one summary level
+// per factor of 64 (a set bit above = a non-empty word below). push, pop_min
+// O(log_64 n). For a flood whose keys have been ranked beforehand.
+class RankQueue {
+ public:
+  explicit RankQueue(std::size_t n) {
+    std::size_t words = n;
+    do {
+      words = (words + 63) / 64;
+      levels_.emplace_back(words, 0);
+    } while (words > 1);
+  }
+  bool empty() const { return levels_.back()[0] == 0; }
+  void push(std::size_t r) {
+    for (auto& level : levels_) {
+      std::uint64_t& w = level[r >> 6];
+      const bool was_empty = w == 0;
+      w |= std::uint64_t(1) << (r & 63);
+      if (!was_empty) return;
+      r >>= 6;
+    }
+  }
+  std::size_t pop_min() {
+    std::size_t r = 0;
+    for (std::size_t l = levels_.size(); l-- > 0;)
+      r = 64 * r + static_cast<std::size_t>(__builtin_ctzll(levels_[l][r]));
+    std::size_t i = r;
+    for (auto& level : levels_) {
+      std::uint64_t& w = level[i >> 6];
+      w &= ~(std::uint64_t(1) << (i & 63));
+      if (w != 0) break;
+      i >>= 6;
+    }
+    return r;
+  }
+
+ private:
+  std::vector<detail::BigVector<std::uint64_t>> levels_;
+};
 
 // 0-dimensional persistence of the super-level sets of `f` (when `maxima`)
 // or of its sub-level sets, over `vertices` (sorted by index).
@@ -503,25 +551,62 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
   detail::assign_huge(res.order, nv, -1);
   detail::assign_huge(res.f, nv, 0.0);
   {
-    geodesics::QuaternaryHeap<double> heap;
     detail::BigVector<char> queued(nv, 0);
     for (auto& cm : res.components) {
       int m = cm.diameter.vertices.front();
       for (int v : cm.diameter.vertices)
         if (below(res.f_initial, v, m)) m = v;
       cm.minimum = m;
-      heap.push(res.f_initial[m], m);
-      queued[m] = 1;
+    }
+    // The flood pops the queued vertex of least (f_I, index). With one
+    // component, the f_I search froze its vertices in nearly decreasing f_I,
+    // so (f_I, index) ranks come from an insertion sort of the reversed freeze
+    // order, and a bitmap of ranks replaces the heap: the same pops in the
+    // same order. Otherwise (or when that order is far from sorted) the heap.
+    const std::vector<int>& frozen = fi_solver.reached();
+    bool ranked = false;
+    detail::BigVector<std::pair<double, int>> keys;
+    if (res.components.size() == 1 && frozen.size() == res.components[0].diameter.vertices.size()) {
+      keys.resize(frozen.size());
+      for (std::size_t i = 0, n = frozen.size(); i < n; ++i) {
+        const int v = frozen[n - 1 - i];
+        keys[i] = {res.f_initial[v], v};
+      }
+      ranked = insertion_sort_bounded(keys);
     }
     int rank = 0;
-    while (!heap.empty()) {
-      const int v = heap.pop().second;
-      res.order[v] = rank++;
-      for (int k = solver.begin(v); k < solver.end(v); ++k) {
-        const int n = solver.neighbor(k);
-        if (queued[n]) continue;
-        queued[n] = 1;
-        heap.push(res.f_initial[n], n);
+    if (ranked) {
+      detail::BigVector<int> rank_of(nv, -1);
+      for (std::size_t i = 0; i < keys.size(); ++i) rank_of[keys[i].second] = static_cast<int>(i);
+      RankQueue queue(keys.size());
+      const int m = res.components[0].minimum;
+      queue.push(rank_of[m]);
+      queued[m] = 1;
+      while (!queue.empty()) {
+        const int v = keys[queue.pop_min()].second;
+        res.order[v] = rank++;
+        for (int k = solver.begin(v); k < solver.end(v); ++k) {
+          const int n = solver.neighbor(k);
+          if (queued[n]) continue;
+          queued[n] = 1;
+          queue.push(rank_of[n]);
+        }
+      }
+    } else {
+      geodesics::QuaternaryHeap<double> heap;
+      for (const auto& cm : res.components) {
+        heap.push(res.f_initial[cm.minimum], cm.minimum);
+        queued[cm.minimum] = 1;
+      }
+      while (!heap.empty()) {
+        const int v = heap.pop().second;
+        res.order[v] = rank++;
+        for (int k = solver.begin(v); k < solver.end(v); ++k) {
+          const int n = solver.neighbor(k);
+          if (queued[n]) continue;
+          queued[n] = 1;
+          heap.push(res.f_initial[n], n);
+        }
       }
     }
     const int connected = rank;
