@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #if __has_include("reeb/shapes/shapes.h")
+#include "reeb/geodesics/geodesics.h"
 #include "reeb/morse/morse.h"
 #include "reeb/shapes/shapes.h"
 
@@ -130,6 +131,49 @@ TEST_CASE("features: the flood order is repaired where it leaves a maximum far f
   std::sort(sorted.begin(), sorted.end());
   for (std::size_t i = 0; i < sorted.size(); ++i) REQUIRE(sorted[i] == static_cast<int>(i));
   CHECK(r.order[r.components[0].minimum] == 0);
+}
+
+TEST_CASE("features: the extrema counts of f1 and f2 are those of full persistence sweeps", "[morse][shapes]") {
+  // compute_morse_function skips the minima sweep of f1 / f2 when the field
+  // has a single local minimum; the counts must stay those of both sweeps.
+  // Star pose 1 has one minimum in both fields; star pose 2 and humanoid
+  // pose 3 have two minima of f2 (noisy meshes; found by a scan).
+  const struct {
+    shapes::Kind kind;
+    int resolution;
+    std::uint64_t pose;
+  } cases[] = {{shapes::Kind::star, 68, 1}, {shapes::Kind::star, 68, 2}, {shapes::Kind::humanoid, 91, 3}};
+  int several = 0, single = 0;
+  for (const auto& k : cases) {
+    shapes::Shape s = shapes::generate_shape(params(k.kind, 4, k.pose, k.resolution));
+    const morse::MorseParams mp;
+    const morse::MorseResult r = morse::compute_morse_function(s.mesh, mp);
+    geodesics::GeodesicSolver solver(s.mesh);
+    const auto d = geodesics::approximate_diameters(s.mesh, solver, 1);
+    REQUIRE(d.components.size() == r.components.size());
+    for (std::size_t c = 0; c < d.components.size(); ++c) {
+      const double diam = d.components[c].length;
+      const std::vector<double>* fields[2] = {&d.f1, &d.f2};
+      int all[2] = {0, 0}, kept[2] = {0, 0};
+      for (int i = 0; i < 2; ++i) {
+        int minima = 0;
+        for (const auto& e : morse::extrema_persistence(solver, *fields[i], d.components[c].vertices)) {
+          ++all[i];
+          kept[i] += e.persistence > mp.persistence * diam;
+          minima += !e.maximum;
+        }
+        ++(minima > 1 ? several : single);
+      }
+      INFO("kind " << static_cast<int>(k.kind) << " pose " << k.pose);
+      const auto& cm = r.components[c];
+      CHECK(cm.f1_extrema == all[0]);
+      CHECK(cm.f1_kept == kept[0]);
+      CHECK(cm.f2_extrema == all[1]);
+      CHECK(cm.f2_kept == kept[1]);
+    }
+  }
+  CHECK(several >= 1);  // both paths were taken
+  CHECK(single >= 1);
 }
 
 TEST_CASE("features: the cases of bench_skeleton_eval have one maximum of f per tip", "[morse][shapes][slow]") {

@@ -224,6 +224,22 @@ void sweep(const geodesics::GeodesicSolver& adj, const std::vector<double>& f, c
     sweep_impl<false>(adj, f, vertices, local, ascending, maxima, out);
 }
 
+// True when the lowest vertex of `vertices` in (f, index) order is the only
+// one with no neighbour below it (a connected vertex set). The sub-level sets
+// then stay connected as they grow: the minima sweep would report just that
+// vertex, with infinite persistence, and never merge anything. O(E) at most;
+// usually one or two neighbours are read per vertex.
+bool single_minimum(const geodesics::GeodesicSolver& adj, const std::vector<double>& f,
+                    const std::vector<int>& vertices) {
+  int minima = 0;
+  for (int v : vertices) {
+    bool lower = false;
+    for (int k = adj.begin(v); k < adj.end(v) && !lower; ++k) lower = below(f, adj.neighbor(k), v);
+    if (!lower && ++minima > 1) return false;
+  }
+  return true;
+}
+
 // True when some vertex of `verts` that is not a source has no neighbour
 // below it in (d, index) order: a local minimum of the distance d to the
 // sources other than a source. Exact geodesic distance has none; the fast
@@ -436,7 +452,11 @@ MorseResult compute_morse_function(Mesh& mesh, const MorseParams& params) {
                                              : ascending_order(*fields[i], verts, local);
       std::vector<Extremum> ext;
       sweep(solver, *fields[i], verts, local, ascending, true, ext);
-      sweep(solver, *fields[i], verts, local, ascending, false, ext);
+      // f1, f2 are distances from one vertex: usually their only minimum.
+      if (single_minimum(solver, *fields[i], verts))
+        ext.push_back({verts[ascending.front()], false, kInf});
+      else
+        sweep(solver, *fields[i], verts, local, ascending, false, ext);
       found[i] = static_cast<int>(ext.size());
       for (const auto& e : ext) {
         if (params.persistence == 0 || e.persistence > params.persistence * diam) F[i].push_back(e.vertex);
