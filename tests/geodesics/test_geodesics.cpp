@@ -198,3 +198,45 @@ TEST_CASE("geodesics: bad input throws", "[geodesics]") {
   bad.set_point(VertexHandle(0), Vec3(std::numeric_limits<double>::infinity(), 0, 0));
   CHECK_THROWS_AS(GeodesicSolver(bad), InvalidInputError);
 }
+
+TEST_CASE("geodesics: the adjacency lists each vertex's ring counter-clockwise with both faces' third vertices",
+          "[geodesics]") {
+  // The solver derives the third vertices from the ring (faces are
+  // triangles); here they are checked against the halfedges themselves, on
+  // closed meshes, on an open grid (boundary sides are -1), around a deleted
+  // vertex (a hole; the deleted vertex has an empty range) and with a metric.
+  Mesh open = test::grid(7, 5);
+  Mesh holed = test::icosphere(2);
+  holed.request_face_status();
+  holed.request_edge_status();
+  holed.request_vertex_status();
+  holed.delete_vertex(VertexHandle(5));
+  Mesh torus = test::torus(2.0, 0.6, 12, 8);
+  GeodesicParams metric;
+  metric.edge_length = [](const Mesh&, HalfedgeHandle h) { return 1.0 + 0.01 * (h.idx() % 7); };
+  for (Mesh* m : {&open, &holed, &torus}) {
+    for (const GeodesicParams& p : {GeodesicParams{}, metric}) {
+      const GeodesicSolver s(*m, p);
+      REQUIRE(s.num_vertices() == static_cast<int>(m->n_vertices()));
+      int k = 0;
+      for (int v = 0; v < s.num_vertices(); ++v) {
+        REQUIRE(s.begin(v) == k);
+        const VertexHandle vh(v);
+        if (m->status(vh).deleted()) {
+          CHECK(s.end(v) == k);
+          continue;
+        }
+        for (auto h : m->voh_ccw_range(vh)) {
+          const auto o = m->opposite_halfedge_handle(h);
+          CHECK(s.neighbor(k) == m->to_vertex_handle(h).idx());
+          CHECK(s.left_vertex(k) == (m->is_boundary(h) ? -1 : m->to_vertex_handle(m->next_halfedge_handle(h)).idx()));
+          CHECK(s.right_vertex(k) == (m->is_boundary(o) ? -1 : m->to_vertex_handle(m->next_halfedge_handle(o)).idx()));
+          const double l = p.edge_length ? p.edge_length(*m, h) : (m->point(m->to_vertex_handle(h)) - m->point(vh)).norm();
+          CHECK(s.edge_length(k) == l);  // bit-identical
+          ++k;
+        }
+        CHECK(s.end(v) == k);
+      }
+    }
+  }
+}

@@ -156,30 +156,35 @@ GeodesicSolver::GeodesicSolver(const Mesh& mesh, const GeodesicParams& params)
       pos_[3 * v.idx() + i] = p[i];
     }
   }
+  // One ccw walk around each vertex, in increasing vertex index, so that the
+  // offsets are the running slot count (a vertex that mesh.vertices() skips,
+  // a deleted one, gets an empty range). The arrays are sized for every
+  // halfedge and trimmed to the slots written.
+  const std::size_t capacity = mesh.n_halfedges();
+  constexpr int kPending = -2;  // a face side whose third vertex is set after the ring
+  nbr_.resize(capacity);
+  left_.resize(capacity);
+  right_.resize(capacity);
+  len_.resize(capacity);
   offset_.assign(nv + 1, 0);
+  int k = 0, next_vertex = 0;
   for (auto v : mesh.vertices()) {
-    int deg = 0;
-    for (auto h : mesh.voh_range(v)) {
-      (void)h;
-      ++deg;
-    }
-    offset_[v.idx() + 1] = deg;
-  }
-  for (int v = 0; v < nv; ++v) offset_[v + 1] += offset_[v];
-  const int slots = offset_[nv];
-  nbr_.resize(slots);
-  left_.resize(slots);
-  right_.resize(slots);
-  len_.resize(slots);
-  for (auto v : mesh.vertices()) {
-    int k = offset_[v.idx()];
+    const int vi = v.idx();
+    while (next_vertex <= vi) offset_[next_vertex++] = k;
+    const int first = k;
+    const double* pv = &pos_[3 * static_cast<std::size_t>(vi)];
     // Counter-clockwise, so that slot k+1's neighbour is slot k's left vertex
     // (the link is walked in order by the classification).
     for (auto h : mesh.voh_ccw_range(v)) {
-      nbr_[k] = mesh.to_vertex_handle(h).idx();
-      left_[k] = mesh.is_boundary(h) ? -1 : mesh.to_vertex_handle(mesh.next_halfedge_handle(h)).idx();
-      const auto o = mesh.opposite_halfedge_handle(h);
-      right_[k] = mesh.is_boundary(o) ? -1 : mesh.to_vertex_handle(mesh.next_halfedge_handle(o)).idx();
+      if (static_cast<std::size_t>(k) == capacity)
+        throw InvalidInputError("geodesics: vertex " + std::to_string(vi) + " has more outgoing halfedges than the mesh");
+      const int to = mesh.to_vertex_handle(h).idx();
+      nbr_[k] = to;
+      // Faces are triangles: the third vertex of the face left of h is the
+      // next slot's neighbour, the one right of h the previous slot's (set
+      // below once the ring is known); -1 marks a boundary side.
+      left_[k] = mesh.is_boundary(h) ? -1 : kPending;
+      right_[k] = mesh.is_boundary(mesh.opposite_halfedge_handle(h)) ? -1 : kPending;
       double l;
       if (params.edge_length) {
         l = params.edge_length(mesh, h);
@@ -187,12 +192,25 @@ GeodesicSolver::GeodesicSolver(const Mesh& mesh, const GeodesicParams& params)
           throw InvalidInputError("geodesics: custom edge length of halfedge " + std::to_string(h.idx()) +
                                   " is " + std::to_string(l) + " (must be finite and >= 0)");
       } else {
-        l = (mesh.point(mesh.to_vertex_handle(h)) - mesh.point(v)).norm();
+        // (point(to) - point(v)).norm(), term by term as OpenMesh sums it.
+        const double* pt = &pos_[3 * static_cast<std::size_t>(to)];
+        const double dx = pt[0] - pv[0], dy = pt[1] - pv[1], dz = pt[2] - pv[2];
+        l = std::sqrt(dx * dx + dy * dy + dz * dz);
       }
       len_[k] = l;
       ++k;
     }
+    const int end = k;
+    for (int j = first; j < end; ++j) {
+      if (left_[j] == kPending) left_[j] = nbr_[j + 1 == end ? first : j + 1];
+      if (right_[j] == kPending) right_[j] = nbr_[j == first ? end - 1 : j - 1];
+    }
   }
+  while (next_vertex <= nv) offset_[next_vertex++] = k;
+  nbr_.resize(k);
+  left_.resize(k);
+  right_.resize(k);
+  len_.resize(k);
   adj_ = std::move(adj);
   // Per-vertex state in memory advised for huge pages; touched_ and reached_
   // reserved at their bound (#V) so that they never reallocate (untouched
