@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <ctime>
 #include <exception>
 #include <functional>
@@ -9,7 +11,6 @@
 #include <string>
 #include <thread>
 
-#include "reeb/geodesics/heap.h"
 #include "reeb/mesh/errors.h"
 #include "reeb/mesh/threads.h"
 
@@ -27,15 +28,34 @@ double thread_cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-using HeapItem = std::pair<double, int>;
+// A heap entry: the bits of the distance above the vertex index, compared as
+// one unsigned 128-bit integer. Distances are >= +0 and never NaN (sums of
+// non-negative lengths and square roots), and the bits of such doubles are
+// in the order of their values, so this is the (distance, vertex) order of
+// heap_item_less (heap.h) in one compare-and-borrow instead of two floating
+// and one integer comparison. (-0.0 would sort last: make_item adds +0.0,
+// which turns it into +0.0 and changes no other value.)
+__extension__ typedef unsigned __int128 HeapItem;  // GeodesicSolver::HeapKey
+
+inline HeapItem make_item(double d, int v) {
+  const double key = d + 0.0;
+  std::uint64_t bits;
+  std::memcpy(&bits, &key, sizeof bits);
+  return (static_cast<HeapItem>(bits) << 32) | static_cast<std::uint32_t>(v);
+}
+inline int item_vertex(HeapItem x) { return static_cast<int>(static_cast<std::uint32_t>(x)); }
+inline double item_distance(HeapItem x) {
+  const auto bits = static_cast<std::uint64_t>(x >> 32);
+  double d;
+  std::memcpy(&d, &bits, sizeof d);
+  return d;
+}
+inline bool item_less(HeapItem a, HeapItem b) { return a < b; }
 
 // Per-vertex search state (GeodesicSolver::slot_): position in the heap, or
 // one of these two.
 constexpr int kUnqueued = -1;  // not in the heap, not frozen
 constexpr int kFrozen = -2;    // distance final
-
-// (distance, vertex) order without branches (see heap.h).
-inline bool item_less(const HeapItem& a, const HeapItem& b) { return heap_item_less(a, b); }
 
 // Indexed quaternary min-heap on (distance, vertex) pairs: every vertex is in
 // it at most once (slot[v] = its position), a shorter tentative distance moves
@@ -43,16 +63,16 @@ inline bool item_less(const HeapItem& a, const HeapItem& b) { return heap_item_l
 // the same as the valid entries of a lazy-deletion heap and the keys are
 // unique pairs, so the pop order, and therefore every result, is the same as
 // with std::push_heap / std::pop_heap; but there are no stale entries to pop.
-inline void heap_place(std::vector<HeapItem>& heap, int* slot, std::size_t i, const HeapItem& x) {
+inline void heap_place(std::vector<HeapItem>& heap, int* slot, std::size_t i, const HeapItem x) {
   while (i > 0) {
     const std::size_t parent = (i - 1) / 4;
     if (!item_less(x, heap[parent])) break;
     heap[i] = heap[parent];
-    slot[heap[i].second] = static_cast<int>(i);
+    slot[item_vertex(heap[i])] = static_cast<int>(i);
     i = parent;
   }
   heap[i] = x;
-  slot[x.second] = static_cast<int>(i);
+  slot[item_vertex(x)] = static_cast<int>(i);
 }
 
 // Inserts v with distance d, or lowers its entry to d (d must not be above it).
@@ -64,13 +84,13 @@ inline void heap_push(std::vector<HeapItem>& heap, int* slot, double d, int v) {
     i = heap.size();
     heap.emplace_back();
   }
-  heap_place(heap, slot, i, HeapItem(d, v));
+  heap_place(heap, slot, i, make_item(d, v));
 }
 
 // Removes and returns the smallest entry; its vertex's slot becomes kFrozen.
 inline HeapItem heap_pop(std::vector<HeapItem>& heap, int* slot) {
   const HeapItem top = heap.front();
-  slot[top.second] = kFrozen;
+  slot[item_vertex(top)] = kFrozen;
   const HeapItem x = heap.back();
   heap.pop_back();
   const std::size_t n = heap.size();
@@ -91,11 +111,11 @@ inline HeapItem heap_pop(std::vector<HeapItem>& heap, int* slot) {
     }
     if (!item_less(heap[m], x)) break;
     heap[i] = heap[m];
-    slot[heap[i].second] = static_cast<int>(i);
+    slot[item_vertex(heap[i])] = static_cast<int>(i);
     i = m;
   }
   heap[i] = x;
-  slot[x.second] = static_cast<int>(i);
+  slot[item_vertex(x)] = static_cast<int>(i);
   return top;
 }
 
@@ -295,8 +315,10 @@ void GeodesicSolver::dijkstra(const std::vector<int>&, double radius) {
   int* source = source_.data();
   int* slot = slot_.data();
   while (!heap_.empty()) {
-    if (heap_.front().first > radius) break;
-    const auto [d, v] = heap_pop(heap_, slot);
+    if (item_distance(heap_.front()) > radius) break;
+    const HeapItem top = heap_pop(heap_, slot);
+    const double d = item_distance(top);
+    const int v = item_vertex(top);
     reached_.push_back(v);
     for (int k = offset_[v]; k < offset_[v + 1]; ++k) {
       const int n = nbr_[k];
@@ -323,8 +345,10 @@ void GeodesicSolver::fast_marching(const std::vector<int>&, double radius) {
   int* source = source_.data();
   int* slot = slot_.data();
   while (!heap_.empty()) {
-    if (heap_.front().first > radius) break;
-    const auto [d, v] = heap_pop(heap_, slot);
+    if (item_distance(heap_.front()) > radius) break;
+    const HeapItem top = heap_pop(heap_, slot);
+    const double d = item_distance(top);
+    const int v = item_vertex(top);
     reached_.push_back(v);
     const int src = source[v];
     for (int k = offset_[v]; k < offset_[v + 1]; ++k) {

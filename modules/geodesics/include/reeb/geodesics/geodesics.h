@@ -117,7 +117,9 @@ class GeodesicSolver {
   std::vector<int> source_;
   std::vector<int> slot_;  // per vertex: position in heap_, or unqueued / frozen (see geodesics.cpp)
   std::vector<int> touched_, reached_;
-  std::vector<std::pair<double, int>> heap_;  // indexed quaternary min-heap of (distance, vertex)
+  // Indexed quaternary min-heap; an entry is (bits of the distance << 32) | vertex (geodesics.cpp).
+  __extension__ typedef unsigned __int128 HeapKey;
+  std::vector<HeapKey> heap_;
 };
 
 /// One-call form: distances from `sources` on `mesh`. O(V log V) (O(k log k)
