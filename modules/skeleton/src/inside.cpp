@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <limits>
 
@@ -83,6 +84,13 @@ SurfaceIndex::Faces SurfaceIndex::gather(const Mesh& mesh) {
   return g;
 }
 
+inline int SurfaceIndex::clamp_cell(double coordinate, int axis) const {
+  const double r = (coordinate - lo_[axis]) / cell_[axis];
+  if (!(r > 0)) return 0;  // also NaN
+  if (r >= dims_[axis] - 1) return dims_[axis] - 1;
+  return static_cast<int>(r);
+}
+
 SurfaceIndex::SurfaceIndex(const Mesh& mesh) : SurfaceIndex(gather(mesh)) {}
 
 SurfaceIndex::SurfaceIndex(Faces faces)
@@ -109,14 +117,16 @@ SurfaceIndex::SurfaceIndex(Faces faces)
   }
   const int cells = dims_[0] * dims_[1] * dims_[2];
   detail::assign_huge(cell_start_, static_cast<std::size_t>(cells) + 1, 0);
-  auto cell_range = [&](int i, int lo[3], int hi[3]) {
+  // Cell range of each triangle's bounding box (lo x, y, z, hi x, y, z; at
+  // most 512 cells per axis), computed once for both passes.
+  detail::BigVector<std::array<std::uint16_t, 6>> ranges(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k) {
       const double x0 = pos_[tri_[i][0]][k], x1 = pos_[tri_[i][1]][k], x2 = pos_[tri_[i][2]][k];
       const double mn = std::min({x0, x1, x2}), mx = std::max({x0, x1, x2});
-      lo[k] = clamp_cell(mn, k);
-      hi[k] = clamp_cell(mx, k);
+      ranges[i][k] = static_cast<std::uint16_t>(clamp_cell(mn, k));
+      ranges[i][3 + k] = static_cast<std::uint16_t>(clamp_cell(mx, k));
     }
-  };
   int lo[3], hi[3];
   for (int pass = 0; pass < 2; ++pass) {
     std::vector<int> fill;
@@ -126,7 +136,10 @@ SurfaceIndex::SurfaceIndex(Faces faces)
       detail::copy_huge(fill, cell_start_.begin(), cell_start_.end() - 1);
     }
     for (int i = 0; i < n; ++i) {
-      cell_range(i, lo, hi);
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = ranges[i][k];
+        hi[k] = ranges[i][3 + k];
+      }
       for (int z = lo[2]; z <= hi[2]; ++z)
         for (int y = lo[1]; y <= hi[1]; ++y)
           for (int x = lo[0]; x <= hi[0]; ++x) {
@@ -139,13 +152,6 @@ SurfaceIndex::SurfaceIndex(Faces faces)
     }
   }
   detail::assign_huge(stamp_, static_cast<std::size_t>(n), std::uint32_t(0));
-}
-
-int SurfaceIndex::clamp_cell(double coordinate, int axis) const {
-  const double r = (coordinate - lo_[axis]) / cell_[axis];
-  if (!(r > 0)) return 0;  // also NaN
-  if (r >= dims_[axis] - 1) return dims_[axis] - 1;
-  return static_cast<int>(r);
 }
 
 // Amanatides-Woo walk through the cells the ray meets within [0, t_max];
