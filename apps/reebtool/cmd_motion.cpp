@@ -69,6 +69,8 @@ json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, con
                      {"saddle_side_reach", o.motion.saddle_side_reach},
                      {"saddle_side_rigid", o.motion.saddle_side_rigid_fraction},
                      {"saddle_side_split", o.motion.saddle_side_split},
+                     {"end_saddle_side_fit", o.motion.end_saddle_side_fit},
+                     {"unfiltered_support", o.motion.unfiltered_support},
                      {"merge_prefer_fit", o.motion.merge_prefer_fit},
                      {"merge_cut_at_point", o.motion.merge_cut_at_point},
                      {"exact_charts", o.motion.exact_charts},
@@ -235,8 +237,12 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
   sub.add_option("--floor-relative", o->motion.floor_relative,
                  "Lowest per-arc threshold, fraction of the mesh's largest measure")->check(unit)->capture_default_str();
   sub.add_option("--threshold-radius-power", o->motion.threshold_radius_power,
-                 "Opt-in scale-free threshold: an arc's threshold times min(1, (r_arc / r_max)^P), the contour radii "
+                 "Scale-free threshold: an arc's threshold times min(1, (r_arc / r_max)^P), the contour radii "
                  "at the arc's and at the mesh's largest measure (0 = off)")->check(non_negative)->capture_default_str();
+  sub.add_flag("--unfiltered-support,!--no-unfiltered-support", o->motion.unfiltered_support,
+               std::string("Every band needs an unfiltered measure of at least --floor-relative of the largest under "
+                           "it (filter lobes on rigid parts give no elastic contour; default ") +
+                   (o->motion.unfiltered_support ? "on)" : "off)"));
   sub.add_option("--band", o->motion.band, "f_I half-width of the band whose L_d centroid places an elastic node")
       ->check(non_negative)->capture_default_str();
   sub.add_option("--end-drop", o->motion.end_drop,
@@ -280,6 +286,11 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
                  "Interior nodes near a saddle end fitted again from the saddle's level: 0 off, 1 when the first fit "
                  "fell back, 2 also when it did not (the lower misfit kept)")
       ->check(CLI::Range(0, 2))->capture_default_str();
+  sub.add_flag("--end-saddle-side-fit,!--no-end-saddle-side-fit", o->motion.end_saddle_side_fit,
+               std::string("Arc-end nodes of saddle-end bands also fitted from the saddle's level to past the elastic "
+                           "region (with --saddle-side-fit > 0; kept when the misfit is lower and the body side moves "
+                           "less; default ") +
+                   (o->motion.end_saddle_side_fit ? "on)" : "off)"));
   sub.add_option("--saddle-side-reach", o->motion.saddle_side_reach,
                  "Largest f_I gap between a node's band and the saddle for the saddle-side fit")
       ->check(non_negative)->capture_default_str();

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <filesystem>
 #include <set>
 #include <string>
@@ -444,6 +445,9 @@ TEST_CASE("arc_relative: a thin, slightly bent tube is judged on its own arc's s
   const Vec3 thick_joint(1, 0, 0), thin_joint(1, 3, 0);
   MotionParams global;  // arc_relative = 0: min_relative of the whole mesh's largest measure
   global.arc_relative = 0;
+  // Unscaled by the contour radius (threshold_radius_power, default 1 since the thirteenth session, also admits the
+  // thin tube's joint: its radius is a fraction of the thick tube's).
+  global.threshold_radius_power = 0;
   Animation a1 = two_tubes(80, 20);
   const MotionSegmentation m1 = analyze_motion(a1, global);
   CHECK(nearest_elastic(m1, thick_joint) < 0.15);
@@ -571,7 +575,7 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
                      "--closed-saddle-sides --saddle-side-fit 0 --saddle-side-reach 0.3 --saddle-side-rigid 0.5 "
                      "--merge-cut-midway --whole-face-charts --min-arc-vertices 9 --samples-per-unit 256 --end-reach 0.05 "
                      "--no-merge-above-threshold --end-blend-fit --end-axis-step 0.05 --no-saddle-side-split "
-                     "--merge-prefer-fit 0.1");
+                     "--merge-prefer-fit 0.1 --no-end-saddle-side-fit --no-unfiltered-support --threshold-radius-power 0.5");
   const auto& p = j["parameters"];
   CHECK(p["end_trim"] == 0.5);
   CHECK(p["end_prefer_limb"] == true);
@@ -598,6 +602,14 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   CHECK(d["parameters"]["saddle_side_split"] == def.saddle_side_split);
   CHECK(run("--saddle-side-split")["parameters"]["saddle_side_split"] == true);
   CHECK(p["merge_prefer_fit"] == 0.1);
+  CHECK(p["end_saddle_side_fit"] == false);
+  CHECK(d["parameters"]["end_saddle_side_fit"] == def.end_saddle_side_fit);
+  CHECK(run("--end-saddle-side-fit")["parameters"]["end_saddle_side_fit"] == true);
+  CHECK(p["unfiltered_support"] == false);
+  CHECK(d["parameters"]["unfiltered_support"] == def.unfiltered_support);
+  CHECK(run("--unfiltered-support")["parameters"]["unfiltered_support"] == true);
+  CHECK(p["threshold_radius_power"] == 0.5);
+  CHECK(d["parameters"]["threshold_radius_power"] == def.threshold_radius_power);
   CHECK(d["parameters"]["merge_prefer_fit"] == def.merge_prefer_fit);
   CHECK(run("--merge-above-threshold")["parameters"]["merge_above_threshold"] == true);
   CHECK(d["parameters"]["merge_above_threshold"] == def.merge_above_threshold);
@@ -718,9 +730,14 @@ TEST_CASE("saddle_side_fit: a joint whose L_d peak lies up the limb is fitted fr
   // now the fit without it is on the joint too (0.0041 against 0.0024). The case where it still matters: random
   // pose 8 of the generated humanoid, the right hip (inside the pelvis): the saddle-side fit's interior node lands
   // 0.0045 of the diagonal from the joint, without it the nearest node is the arc-end one at 0.0085.
+  // Since the thirteenth session the arc-end nodes of both cases are fitted from the saddle too
+  // (end_saddle_side_fit) and pose 8's interior hip node was a filter lobe on the rigid thigh (unfiltered_support
+  // drops it): both off here, the interior nodes' rule alone.
   auto probe = [](int mode) {
     MotionParams p;
     p.saddle_side_fit = mode;
+    p.end_saddle_side_fit = false;
+    p.unfiltered_support = false;
     return nearest_elastic_node("middle_mcp", Vec3(60, 0, 0), shapes::Kind::hand, p);
   };
   const NearestNode on = probe(1), off = probe(0);
@@ -730,8 +747,11 @@ TEST_CASE("saddle_side_fit: a joint whose L_d peak lies up the limb is fitted fr
   CHECK(!on.arc_end);
   CHECK(on.fraction < 0.01);
   CHECK(on.fraction <= off.fraction);
-  const auto [hip_on, hip_off] = on_and_off(shapes::Kind::humanoid, 8, "hip_r",
-                                            [](MotionParams& p, bool on) { p.saddle_side_fit = on ? 1 : 0; });
+  const auto [hip_on, hip_off] = on_and_off(shapes::Kind::humanoid, 8, "hip_r", [](MotionParams& p, bool on) {
+    p.saddle_side_fit = on ? 1 : 0;
+    p.end_saddle_side_fit = false;
+    p.unfiltered_support = false;
+  });
   INFO("humanoid pose 8 right hip: nearest elastic node " << hip_on.fraction << " (saddle-side fit), "
                                                           << hip_off.fraction << " (off)");
   CHECK(hip_on.fitted);
@@ -788,8 +808,11 @@ TEST_CASE("saddle_side_split: the thumb CMC is fitted from the vertices that mov
 TEST_CASE("merge_prefer_fit: two nodes fitting one joint keep the point of the far better fit", "[dynamic]") {
   // Random pose 4 of the generated humanoid: the neck's two nodes on the torso's arc fit one point; one fit's
   // misfit is 160 times lower than the other's and lies 0.003 of the diagonal from the joint, the midpoint 0.020.
+  // (Since the thirteenth session the other node is dropped as a filter lobe, unfiltered_support, and the neck's
+  // node is the good one without a merge: off here.)
   const auto [neck_on, neck_off] = on_and_off(shapes::Kind::humanoid, 4, "neck", [](MotionParams& p, bool on) {
     p.merge_prefer_fit = on ? MotionParams{}.merge_prefer_fit : 0.0;
+    p.unfiltered_support = false;
   });
   INFO("humanoid pose 4 neck: nearest elastic node " << neck_on.fraction << " (prefer the better fit), "
                                                      << neck_off.fraction << " (midpoint)");
@@ -996,7 +1019,8 @@ TEST_CASE("threshold_radius_power: a thin ankle bending 16 degrees is judged on 
   // Random pose 3 of the generated humanoid: the right ankle bends 16.1 degrees; its two blend peaks reach 0.86-0.96 %
   // of the mesh's largest filtered measure (the right hip's saddle end, on a contour several times wider), under the
   // 1 % threshold, so the leg's arc has no node there. With the threshold scaled by the contour radius ratio
-  // (threshold_radius_power 1, opt-in) the ankle's maximum is admitted and its node lands near the joint.
+  // (threshold_radius_power 1, default since the thirteenth session) the ankle's maximum is admitted and its node
+  // lands near the joint.
   const auto [on, off] = on_and_off(shapes::Kind::humanoid, 3, "ankle_r",
                                     [](MotionParams& p, bool on) { p.threshold_radius_power = on ? 1.0 : 0.0; });
   INFO("humanoid pose 3 right ankle: nearest elastic node " << on.fraction << " of the diagonal (power 1), "
@@ -1043,3 +1067,90 @@ TEST_CASE("threshold_radius_power: a filter lobe on the rigid shin is not an ela
   CHECK(mid_shin == 0);
   CHECK(at_ankle == 1);  // the ankle's own weak maximum stands on deformation and keeps its node
 }
+
+#ifdef TEST_HAS_SHAPES
+namespace {
+// The nearest elastic node to `joint` when only the joints of `pose` bend (8 frames, as bench_dynamic_eval --bend).
+NearestNode nearest_with_bends(shapes::Kind kind, const std::map<std::string, Vec3>& pose, const std::string& joint,
+                               const MotionParams& params) {
+  shapes::ShapeParams sp;
+  sp.kind = kind;
+  sp.pose = pose;
+  return nearest_node_in(shapes::generate_animation(sp, 8), joint, params);
+}
+}  // namespace
+
+TEST_CASE("end_saddle_side_fit: a hip inside the pelvis is fitted from its saddle to past its blend zone", "[dynamic]") {
+  // A hip's arc-end node was fitted with the band at the saddle (f_I within 2 band widths): its limb side lay in the
+  // hip's blend zone, which reaches on up the thigh, and the node landed 0.0070 of the diagonal from the humanoid's
+  // left hip bent alone by 40 degrees (0.0037 for the quadruped's left hind hip bent by 25). Fitted again with the
+  // band from the saddle to where the measure falls below the threshold (plus `band`), the limb side is the rigid
+  // thigh: 0.0004 and 0.0008.
+  MotionParams on, off;
+  off.end_saddle_side_fit = false;
+  CHECK(on.end_saddle_side_fit);
+  const std::map<std::string, Vec3> hip{{"hip_l", Vec3(40, 0, 0)}}, hind{{"hind_l_hip", Vec3(25, 0, 0)}};
+  const NearestNode h_on = nearest_with_bends(shapes::Kind::humanoid, hip, "hip_l", on),
+                    h_off = nearest_with_bends(shapes::Kind::humanoid, hip, "hip_l", off);
+  const NearestNode q_on = nearest_with_bends(shapes::Kind::quadruped, hind, "hind_l_hip", on),
+                    q_off = nearest_with_bends(shapes::Kind::quadruped, hind, "hind_l_hip", off);
+  INFO("humanoid hip_l: " << h_on.fraction << " (on), " << h_off.fraction << " (off); quadruped hind_l_hip: "
+                          << q_on.fraction << ", " << q_off.fraction);
+  CHECK(h_on.arc_end);
+  CHECK(h_on.fitted);
+  CHECK(h_on.fraction < 0.002);
+  CHECK(h_off.fraction > 0.005);
+  CHECK(q_on.fraction < 0.002);
+  CHECK(q_off.fraction > 0.003);
+  // Both hind hips bent: the belly next to the left leg's saddle moves with the right leg (its blend reaches across
+  // the body between the legs), so the body side of the new fit is not the body; its point lay 0.0235 of the
+  // diagonal low, with a misfit 17 times below the first fit's. The new fit is kept only when its body side moves
+  // less than the first fit's: here it moves more, and the first fit stands (0.0037).
+  const std::map<std::string, Vec3> both{{"hind_l_hip", Vec3(25, 0, 0)}, {"hind_r_hip", Vec3(20, 0, 0)}};
+  const NearestNode b_on = nearest_with_bends(shapes::Kind::quadruped, both, "hind_l_hip", on),
+                    b_off = nearest_with_bends(shapes::Kind::quadruped, both, "hind_l_hip", off);
+  INFO("both hind hips bent, hind_l_hip: " << b_on.fraction << " (on), " << b_off.fraction << " (off)");
+  CHECK(b_on.fraction < 0.006);
+  CHECK(b_on.fraction <= b_off.fraction + 1e-9);
+  // Mode 0 of saddle_side_fit switches it off too.
+  MotionParams none;
+  none.saddle_side_fit = 0;
+  CHECK(nearest_with_bends(shapes::Kind::humanoid, hip, "hip_l", none).fraction > 0.005);
+}
+
+TEST_CASE("unfiltered_support: filter lobes on rigid parts are no elastic contours", "[dynamic]") {
+  // Random pose 8 of the generated humanoid: the right hip's saddle-end band (unfiltered measure 114 % of the
+  // mesh's largest filtered one at f_I 0.05, 0 from f_I 0.17 on) makes the low-pass filter ring on the rigid thigh,
+  // a lobe of +1.8 % at f_I 0.21, above the 1 % threshold. With unfiltered_support every elastic contour's band has
+  // an unfiltered measure of at least floor_relative of the largest; without it some band has none.
+  shapes::ShapeParams sp;
+  sp.kind = shapes::Kind::humanoid;
+  sp.random_pose = 8;
+  std::vector<shapes::Shape> frames = shapes::generate_animation(sp, 8);
+  std::vector<Mesh> meshes;
+  for (auto& f : frames) meshes.push_back(std::move(f.mesh));
+  // The number of elastic contours whose maximum stands on no unfiltered measure of floor_relative of the largest.
+  auto lobes = [&](bool on) {
+    Animation anim = animation_from_meshes(meshes);
+    MotionParams p;
+    p.unfiltered_support = on;
+    const MotionSegmentation m = analyze_motion(anim, p);
+    double gmax = 0;
+    for (const auto& sg : m.signals)
+      for (double x : sg.g_hat.values)
+        if (std::isfinite(x)) gmax = std::max(gmax, x);
+    int count = 0;
+    for (const auto& sg : m.signals)
+      for (std::size_t k : sg.maxima) {
+        const double raw = k < sg.g.values.size() && std::isfinite(sg.g.values[k]) ? sg.g.values[k] : 0.0;
+        count += raw < p.floor_relative * gmax;
+      }
+    return count;
+  };
+  const int with = lobes(true), without = lobes(false);
+  INFO("elastic contours on filter lobes: " << with << " (unfiltered_support), " << without << " (off)");
+  CHECK(with == 0);
+  CHECK(without >= 1);
+  CHECK(MotionParams{}.unfiltered_support);
+}
+#endif

@@ -235,7 +235,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     const int v = arcs[ai].vertices[std::min(idx, mv.size() - 1)];
     return graph.contour_perimeter[v] / (2.0 * kPi);
   };
-  // threshold_radius_power (opt-in): L_d measures absolute edge-length change, which for one bend angle grows
+  // threshold_radius_power (default 1): L_d measures absolute edge-length change, which for one bend angle grows
   // with the limb's thickness, so a threshold relative to the mesh's largest measure (a thick hip's) asks more
   // of a thin joint (an ankle). Each arc's threshold is scaled by (r_A / r_G)^p, r_A the contour radius at the
   // arc's largest measure away from its saddle ends, r_G at the mesh's largest measure (never above 1).
@@ -327,11 +327,14 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
   // end_axis_step: the prior of the next place_node call for an arc-end node (set and cleared around it).
   bool axis_prior_on = false;
   bool split_sides_on = false;
+  // body_motion: set by place_node when it fits a node with one side on the arc only (INFINITY otherwise).
+  double body_motion = INFINITY;
   Vec3 axis_prior(0, 0, 0);
   auto place_node = [&](int v, double flo, double fhi, double radius, int ai, int own, double rigid_fraction,
                         double trim, bool& fitted, bool blend = false) -> Vec3 {
     fitted = false;
     misfit = INFINITY;
+    body_motion = INFINITY;
     const Vec3 c0 = graph.contour_barycenter[v];
     const reebgraph::Contour c = reebgraph::extract_contour(mesh, f, VertexHandle(v));
     ++stamp;
@@ -472,6 +475,15 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       ata += m3.transpose() * m3;
       atb += m3.transpose() * (tb - ta);
       btb += (tb - ta).squaredNorm();
+    }
+    // body_motion: for a node with one side on the arc only (arc-end and saddle-side fits), the mean squared
+    // displacement over the frames of the other side (the body's) as the fits took it.
+    if (own == 1 || own == 2) {
+      const std::vector<int>& bsd = side[own == 2 ? 0 : 1];
+      body_motion = 0;
+      for (std::size_t t = 1; t < n_frames; ++t)
+        for (int u : bsd) body_motion += (anim.frames[t][u] - p0[u]).sqrnorm();
+      body_motion /= static_cast<double>(bsd.size() * (n_frames - 1));
     }
     const double lambda = 1e-3 * std::max(ata.trace(), 1e-300);
     const Eigen::Vector3d pr(prior[0], prior[1], prior[2]);
@@ -620,6 +632,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       auto idx = static_cast<std::size_t>(std::lower_bound(mono[ai].begin(), mono[ai].end(), x) - mono[ai].begin());
       return static_cast<int>(std::min(idx, m - 1));
     };
+    std::vector<char> lobe(groups.size(), 0);  // bands with no unfiltered deformation under them (filter lobes)
     for (std::size_t g = 0; g < groups.size(); ++g) {
       const auto [k0, k1] = groups[g];
       const double x0 = sig.g_hat.position(k0), x1 = sig.g_hat.position(k1);
@@ -633,11 +646,12 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       // rings next to a strong band (a knee's ~20 % of the largest measure gives lobes of +-1-2 % on the rigid
       // shin beyond it, where the unfiltered measure is 0), and a positive lobe is a maximum above a lowered
       // threshold with no deformation under it.
-      if (cand.back().weak && sig.g.values.size() == gh.size()) {
+      // unfiltered_support: every band (thirteenth session), not only the weak ones.
+      if ((cand.back().weak || params.unfiltered_support) && sig.g.values.size() == gh.size()) {
         double raw = 0;
         for (std::size_t i = k0; i <= k1; ++i)
           if (std::isfinite(sig.g.values[i])) raw = std::max(raw, sig.g.values[i]);
-        if (raw < params.floor_relative * gmax) cand.pop_back();
+        if (raw < params.floor_relative * gmax) cand.pop_back(), lobe[g] = 1;
       }
     }
     for (int end = 0; end < 2; ++end)
@@ -659,8 +673,10 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         if (!std::isfinite(gh[ke]) || gh[ke] < thr || !(gh[kf] <= params.end_drop * gh[ke])) continue;
         bool top = true, near_peak = false;
         for (std::size_t i = std::min(ke, kf); i <= std::max(ke, kf); ++i) top = top && !(gh[i] > gh[ke]);
-        for (const auto& [k0, k1] : groups)
-          near_peak = near_peak || std::abs(sig.g_hat.position(end == 0 ? k0 : k1) - sig.g_hat.position(ke)) < params.delta;
+        for (std::size_t g = 0; g < groups.size(); ++g)
+          near_peak = near_peak || (!lobe[g] &&
+                                    std::abs(sig.g_hat.position(end == 0 ? groups[g].first : groups[g].second) -
+                                             sig.g_hat.position(ke)) < params.delta);
         if (!top || near_peak) continue;
         const double fe = fi[gnodes[node].vertex];
         cand.push_back({end == 0 ? 1 : static_cast<int>(m) - 1, ke, fe - params.band, fe + params.band, true, node_of[node]});
@@ -719,10 +735,45 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       if (need_band)
         pos = place_node(v, c.flo, c.fhi, 3.0 * r, ai, own, params.fit_rigid_fraction,
                          c.end ? params.end_trim_fraction : 1.0, fitted, c.end && params.end_blend_fit);
+      const double first_body_motion = fitted ? body_motion : INFINITY;
       axis_prior_on = false;
       // Re-centred fits: the band moved to the fitted point's level (the arc's vertex nearest to it).
       double best_misfit = misfit;
       if (fitted && !c.end) recentre(a, ai, pos, best_misfit, 0.5 * (c.fhi - c.flo), r);
+      // end_saddle_side_fit (thirteenth session): an arc-end node of a saddle-end band (a hip inside the pelvis) is
+      // fitted again with the band from the saddle's level to where the measure falls below the arc's threshold, plus
+      // `band`: the first fit's limb side (within two band widths of the saddle) lies in the blend zone, which
+      // reaches on up the limb; this fit's limb side lies past the elastic region, on the rigid limb, and its body
+      // side next to the saddle. Kept when it fits, its misfit is lower (as saddle_side_fit 2) and its body side
+      // moves less than the first fit's: the body next to a limb's saddle can lie in another limb's blend (the
+      // belly between a quadruped's hind legs moves with the other hind leg), and a body side that follows some
+      // limb's motion moves more than one that does not.
+      if (params.end_saddle_side_fit && params.saddle_side_fit > 0 && params.joint_fit && need_band && c.end &&
+          !c.root && (params.saddle_side_fit == 2 || !fitted)) {
+        const int end = c.idx == 1 ? 0 : 1;
+        const double fs = fi[gnodes[end == 0 ? a.from : a.to].vertex];
+        const std::size_t n = gh.size();
+        std::size_t kb = SIZE_MAX;  // first sample from the saddle end below the threshold
+        for (std::size_t i = 0; i < n && kb == SIZE_MAX; ++i) {
+          const std::size_t k = end == 0 ? i : n - 1 - i;
+          if (!(gh[k] >= thr)) kb = k;
+        }
+        const double xb = kb == SIZE_MAX ? NAN : sig.g_hat.position(kb);
+        if (std::abs(xb - fs) <= params.saddle_side_reach) {
+          const double lo = end == 0 ? fs : xb - params.band, hi = end == 0 ? xb + params.band : fs;
+          // Neighbourhood: 3 contour radii plus the way from the end contour to the band's far edge.
+          const Vec3 far = graph.contour_barycenter[a.vertices[index_at(end == 0 ? hi : lo)]];
+          const double reach = 3.0 * r + (far - graph.contour_barycenter[v]).norm();
+          bool sfit = false;
+          for (int var = 0; var < (params.saddle_side_split ? 2 : 1); ++var) {
+            split_sides_on = var == 1;
+            const Vec3 q = place_node(v, lo, hi, reach, ai, own, params.saddle_side_rigid_fraction, 1.0, sfit);
+            split_sides_on = false;
+            if (!sfit || (fitted && (!(misfit < best_misfit) || !(body_motion < first_body_motion)))) continue;
+            pos = q, fitted = true, best_misfit = misfit;
+          }
+        }
+      }
       // Saddle-side fit (eighth session): an interior node whose band lies within saddle_side_reach of a
       // saddle end of its arc, where a limb leaves the body (a finger's MCP inside the palm). The blend zone
       // runs from the saddle to the L_d peak, so both sides of the peak's band lie in it and the first fit

@@ -42,12 +42,13 @@ struct MotionParams {
   /// 0 = the global threshold min_relative * G alone.
   double arc_relative = 0.1;
   double floor_relative = 0.001;  ///< lowest threshold with arc_relative, fraction of the mesh's largest measure
-  /// Opt-in (0 = off): scale-free threshold. An arc's threshold is multiplied by min(1, (r_A / r_G)^p),
-  /// p = threshold_radius_power, r_A the contour radius at the arc's largest measure away from its saddle
-  /// ends (more than delta from them) and r_G the contour radius at the mesh's largest measure. The lower
-  /// threshold only admits maxima; bands, merges and saddle ends keep the unscaled one. A maximum only the
-  /// lower threshold admits also needs a fitted node and, between its band's first and last maximum, an
-  /// unfiltered measure of at least floor_relative * G (a filter lobe on a rigid part has none).
+  /// Scale-free threshold (twelfth session, default 1 since the thirteenth; 0 = off): an arc's threshold is
+  /// multiplied by min(1, (r_A / r_G)^p), p = threshold_radius_power, r_A the contour radius at the arc's largest
+  /// measure away from its saddle ends (more than delta from them) and r_G the contour radius at the mesh's largest
+  /// measure (L_d grows with a limb's thickness for one bend angle). The lower threshold only admits maxima; bands,
+  /// merges and saddle ends keep the unscaled one. A maximum only the lower threshold admits also needs a fitted node
+  /// and, between its band's first and last maximum, an unfiltered measure of at least floor_relative * G (a filter
+  /// lobe on a rigid part has none; unfiltered_support asks that of every band).
   double threshold_radius_power = 0;
   /// Two consecutive maxima of one arc whose filtered measure never falls below merge_ratio times the
   /// smaller of the two between them bound one elastic band, whose elastic contour is taken at their
@@ -145,6 +146,21 @@ struct MotionParams {
   /// thenar side, which moves with the palm): the lowest-L_d quarter of the limb side was palm, and the two sides
   /// moved as one body or the fit mixed the palm's and the metacarpal's motions.
   bool saddle_side_split = true;
+  /// Saddle-side fit of arc-end nodes (thirteenth session, not in the thesis; with saddle_side_fit > 0): an arc-end
+  /// node of a saddle-end band (not a limb root's, end_reach) is fitted again with the band from the saddle's level to
+  /// where the filtered measure falls below the arc's threshold, plus `band` (that level within saddle_side_reach of
+  /// the saddle), each side's most rigid saddle_side_rigid_fraction, with the saddle_side_split variant. Kept (mode 1:
+  /// only when the first fit fell back) when its misfit is lower and its body side moves less (mean squared
+  /// displacement over the frames) than the first fit's. A hip's blend zone reaches from the saddle well up the thigh,
+  /// so the first fit's limb side lay in it; the body next to a saddle can lie in another limb's blend (the belly
+  /// between a quadruped's hind legs moves with the other leg), hence the body-motion test.
+  bool end_saddle_side_fit = true;
+  /// Every band needs unfiltered support (thirteenth session; before, only the bands threshold_radius_power alone
+  /// admits): the unfiltered measure between its first and last maximum reaches floor_relative of the mesh's largest
+  /// filtered measure somewhere, otherwise the band is a filter lobe (the low-pass filter rings beyond a strong band;
+  /// on a rigid part next to it the unfiltered measure is 0) and gives no elastic contour; nor does it keep a saddle
+  /// end within delta from being one.
+  bool unfiltered_support = true;
   /// Two consecutive nodes of an arc that fit one point (merged): when one fit's misfit is below merge_prefer_fit
   /// times the other's, the merged node takes that fit's point instead of the midpoint (twelfth session, second
   /// round; 0 = always the midpoint). In [0, 1].
