@@ -1027,7 +1027,7 @@ TEST_CASE("threshold_radius_power: a thin ankle bending 16 degrees is judged on 
                                                               << off.fraction << " (off)");
   CHECK(on.fraction < 0.012);
   CHECK(off.fraction > 0.02);
-  CHECK(MotionParams{}.threshold_radius_power == 0.0);
+  CHECK(MotionParams{}.threshold_radius_power == 1.0);
   MotionParams bad;
   bad.threshold_radius_power = -1;
   check_rejected(bad);

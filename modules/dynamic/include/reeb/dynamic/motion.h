@@ -49,7 +49,7 @@ struct MotionParams {
   /// merges and saddle ends keep the unscaled one. A maximum only the lower threshold admits also needs a fitted node
   /// and, between its band's first and last maximum, an unfiltered measure of at least floor_relative * G (a filter
   /// lobe on a rigid part has none; unfiltered_support asks that of every band).
-  double threshold_radius_power = 0;
+  double threshold_radius_power = 1;
   /// Two consecutive maxima of one arc whose filtered measure never falls below merge_ratio times the
   /// smaller of the two between them bound one elastic band, whose elastic contour is taken at their
   /// midpoint (in f_I). 0 = every maximum is an elastic contour (thesis literal). Not in the thesis:
