@@ -56,6 +56,7 @@ json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, con
                      {"band", o.motion.band},
                      {"end_drop", o.motion.end_drop},
                      {"end_reach", o.motion.end_reach},
+                     {"end_drop_deepest", o.motion.end_drop_deepest},
                      {"refit", o.motion.refit_iterations},
                      {"refit_keep_better", o.motion.refit_keep_better},
                      {"rigid_fraction", o.motion.fit_rigid_fraction},
@@ -248,6 +249,10 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
   sub.add_option("--end-drop", o->motion.end_drop,
                  "Saddle-end maxima of the measure count when it falls to this fraction within delta (0 = off)")
       ->check(non_negative)->capture_default_str();
+  sub.add_flag("--end-drop-deepest,!--end-drop-at-delta", o->motion.end_drop_deepest,
+               std::string("Saddle ends: the fall by --end-drop measured at the deepest sample within delta (such ends "
+                           "need a fitted node) instead of at delta (default ") +
+                   (o->motion.end_drop_deepest ? "deepest)" : "at delta)"));
   sub.add_option("--refit", o->motion.refit_iterations,
                  "Re-centred joint fits of interior elastic nodes (band moved to the fitted point; 0 = off)")
       ->check(CLI::Range(0, 10))

@@ -575,7 +575,8 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
                      "--closed-saddle-sides --saddle-side-fit 0 --saddle-side-reach 0.3 --saddle-side-rigid 0.5 "
                      "--merge-cut-midway --whole-face-charts --min-arc-vertices 9 --samples-per-unit 256 --end-reach 0.05 "
                      "--no-merge-above-threshold --end-blend-fit --end-axis-step 0.05 --no-saddle-side-split "
-                     "--merge-prefer-fit 0.1 --no-end-saddle-side-fit --no-unfiltered-support --threshold-radius-power 0.5");
+                     "--merge-prefer-fit 0.1 --no-end-saddle-side-fit --no-unfiltered-support --threshold-radius-power 0.5 "
+                     "--end-drop-at-delta");
   const auto& p = j["parameters"];
   CHECK(p["end_trim"] == 0.5);
   CHECK(p["end_prefer_limb"] == true);
@@ -609,6 +610,9 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   CHECK(d["parameters"]["unfiltered_support"] == def.unfiltered_support);
   CHECK(run("--unfiltered-support")["parameters"]["unfiltered_support"] == true);
   CHECK(p["threshold_radius_power"] == 0.5);
+  CHECK(p["end_drop_deepest"] == false);
+  CHECK(d["parameters"]["end_drop_deepest"] == def.end_drop_deepest);
+  CHECK(run("--end-drop-deepest")["parameters"]["end_drop_deepest"] == true);
   CHECK(d["parameters"]["threshold_radius_power"] == def.threshold_radius_power);
   CHECK(d["parameters"]["merge_prefer_fit"] == def.merge_prefer_fit);
   CHECK(run("--merge-above-threshold")["parameters"]["merge_above_threshold"] == true);
@@ -653,6 +657,16 @@ TEST_CASE("shared data: horse gallop (capped) and rigged cylinder", "[dynamic][d
   CHECK(hm.face_segment.size() == 16843);
   CHECK(hm.count(NodeType::elastic) >= 4);  // at least one articulation per leg
   for (int l : hm.face_segment) REQUIRE(l >= 0);
+  // Every node lies inside the first frame's bounding box. The hind legs gallop together, so the hinge axis of a hind
+  // hip's fit is left to its prior: end_saddle_side_fit's wide neighbourhood let the point run 0.4 along it, to
+  // x = -0.51 (the horse spans |x| <= 0.203), until its point was held within the first fit's 3 contour radii.
+  Vec3 lo(1e9, 1e9, 1e9), hi(-1e9, -1e9, -1e9);
+  for (std::size_t v = 0; v < horse.original_vertices; ++v)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], horse.frames[0][v][k]), hi[k] = std::max(hi[k], horse.frames[0][v][k]);
+  for (const auto& n : hm.nodes) {
+    INFO("node " << n.id << " at " << n.position[0] << " " << n.position[1] << " " << n.position[2]);
+    for (int k = 0; k < 3; ++k) CHECK((n.position[k] >= lo[k] && n.position[k] <= hi[k]));
+  }
 
   const std::string cyl = data + "/anim/cylinder-all";
   std::vector<std::string> paths{cyl + "/cylinder.obj"};
@@ -890,9 +904,12 @@ TEST_CASE("end_drop: a hind hip whose measure falls by less than half within del
   // measure at the saddle end is the largest within delta and falls by 40-50 % there (the knee's peak lies 0.2 f_I
   // up the leg, beyond end_reach); with end_drop 0.5 the end is rejected and the nearest node is the body arc's
   // end node, fitted mid-body. With 0.6 (the default since the twelfth session) the leg's arc-end node lands
-  // 0.0035 of the diagonal from the hip.
-  const auto [on, off] = on_and_off(shapes::Kind::quadruped, 5, "hind_l_hip",
-                                    [](MotionParams& p, bool on) { p.end_drop = on ? 0.6 : 0.5; });
+  // 0.0035 of the diagonal from the hip. The fall measured at delta (end_drop_deepest off): measured at the deepest
+  // sample within delta (the default since the thirteenth session) it is more than half and 0.5 admits the end too.
+  const auto [on, off] = on_and_off(shapes::Kind::quadruped, 5, "hind_l_hip", [](MotionParams& p, bool on) {
+    p.end_drop = on ? 0.6 : 0.5;
+    p.end_drop_deepest = false;
+  });
   INFO("hind left hip: nearest elastic node " << on.fraction << " of the diagonal (end_drop 0.6), " << off.fraction
                                               << " (0.5)");
   CHECK(on.arc_end);
@@ -1152,5 +1169,23 @@ TEST_CASE("unfiltered_support: filter lobes on rigid parts are no elastic contou
   CHECK(with == 0);
   CHECK(without >= 1);
   CHECK(MotionParams{}.unfiltered_support);
+}
+#endif
+
+#ifdef TEST_HAS_SHAPES
+TEST_CASE("end_drop_deepest: a hind hip whose band ends before the knee's blend rises is a saddle-end node", "[dynamic]") {
+  // Random pose 16 of the generated quadruped: on the left hind leg's arc the measure falls from 64 % of the mesh's
+  // largest at the saddle end to 6 % 0.06 f_I down the leg, then rises into the knee's band, 95 % at delta = 0.1
+  // from the end: measured at delta the fall was none, and the hip (bending 26 degrees) had no node. Measured at the
+  // deepest sample within delta, the end is an elastic contour and its node is fitted near the hip.
+  const auto [on, off] = on_and_off(shapes::Kind::quadruped, 16, "hind_l_hip",
+                                    [](MotionParams& p, bool on) { p.end_drop_deepest = on; });
+  INFO("quadruped pose 16 left hind hip: nearest elastic node " << on.fraction << " (deepest), " << off.fraction
+                                                                 << " (at delta)");
+  CHECK(on.arc_end);
+  CHECK(on.fitted);
+  CHECK(on.fraction < 0.006);
+  CHECK(off.fraction > 0.02);
+  CHECK(MotionParams{}.end_drop_deepest);
 }
 #endif

@@ -329,6 +329,9 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
   bool split_sides_on = false;
   // body_motion: set by place_node when it fits a node with one side on the arc only (INFINITY otherwise).
   double body_motion = INFINITY;
+  // point_radius (> 0): the fitted point of the next place_node call must lie within it of the contour's barycenter
+  // instead of within the neighbourhood radius (set and cleared around the call).
+  double point_radius = 0;
   Vec3 axis_prior(0, 0, 0);
   auto place_node = [&](int v, double flo, double fhi, double radius, int ai, int own, double rigid_fraction,
                         double trim, bool& fitted, bool blend = false) -> Vec3 {
@@ -492,7 +495,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     // |R_a - R_b|^2 = 4 (1 - cos theta) per frame) have no joint between them; the misfit per unit of rotation
     // would be 0 / 0.
     if (ata.trace() < 1e-10 * static_cast<double>(n_frames - 1)) return centroid;
-    if (!x.allFinite() || (Vec3(x[0], x[1], x[2]) - c0).norm() > radius) return centroid;
+    if (!x.allFinite() || (Vec3(x[0], x[1], x[2]) - c0).norm() > (point_radius > 0 ? point_radius : radius)) return centroid;
     fitted = true;
     // |A x - b|^2 summed over the frames = x^T ata x - 2 x^T atb + b^T b.
     misfit = std::max(0.0, x.dot(ata * x) - 2.0 * x.dot(atb) + btb) / std::max(ata.trace(), 1e-300);
@@ -563,7 +566,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     int crit;         // end: the saddle's critical node
     bool split = false;  // merge_above_threshold: merge_ratio alone would have joined it to the previous band
     bool root = false;   // end_reach: the limb root's arc-end node, added next to the maximum's own node
-    bool weak = false;   // threshold_radius_power: a band whose maximum only the scaled threshold admits
+    bool weak = false;   // a band whose maximum only the scaled threshold admits, or an end only end_drop_deepest
   };
   std::vector<std::vector<int>> cuts(n_arcs);  // arc vertex indices of the elastic contours, increasing
   std::vector<Candidate> cand;
@@ -662,6 +665,9 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
                         node_of[node], false, true});
       }
     // Saddle ends: the end sample is the largest within delta, above thr, and falls by end_drop within delta.
+    // end_drop_deepest: the fall is measured at the deepest sample within delta (the end the largest up to it), not
+    // at delta itself, where the next joint's band may have risen again (a quadruped's hind hip whose band ends
+    // 0.06 f_I below the saddle, the knee's blend rising from there); such an end also needs a fitted node.
     if (params.end_drop > 0 && sig.g_hat.step > 0) {
       const std::size_t n = gh.size();
       const std::size_t w = std::min(n - 1, static_cast<std::size_t>(std::lround(params.delta / sig.g_hat.step)));
@@ -669,7 +675,12 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         const int node = end == 0 ? a.from : a.to;
         if (root_peak[end] != SIZE_MAX) continue;
         if (!is_saddle(node) || w < 1) continue;
-        const std::size_t ke = end == 0 ? 0 : n - 1, kf = end == 0 ? w : n - 1 - w;
+        const std::size_t ke = end == 0 ? 0 : n - 1;
+        std::size_t kf = end == 0 ? w : n - 1 - w;
+        const bool at_delta = gh[kf] <= params.end_drop * gh[ke];
+        if (params.end_drop_deepest)
+          for (std::size_t i = std::min(ke, kf), i1 = std::max(ke, kf); i <= i1; ++i)
+            if (std::isfinite(gh[i]) && gh[i] < gh[kf]) kf = i;
         if (!std::isfinite(gh[ke]) || gh[ke] < thr || !(gh[kf] <= params.end_drop * gh[ke])) continue;
         bool top = true, near_peak = false;
         for (std::size_t i = std::min(ke, kf); i <= std::max(ke, kf); ++i) top = top && !(gh[i] > gh[ke]);
@@ -680,6 +691,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         if (!top || near_peak) continue;
         const double fe = fi[gnodes[node].vertex];
         cand.push_back({end == 0 ? 1 : static_cast<int>(m) - 1, ke, fe - params.band, fe + params.band, true, node_of[node]});
+        cand.back().weak = !at_delta;  // admitted by end_drop_deepest alone: needs a fitted node, as a weak band
       }
     }
     std::sort(cand.begin(), cand.end(), [](const Candidate& x, const Candidate& y) { return x.idx < y.idx; });
@@ -761,13 +773,17 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         const double xb = kb == SIZE_MAX ? NAN : sig.g_hat.position(kb);
         if (std::abs(xb - fs) <= params.saddle_side_reach) {
           const double lo = end == 0 ? fs : xb - params.band, hi = end == 0 ? xb + params.band : fs;
-          // Neighbourhood: 3 contour radii plus the way from the end contour to the band's far edge.
+          // Neighbourhood: 3 contour radii plus the way from the end contour to the band's far edge; the fitted point
+          // stays within the first fit's 3 radii (the hinge axis of a gallop's hind legs, which swing together, is
+          // left to the prior and the point ran 0.4 along it, outside the horse).
           const Vec3 far = graph.contour_barycenter[a.vertices[index_at(end == 0 ? hi : lo)]];
           const double reach = 3.0 * r + (far - graph.contour_barycenter[v]).norm();
           bool sfit = false;
           for (int var = 0; var < (params.saddle_side_split ? 2 : 1); ++var) {
             split_sides_on = var == 1;
+            point_radius = 3.0 * r;
             const Vec3 q = place_node(v, lo, hi, reach, ai, own, params.saddle_side_rigid_fraction, 1.0, sfit);
+            point_radius = 0;
             split_sides_on = false;
             if (!sfit || (fitted && (!(misfit < best_misfit) || !(body_motion < first_body_motion)))) continue;
             pos = q, fitted = true, best_misfit = misfit;
@@ -855,8 +871,9 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         }
         continue;
       }
-      // A maximum only the scaled threshold admits needs a joint: two sides that rotate relative to each other
-      // about a point in the neighbourhood (fitted); a thin tip's deformation has none.
+      // A maximum only the scaled threshold admits (or a saddle end only end_drop_deepest admits) needs a joint: two
+      // sides that rotate relative to each other about a point in the neighbourhood (fitted); a thin tip's
+      // deformation has none.
       if (c.weak && !fitted) continue;
       placed.push_back({c, pos, r, fitted, fitted ? best_misfit : INFINITY});
     }

@@ -149,7 +149,8 @@ struct MotionParams {
   /// Saddle-side fit of arc-end nodes (thirteenth session, not in the thesis; with saddle_side_fit > 0): an arc-end
   /// node of a saddle-end band (not a limb root's, end_reach) is fitted again with the band from the saddle's level to
   /// where the filtered measure falls below the arc's threshold, plus `band` (that level within saddle_side_reach of
-  /// the saddle), each side's most rigid saddle_side_rigid_fraction, with the saddle_side_split variant. Kept (mode 1:
+  /// the saddle), each side's most rigid saddle_side_rigid_fraction, with the saddle_side_split variant, the fitted
+  /// point within 3 contour radii of the end contour's barycenter (as the first fit's). Kept (mode 1:
   /// only when the first fit fell back) when its misfit is lower and its body side moves less (mean squared
   /// displacement over the frames) than the first fit's. A hip's blend zone reaches from the saddle well up the thigh,
   /// so the first fit's limb side lay in it; the body next to a saddle can lie in another limb's blend (the belly
@@ -171,6 +172,12 @@ struct MotionParams {
   /// value `delta` away (not in the thesis: limb-body joints, docs/dynamic.md). 0 = off. 0.6 since the twelfth
   /// session (0.5 before: the quadruped's hind hips whose measure falls by 40-50 % within delta were missed).
   double end_drop = 0.6;
+  /// Saddle ends' fall measured at the deepest sample within delta of the end (the end sample the largest up to it)
+  /// instead of at delta itself (thirteenth session, default; false = before). A quadruped's hind hip whose band ends
+  /// 0.06 f_I below the saddle, the knee's blend zone rising from there, failed the test at delta. An end only this
+  /// admits also needs a fitted node (two sides rotating relative to each other), as threshold_radius_power's weak
+  /// maxima do.
+  bool end_drop_deepest = true;
   /// Limb roots (tenth session, not in the thesis): on a limb's arc (saddle to extremity), the maximum of the
   /// filtered measure nearest the saddle end, when it lies within end_reach (f_I) of it and the measure rises
   /// all the way from the end to it (one bump cut by the saddle), also gives the limb-body joint an elastic
