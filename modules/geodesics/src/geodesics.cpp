@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <ctime>
 #include <exception>
 #include <functional>
@@ -9,7 +11,6 @@
 #include <string>
 #include <thread>
 
-#include "reeb/geodesics/heap.h"
 #include "reeb/mesh/errors.h"
 #include "reeb/mesh/threads.h"
 
@@ -27,15 +28,34 @@ double thread_cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-using HeapItem = std::pair<double, int>;
+// A heap entry: the bits of the distance above the vertex index, compared as
+// one unsigned 128-bit integer. Distances are >= +0 and never NaN (sums of
+// non-negative lengths and square roots), and the bits of such doubles are
+// in the order of their values, so this is the (distance, vertex) order of
+// heap_item_less (heap.h) in one compare-and-borrow instead of two floating
+// and one integer comparison. (-0.0 would sort last: make_item adds +0.0,
+// which turns it into +0.0 and changes no other value.)
+__extension__ typedef unsigned __int128 HeapItem;  // GeodesicSolver::HeapKey
+
+inline HeapItem make_item(double d, int v) {
+  const double key = d + 0.0;
+  std::uint64_t bits;
+  std::memcpy(&bits, &key, sizeof bits);
+  return (static_cast<HeapItem>(bits) << 32) | static_cast<std::uint32_t>(v);
+}
+inline int item_vertex(HeapItem x) { return static_cast<int>(static_cast<std::uint32_t>(x)); }
+inline double item_distance(HeapItem x) {
+  const auto bits = static_cast<std::uint64_t>(x >> 32);
+  double d;
+  std::memcpy(&d, &bits, sizeof d);
+  return d;
+}
+inline bool item_less(HeapItem a, HeapItem b) { return a < b; }
 
 // Per-vertex search state (GeodesicSolver::slot_): position in the heap, or
 // one of these two.
 constexpr int kUnqueued = -1;  // not in the heap, not frozen
 constexpr int kFrozen = -2;    // distance final
-
-// (distance, vertex) order without branches (see heap.h).
-inline bool item_less(const HeapItem& a, const HeapItem& b) { return heap_item_less(a, b); }
 
 // Indexed quaternary min-heap on (distance, vertex) pairs: every vertex is in
 // it at most once (slot[v] = its position), a shorter tentative distance moves
@@ -43,16 +63,16 @@ inline bool item_less(const HeapItem& a, const HeapItem& b) { return heap_item_l
 // the same as the valid entries of a lazy-deletion heap and the keys are
 // unique pairs, so the pop order, and therefore every result, is the same as
 // with std::push_heap / std::pop_heap; but there are no stale entries to pop.
-inline void heap_place(std::vector<HeapItem>& heap, int* slot, std::size_t i, const HeapItem& x) {
+inline void heap_place(std::vector<HeapItem>& heap, int* slot, std::size_t i, const HeapItem x) {
   while (i > 0) {
     const std::size_t parent = (i - 1) / 4;
     if (!item_less(x, heap[parent])) break;
     heap[i] = heap[parent];
-    slot[heap[i].second] = static_cast<int>(i);
+    slot[item_vertex(heap[i])] = static_cast<int>(i);
     i = parent;
   }
   heap[i] = x;
-  slot[x.second] = static_cast<int>(i);
+  slot[item_vertex(x)] = static_cast<int>(i);
 }
 
 // Inserts v with distance d, or lowers its entry to d (d must not be above it).
@@ -64,13 +84,13 @@ inline void heap_push(std::vector<HeapItem>& heap, int* slot, double d, int v) {
     i = heap.size();
     heap.emplace_back();
   }
-  heap_place(heap, slot, i, HeapItem(d, v));
+  heap_place(heap, slot, i, make_item(d, v));
 }
 
 // Removes and returns the smallest entry; its vertex's slot becomes kFrozen.
 inline HeapItem heap_pop(std::vector<HeapItem>& heap, int* slot) {
   const HeapItem top = heap.front();
-  slot[top.second] = kFrozen;
+  slot[item_vertex(top)] = kFrozen;
   const HeapItem x = heap.back();
   heap.pop_back();
   const std::size_t n = heap.size();
@@ -91,11 +111,11 @@ inline HeapItem heap_pop(std::vector<HeapItem>& heap, int* slot) {
     }
     if (!item_less(heap[m], x)) break;
     heap[i] = heap[m];
-    slot[heap[i].second] = static_cast<int>(i);
+    slot[item_vertex(heap[i])] = static_cast<int>(i);
     i = m;
   }
   heap[i] = x;
-  slot[x.second] = static_cast<int>(i);
+  slot[item_vertex(x)] = static_cast<int>(i);
   return top;
 }
 
@@ -156,30 +176,35 @@ GeodesicSolver::GeodesicSolver(const Mesh& mesh, const GeodesicParams& params)
       pos_[3 * v.idx() + i] = p[i];
     }
   }
+  // One ccw walk around each vertex, in increasing vertex index, so that the
+  // offsets are the running slot count (a vertex that mesh.vertices() skips,
+  // a deleted one, gets an empty range). The arrays are sized for every
+  // halfedge and trimmed to the slots written.
+  const std::size_t capacity = mesh.n_halfedges();
+  constexpr int kPending = -2;  // a face side whose third vertex is set after the ring
+  nbr_.resize(capacity);
+  left_.resize(capacity);
+  right_.resize(capacity);
+  len_.resize(capacity);
   offset_.assign(nv + 1, 0);
+  int k = 0, next_vertex = 0;
   for (auto v : mesh.vertices()) {
-    int deg = 0;
-    for (auto h : mesh.voh_range(v)) {
-      (void)h;
-      ++deg;
-    }
-    offset_[v.idx() + 1] = deg;
-  }
-  for (int v = 0; v < nv; ++v) offset_[v + 1] += offset_[v];
-  const int slots = offset_[nv];
-  nbr_.resize(slots);
-  left_.resize(slots);
-  right_.resize(slots);
-  len_.resize(slots);
-  for (auto v : mesh.vertices()) {
-    int k = offset_[v.idx()];
+    const int vi = v.idx();
+    while (next_vertex <= vi) offset_[next_vertex++] = k;
+    const int first = k;
+    const double* pv = &pos_[3 * static_cast<std::size_t>(vi)];
     // Counter-clockwise, so that slot k+1's neighbour is slot k's left vertex
     // (the link is walked in order by the classification).
     for (auto h : mesh.voh_ccw_range(v)) {
-      nbr_[k] = mesh.to_vertex_handle(h).idx();
-      left_[k] = mesh.is_boundary(h) ? -1 : mesh.to_vertex_handle(mesh.next_halfedge_handle(h)).idx();
-      const auto o = mesh.opposite_halfedge_handle(h);
-      right_[k] = mesh.is_boundary(o) ? -1 : mesh.to_vertex_handle(mesh.next_halfedge_handle(o)).idx();
+      if (static_cast<std::size_t>(k) == capacity)
+        throw InvalidInputError("geodesics: vertex " + std::to_string(vi) + " has more outgoing halfedges than the mesh");
+      const int to = mesh.to_vertex_handle(h).idx();
+      nbr_[k] = to;
+      // Faces are triangles: the third vertex of the face left of h is the
+      // next slot's neighbour, the one right of h the previous slot's (set
+      // below once the ring is known); -1 marks a boundary side.
+      left_[k] = mesh.is_boundary(h) ? -1 : kPending;
+      right_[k] = mesh.is_boundary(mesh.opposite_halfedge_handle(h)) ? -1 : kPending;
       double l;
       if (params.edge_length) {
         l = params.edge_length(mesh, h);
@@ -187,12 +212,25 @@ GeodesicSolver::GeodesicSolver(const Mesh& mesh, const GeodesicParams& params)
           throw InvalidInputError("geodesics: custom edge length of halfedge " + std::to_string(h.idx()) +
                                   " is " + std::to_string(l) + " (must be finite and >= 0)");
       } else {
-        l = (mesh.point(mesh.to_vertex_handle(h)) - mesh.point(v)).norm();
+        // (point(to) - point(v)).norm(), term by term as OpenMesh sums it.
+        const double* pt = &pos_[3 * static_cast<std::size_t>(to)];
+        const double dx = pt[0] - pv[0], dy = pt[1] - pv[1], dz = pt[2] - pv[2];
+        l = std::sqrt(dx * dx + dy * dy + dz * dz);
       }
       len_[k] = l;
       ++k;
     }
+    const int end = k;
+    for (int j = first; j < end; ++j) {
+      if (left_[j] == kPending) left_[j] = nbr_[j + 1 == end ? first : j + 1];
+      if (right_[j] == kPending) right_[j] = nbr_[j == first ? end - 1 : j - 1];
+    }
   }
+  while (next_vertex <= nv) offset_[next_vertex++] = k;
+  nbr_.resize(k);
+  left_.resize(k);
+  right_.resize(k);
+  len_.resize(k);
   adj_ = std::move(adj);
   // Per-vertex state in memory advised for huge pages; touched_ and reached_
   // reserved at their bound (#V) so that they never reallocate (untouched
@@ -277,8 +315,10 @@ void GeodesicSolver::dijkstra(const std::vector<int>&, double radius) {
   int* source = source_.data();
   int* slot = slot_.data();
   while (!heap_.empty()) {
-    if (heap_.front().first > radius) break;
-    const auto [d, v] = heap_pop(heap_, slot);
+    if (item_distance(heap_.front()) > radius) break;
+    const HeapItem top = heap_pop(heap_, slot);
+    const double d = item_distance(top);
+    const int v = item_vertex(top);
     reached_.push_back(v);
     for (int k = offset_[v]; k < offset_[v + 1]; ++k) {
       const int n = nbr_[k];
@@ -305,8 +345,10 @@ void GeodesicSolver::fast_marching(const std::vector<int>&, double radius) {
   int* source = source_.data();
   int* slot = slot_.data();
   while (!heap_.empty()) {
-    if (heap_.front().first > radius) break;
-    const auto [d, v] = heap_pop(heap_, slot);
+    if (item_distance(heap_.front()) > radius) break;
+    const HeapItem top = heap_pop(heap_, slot);
+    const double d = item_distance(top);
+    const int v = item_vertex(top);
     reached_.push_back(v);
     const int src = source[v];
     for (int k = offset_[v]; k < offset_[v + 1]; ++k) {
@@ -321,7 +363,19 @@ void GeodesicSolver::fast_marching(const std::vector<int>&, double radius) {
         if (t < nd) nd = t;
       }
       if (nd < dist[n]) {
-        if (dist[n] == kInf) touched_.push_back(n);
+        if (dist[n] == kInf) {
+          touched_.push_back(n);
+          // n is now on the front and will be frozen within about a front's
+          // width of pops: ask for its adjacency slots now. Popped vertices
+          // come in front order, not index order, so the slot arrays (3 MB at
+          // 50k triangles, beyond L2) are otherwise a cache miss per array
+          // at every pop. Hints only: nothing is read or changed.
+          const int o = offset_[n];
+          __builtin_prefetch(nbr_ + o);
+          __builtin_prefetch(len_ + o);
+          __builtin_prefetch(left_ + o);
+          __builtin_prefetch(right_ + o);
+        }
         dist[n] = nd;
         source[n] = src;
         heap_push(heap_, slot, nd, n);
