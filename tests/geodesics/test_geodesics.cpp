@@ -240,3 +240,28 @@ TEST_CASE("geodesics: the adjacency lists each vertex's ring counter-clockwise w
     }
   }
 }
+
+TEST_CASE("geodesics: searches pop by distance then by vertex index", "[geodesics]") {
+  // Unit edge lengths on a unit grid: distances are hop counts, so most of
+  // them tie exactly; the heap must still pop by (distance, index), which
+  // fixes the freeze order (reached()) and with it every later tie-break.
+  Mesh m = test::grid(12, 9, 11.0, 8.0);
+  GeodesicParams hops;
+  hops.edge_length = [](const Mesh&, HalfedgeHandle) { return 1.0; };
+  GeodesicSolver s(m, hops);
+  s.solve({57, 5, 0, 17});
+  const auto& r = s.reached();
+  const auto& d = s.distances();
+  REQUIRE(r.size() == m.n_vertices());
+  CHECK(std::vector<int>(r.begin(), r.begin() + 4) == std::vector<int>{0, 5, 17, 57});
+  int ties = 0;
+  for (std::size_t i = 1; i < r.size(); ++i) {
+    CHECK((d[r[i - 1]] < d[r[i]] || (d[r[i - 1]] == d[r[i]] && r[i - 1] < r[i])));
+    ties += d[r[i - 1]] == d[r[i]];
+  }
+  CHECK(ties > static_cast<int>(r.size()) / 2);
+  // Fast marching freezes the sources first, in index order, at distance 0.
+  GeodesicSolver f(m);
+  f.solve({57, 5, 0, 17});
+  CHECK(std::vector<int>(f.reached().begin(), f.reached().begin() + 4) == std::vector<int>{0, 5, 17, 57});
+}
