@@ -1,7 +1,7 @@
 // bench_dynamic_eval: motion segmentation (thesis §8.3) against ground truth (issue 9).
 //
 //   bench_dynamic_eval [--poses N] [--first-pose P] [--frames F] [--kinds hand,humanoid,quadruped] [--resolution R]
-//                      [--min-relative X] [--arc-relative A] [--floor-relative F] [--threshold-radius-power P] [--merge-ratio M] [--merge-span S] [--[no-]merge-above-threshold] [--delta D] [--cutoff C] [--band B] [--end-drop E] [--end-drop-deepest|--end-drop-at-delta]
+//                      [--min-relative X] [--arc-relative A] [--floor-relative F] [--threshold-radius-power P] [--merge-ratio M] [--merge-span S] [--[no-]merge-above-threshold] [--delta D] [--cutoff C] [--band B] [--end-drop E] [--end-drop-deepest|--end-drop-at-delta] [--[no-]end-limb-level]
 //                      [--barycenter] [--no-fit] [--rigid-fraction R] [--end-centroid-prior] [--refit N] [--refit-any] [--closed-saddle-sides] [--merge-cut-midway] [--saddle-side-fit 0|1|2] [--saddle-side-reach F] [--saddle-side-rigid R] [--[no-]saddle-side-split] [--[no-]end-saddle-side-fit] [--[no-]unfiltered-support] [--merge-prefer-fit R] [--end-trim T] [--[no-]end-prefer-limb] [--end-reach F] [--end-blend-fit] [--end-axis-step S] [--data DIR] [--skip-generated]
 //                      [--skip-cylinder] [--skip-speed] [--repeats K] [--full-load] [--load-threads N]
 //                      [--verbose] [--json out.json] [--bend JOINT:X,Y,Z ...]
@@ -781,6 +781,8 @@ int main(int argc, char** argv) {
     else if (a == "--merge-prefer-fit") o.motion.merge_prefer_fit = std::stod(next());
     else if (a == "--end-drop-deepest") o.motion.end_drop_deepest = true;
     else if (a == "--end-drop-at-delta") o.motion.end_drop_deepest = false;
+    else if (a == "--end-limb-level") o.motion.end_limb_level = true;
+    else if (a == "--no-end-limb-level") o.motion.end_limb_level = false;
     else if (a == "--end-saddle-side-fit") o.motion.end_saddle_side_fit = true;
     else if (a == "--no-end-saddle-side-fit") o.motion.end_saddle_side_fit = false;
     else if (a == "--unfiltered-support") o.motion.unfiltered_support = true;

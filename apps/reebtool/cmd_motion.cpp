@@ -57,6 +57,7 @@ json motion_json(const dy::Animation& anim, const dy::MotionSegmentation& m, con
                      {"end_drop", o.motion.end_drop},
                      {"end_reach", o.motion.end_reach},
                      {"end_drop_deepest", o.motion.end_drop_deepest},
+                     {"end_limb_level", o.motion.end_limb_level},
                      {"refit", o.motion.refit_iterations},
                      {"refit_keep_better", o.motion.refit_keep_better},
                      {"rigid_fraction", o.motion.fit_rigid_fraction},
@@ -253,6 +254,10 @@ REEBTOOL_COMMAND("motion", "motion segmentation and kinematic skeleton of an ani
                std::string("Saddle ends: the fall by --end-drop measured at the deepest sample within delta (such ends "
                            "need a fitted node) instead of at delta (default ") +
                    (o->motion.end_drop_deepest ? "deepest)" : "at delta)"));
+  sub.add_flag("--end-limb-level,!--no-end-limb-level", o->motion.end_limb_level,
+               std::string("Saddle ends of a limb's arc whose measure reaches the threshold but fails the --end-drop "
+                           "shape tests are elastic contours when their node is fitted (default ") +
+                   (o->motion.end_limb_level ? "on)" : "off)"));
   sub.add_option("--refit", o->motion.refit_iterations,
                  "Re-centred joint fits of interior elastic nodes (band moved to the fitted point; 0 = off)")
       ->check(CLI::Range(0, 10))

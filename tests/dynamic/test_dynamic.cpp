@@ -576,7 +576,7 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
                      "--merge-cut-midway --whole-face-charts --min-arc-vertices 9 --samples-per-unit 256 --end-reach 0.05 "
                      "--no-merge-above-threshold --end-blend-fit --end-axis-step 0.05 --no-saddle-side-split "
                      "--merge-prefer-fit 0.1 --no-end-saddle-side-fit --no-unfiltered-support --threshold-radius-power 0.5 "
-                     "--end-drop-at-delta");
+                     "--end-drop-at-delta --no-end-limb-level");
   const auto& p = j["parameters"];
   CHECK(p["end_trim"] == 0.5);
   CHECK(p["end_prefer_limb"] == true);
@@ -613,6 +613,9 @@ TEST_CASE("reebtool motion: a flag for every MotionParams field, with range chec
   CHECK(p["end_drop_deepest"] == false);
   CHECK(d["parameters"]["end_drop_deepest"] == def.end_drop_deepest);
   CHECK(run("--end-drop-deepest")["parameters"]["end_drop_deepest"] == true);
+  CHECK(p["end_limb_level"] == false);
+  CHECK(d["parameters"]["end_limb_level"] == def.end_limb_level);
+  CHECK(run("--end-limb-level")["parameters"]["end_limb_level"] == true);
   CHECK(d["parameters"]["threshold_radius_power"] == def.threshold_radius_power);
   CHECK(d["parameters"]["merge_prefer_fit"] == def.merge_prefer_fit);
   CHECK(run("--merge-above-threshold")["parameters"]["merge_above_threshold"] == true);
@@ -873,7 +876,10 @@ TEST_CASE("end_reach: a shoulder whose L_d peak lies a little way up the arm is 
   // elbow's (0.147 apart) into one interior node, fitted at the elbow, and the shoulder has no node. The limb root's
   // arc-end node added at the saddle end lands near the shoulder.
   const auto [on, off] =
-      on_and_off(shapes::Kind::humanoid, 3, "shoulder_r", [](MotionParams& p, bool on) { p.end_reach = on ? 0.07 : 0.0; });
+      on_and_off(shapes::Kind::humanoid, 3, "shoulder_r", [](MotionParams& p, bool on) {
+        p.end_reach = on ? 0.07 : 0.0;
+        p.end_limb_level = false;  // which admits this end too (thirteenth session, second round)
+      });
   INFO("right shoulder: nearest elastic node " << on.fraction << " of the diagonal (end_reach 0.07), " << off.fraction
                                                << " (off)");
   CHECK(on.arc_end);
@@ -909,6 +915,7 @@ TEST_CASE("end_drop: a hind hip whose measure falls by less than half within del
   const auto [on, off] = on_and_off(shapes::Kind::quadruped, 5, "hind_l_hip", [](MotionParams& p, bool on) {
     p.end_drop = on ? 0.6 : 0.5;
     p.end_drop_deepest = false;
+    p.end_limb_level = false;  // which admits this end too (thirteenth session, second round)
   });
   INFO("hind left hip: nearest elastic node " << on.fraction << " of the diagonal (end_drop 0.6), " << off.fraction
                                               << " (0.5)");
@@ -1179,7 +1186,10 @@ TEST_CASE("end_drop_deepest: a hind hip whose band ends before the knee's blend 
   // from the end: measured at delta the fall was none, and the hip (bending 26 degrees) had no node. Measured at the
   // deepest sample within delta, the end is an elastic contour and its node is fitted near the hip.
   const auto [on, off] = on_and_off(shapes::Kind::quadruped, 16, "hind_l_hip",
-                                    [](MotionParams& p, bool on) { p.end_drop_deepest = on; });
+                                    [](MotionParams& p, bool on) {
+                                      p.end_drop_deepest = on;
+                                      p.end_limb_level = false;  // which admits this end too (second round)
+                                    });
   INFO("quadruped pose 16 left hind hip: nearest elastic node " << on.fraction << " (deepest), " << off.fraction
                                                                  << " (at delta)");
   CHECK(on.arc_end);
@@ -1187,5 +1197,22 @@ TEST_CASE("end_drop_deepest: a hind hip whose band ends before the knee's blend 
   CHECK(on.fraction < 0.006);
   CHECK(off.fraction > 0.02);
   CHECK(MotionParams{}.end_drop_deepest);
+}
+
+TEST_CASE("end_limb_level: a shoulder whose end the elbow's rising blend hides is a saddle-end node", "[dynamic]") {
+  // Random pose 9 of the generated humanoid: the right shoulder bends 16 degrees, the elbow 50. Bent alone, the
+  // shoulder's saddle end passes the end rule (the measure largest there, 0.05 % of the diagonal from the joint).
+  // With the elbow, its proximal peak lies 0.074 f_I up the arm (beyond end_reach) and the measure rises all the way
+  // from the end (6 % of the largest there, 0 with the elbow alone): the end fails the shape tests and the shoulder had
+  // no node. Admitted by its level, with a fitted node, it lands 0.9 % of the diagonal from the joint.
+  const auto [on, off] = on_and_off(shapes::Kind::humanoid, 9, "shoulder_r",
+                                    [](MotionParams& p, bool on) { p.end_limb_level = on; });
+  INFO("humanoid pose 9 right shoulder: nearest elastic node " << on.fraction << " (level), " << off.fraction
+                                                                << " (shape tests only)");
+  CHECK(on.arc_end);
+  CHECK(on.fitted);
+  CHECK(on.fraction < 0.012);
+  CHECK(off.fraction > 0.03);
+  CHECK(MotionParams{}.end_limb_level);
 }
 #endif

@@ -567,6 +567,7 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
     bool split = false;  // merge_above_threshold: merge_ratio alone would have joined it to the previous band
     bool root = false;   // end_reach: the limb root's arc-end node, added next to the maximum's own node
     bool weak = false;   // a band whose maximum only the scaled threshold admits, or an end only end_drop_deepest
+    bool level = false;  // end_limb_level: a limb's saddle end admitted by its level alone (dropped when it fits an interior node)
   };
   std::vector<std::vector<int>> cuts(n_arcs);  // arc vertex indices of the elastic contours, increasing
   std::vector<Candidate> cand;
@@ -681,17 +682,38 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
         if (params.end_drop_deepest)
           for (std::size_t i = std::min(ke, kf), i1 = std::max(ke, kf); i <= i1; ++i)
             if (std::isfinite(gh[i]) && gh[i] < gh[kf]) kf = i;
-        if (!std::isfinite(gh[ke]) || gh[ke] < thr || !(gh[kf] <= params.end_drop * gh[ke])) continue;
-        bool top = true, near_peak = false;
-        for (std::size_t i = std::min(ke, kf); i <= std::max(ke, kf); ++i) top = top && !(gh[i] > gh[ke]);
-        for (std::size_t g = 0; g < groups.size(); ++g)
-          near_peak = near_peak || (!lobe[g] &&
-                                    std::abs(sig.g_hat.position(end == 0 ? groups[g].first : groups[g].second) -
-                                             sig.g_hat.position(ke)) < params.delta);
-        if (!top || near_peak) continue;
+        if (!std::isfinite(gh[ke]) || gh[ke] < thr) continue;
+        bool shape = gh[kf] <= params.end_drop * gh[ke];
+        if (shape) {
+          bool top = true, near_peak = false;
+          for (std::size_t i = std::min(ke, kf); i <= std::max(ke, kf); ++i) top = top && !(gh[i] > gh[ke]);
+          for (std::size_t g = 0; g < groups.size(); ++g)
+            near_peak = near_peak || (!lobe[g] &&
+                                      std::abs(sig.g_hat.position(end == 0 ? groups[g].first : groups[g].second) -
+                                               sig.g_hat.position(ke)) < params.delta);
+          shape = top && !near_peak;
+        }
+        // end_limb_level (thirteenth session, second round): the saddle end of a limb's arc whose measure reaches the
+        // threshold but fails the shape tests above (the next joint's blend rising from the end: a shoulder whose
+        // elbow's peak lies 0.074 f_I up the arm) is an elastic contour too; it needs a fitted node, unfiltered
+        // support within `band` of the end (unfiltered_support), and is dropped when it fits an interior node's point.
+        bool level = false;
+        if (!shape && params.end_limb_level && !is_saddle(end == 0 ? a.to : a.from)) {
+          level = !params.unfiltered_support;
+          if (!level && sig.g.values.size() == n) {
+            const std::size_t wb = std::min(n - 1, static_cast<std::size_t>(std::lround(params.band / sig.g_hat.step)));
+            for (std::size_t i = 0; i <= wb && !level; ++i) {
+              const double x = sig.g.values[end == 0 ? i : n - 1 - i];
+              level = std::isfinite(x) && x >= params.floor_relative * gmax;
+            }
+          }
+        }
+        if (!shape && !level) continue;
         const double fe = fi[gnodes[node].vertex];
         cand.push_back({end == 0 ? 1 : static_cast<int>(m) - 1, ke, fe - params.band, fe + params.band, true, node_of[node]});
-        cand.back().weak = !at_delta;  // admitted by end_drop_deepest alone: needs a fitted node, as a weak band
+        // Admitted by end_drop_deepest or end_limb_level alone: needs a fitted node, as a weak band.
+        cand.back().weak = !shape || !at_delta;
+        cand.back().level = !shape;
       }
     }
     std::sort(cand.begin(), cand.end(), [](const Candidate& x, const Candidate& y) { return x.idx < y.idx; });
@@ -877,10 +899,10 @@ MotionSegmentation analyze_motion(Animation& anim, const MotionParams& params) {
       if (c.weak && !fitted) continue;
       placed.push_back({c, pos, r, fitted, fitted ? best_misfit : INFINITY});
     }
-    // A limb root's node that fits within a contour radius of an interior node of the arc is that node's joint:
-    // dropped (the interior node's fit stands).
+    // A limb root's node (or an end_limb_level node) that fits within a contour radius of an interior node of the arc is
+    // that node's joint: dropped (the interior node's fit stands).
     for (std::size_t i = 0; i < placed.size(); ++i) {
-      if (!placed[i].c.root) continue;
+      if (!placed[i].c.root && !placed[i].c.level) continue;
       for (const Placed& o : placed)
         if (!o.c.end && (o.position - placed[i].position).norm() < std::min(placed[i].r, o.r)) {
           placed.erase(placed.begin() + static_cast<std::ptrdiff_t>(i--));

@@ -178,6 +178,15 @@ struct MotionParams {
   /// admits also needs a fitted node (two sides rotating relative to each other), as threshold_radius_power's weak
   /// maxima do.
   bool end_drop_deepest = true;
+  /// Saddle ends of a limb's arc (saddle to extremity) admitted by their level alone (thirteenth session, second round,
+  /// default; not in the thesis): an end whose filtered measure is at least the threshold but that fails end_drop's
+  /// shape tests (not the largest within delta, no fall, a maximum within delta: the next joint's blend rising from
+  /// the end) is an elastic contour too, when the unfiltered measure within `band` of the end reaches floor_relative
+  /// of the largest (with unfiltered_support) and its node is fitted; the node is dropped when it fits an interior
+  /// node's point (within the smaller contour radius). A humanoid shoulder bending 16 degrees next to an elbow bending
+  /// 50: the elbow's peak lies 0.074 f_I up the arm, the measure rises all the way to it; alone the shoulder's end
+  /// passes the end rule, with the elbow its level (6 % of the largest; 0 with the elbow alone) is all that is left.
+  bool end_limb_level = true;
   /// Limb roots (tenth session, not in the thesis): on a limb's arc (saddle to extremity), the maximum of the
   /// filtered measure nearest the saddle end, when it lies within end_reach (f_I) of it and the measure rises
   /// all the way from the end to it (one bump cut by the saddle), also gives the limb-body joint an elastic
