@@ -899,7 +899,7 @@ TEST_CASE("end_reach: a shoulder whose L_d peak lies a little way up the arm is 
   CHECK(elbow.fraction < 0.003);
   CHECK(shoulder.arc_end);
   CHECK(shoulder.fraction < 0.01);
-  CHECK(MotionParams{}.end_reach == 0.07);
+  CHECK(MotionParams{}.end_reach == 0);  // opt-in again since the thirteenth session, third round
   MotionParams bad;
   bad.end_reach = -0.1;
   check_rejected(bad);
@@ -910,8 +910,8 @@ TEST_CASE("end_drop: a hind hip whose measure falls by less than half within del
   // measure at the saddle end is the largest within delta and falls by 40-50 % there (the knee's peak lies 0.2 f_I
   // up the leg, beyond end_reach); with end_drop 0.5 the end is rejected and the nearest node is the body arc's
   // end node, fitted mid-body. With 0.6 (the default since the twelfth session) the leg's arc-end node lands
-  // 0.0035 of the diagonal from the hip. The fall measured at delta (end_drop_deepest off): measured at the deepest
-  // sample within delta (the default since the thirteenth session) it is more than half and 0.5 admits the end too.
+  // 0.0035 of the diagonal from the hip. The fall measured at delta (end_drop_deepest off, the default): measured at
+  // the deepest sample within delta it is more than half and 0.5 admits the end too.
   const auto [on, off] = on_and_off(shapes::Kind::quadruped, 5, "hind_l_hip", [](MotionParams& p, bool on) {
     p.end_drop = on ? 0.6 : 0.5;
     p.end_drop_deepest = false;
@@ -1196,7 +1196,7 @@ TEST_CASE("end_drop_deepest: a hind hip whose band ends before the knee's blend 
   CHECK(on.fitted);
   CHECK(on.fraction < 0.006);
   CHECK(off.fraction > 0.02);
-  CHECK(MotionParams{}.end_drop_deepest);
+  CHECK(!MotionParams{}.end_drop_deepest);  // opt-in since the thirteenth session, third round
 }
 
 TEST_CASE("end_limb_level: a shoulder whose end the elbow's rising blend hides is a saddle-end node", "[dynamic]") {

@@ -173,11 +173,12 @@ struct MotionParams {
   /// session (0.5 before: the quadruped's hind hips whose measure falls by 40-50 % within delta were missed).
   double end_drop = 0.6;
   /// Saddle ends' fall measured at the deepest sample within delta of the end (the end sample the largest up to it)
-  /// instead of at delta itself (thirteenth session, default; false = before). A quadruped's hind hip whose band ends
-  /// 0.06 f_I below the saddle, the knee's blend zone rising from there, failed the test at delta. An end only this
-  /// admits also needs a fitted node (two sides rotating relative to each other), as threshold_radius_power's weak
-  /// maxima do.
-  bool end_drop_deepest = true;
+  /// instead of at delta itself (thirteenth session; opt-in since its third round: with end_limb_level it finds no
+  /// joint of its own on poses 1-45 and adds spurious nodes). A quadruped's hind hip whose band ends 0.06 f_I below
+  /// the saddle, the knee's blend zone rising from there, failed the test at delta (end_limb_level admits it now).
+  /// An end only this admits also needs a fitted node (two sides rotating relative to each other), as
+  /// threshold_radius_power's weak maxima do.
+  bool end_drop_deepest = false;
   /// Saddle ends of a limb's arc (saddle to extremity) admitted by their level alone (thirteenth session, second round,
   /// default; not in the thesis): an end whose filtered measure is at least the threshold but that fails end_drop's
   /// shape tests (not the largest within delta, no fall, a maximum within delta: the next joint's blend rising from
@@ -193,9 +194,10 @@ struct MotionParams {
   /// contour at the saddle end (an arc-end node, placed as those are); the maximum keeps its own node unless the
   /// two fit one point (within the smaller contour radius: then the arc-end node is dropped). A shoulder inside
   /// the torso: the blend zone's peak lies a little way up the arm, the end rule above rejects the end, the
-  /// interior node's fit lands up the arm or merges with the elbow's. 0 = off; default 0.07 since the twelfth
-  /// session (before, opt-in, the maximum's node was replaced, which lost an elbow whose peak lay within reach).
-  double end_reach = 0.07;
+  /// interior node's fit lands up the arm or merges with the elbow's. 0 = off (the default again since the
+  /// thirteenth session's third round: with end_limb_level it finds no joint of its own on poses 1-45 and adds
+  /// spurious nodes; 0.07 from the twelfth session; in the tenth the maximum's node was replaced, which lost an elbow).
+  double end_reach = 0;
   /// Face labels from the exact Reeb charts (reebgraph::compute_reeb_charts: a face takes the arc of
   /// its largest piece) instead of the whole-face rule of ReebGraph::face_chart.
   bool exact_charts = true;
